@@ -1,0 +1,43 @@
+//! Normalized muscle curves as free functions of normalized inputs.
+//!
+//! - [`course`]: the assignment's piecewise-linear force-length curve and Hill's equation.
+//! - [`bezier`]: C2-continuous quintic Bézier segments (value, derivatives, integral).
+//! - [`millard`]: the five Millard 2013 curves built as OpenSim 4.6 builds them.
+pub mod bezier;
+pub mod course;
+pub mod millard;
+
+use crate::error::{Error, Result};
+use crate::scenario::{Model, Scenario};
+
+/// Names accepted by [`sample_for_scenario`] for the course model.
+pub const COURSE_CURVE_NAMES: [&str; 2] = ["course_force_length", "course_force_velocity"];
+
+/// Sample one of the scenario's curves at `x`: (values, first derivatives).
+///
+/// Millard curves take OpenSim's own arguments (see [`millard::CURVE_NAMES`]). The course
+/// curves are `course_force_length` (fL against L/Lo) and `course_force_velocity` (shortening
+/// velocity in Lo/s against force in F0max, at full activation and optimal length).
+pub fn sample_for_scenario(scenario: &Scenario, curve: &str, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
+    let unknown = |names: &[&str]| Error::InvalidField {
+        field: "curve".into(),
+        value: format!("\"{curve}\""),
+        unit: "",
+        allowed: format!("must be one of {}", names.join(", ")),
+    };
+    match &scenario.model {
+        Model::Course(p) => match curve {
+            "course_force_length" => Ok((x.iter().map(|&l| course::active_force_length(l)).collect(), x.iter().map(|&l| course::active_force_length_slope(l)).collect())),
+            "course_force_velocity" => Ok((
+                x.iter().map(|&f| course::hill_shortening_velocity(1.0, f, p.hill_a, p.hill_b)).collect(),
+                x.iter().map(|&f| -p.hill_b * (1.0 + p.hill_a) / ((f + p.hill_a) * (f + p.hill_a)).max(f64::MIN_POSITIVE)).collect(),
+            )),
+            _ => Err(unknown(&COURSE_CURVE_NAMES)),
+        },
+        Model::Millard(m) => {
+            let curves = millard::MillardCurves::for_muscle(m.params.curve_mode(), m.params.tendon_strain_at_one_norm_force, m.params.max_eccentric_force_multiplier);
+            let chosen = curves.by_name(curve).ok_or_else(|| unknown(&millard::CURVE_NAMES))?;
+            Ok(x.iter().map(|&v| chosen.value_and_derivative(v)).unzip())
+        }
+    }
+}

@@ -1,0 +1,232 @@
+//! Time integrators on a small fixed-size state: forward Euler (the course), classical RK4,
+//! and adaptive Dormand–Prince 5(4) with its 4th-order dense output (Shampine's coefficients).
+
+use serde::Serialize;
+
+/// Largest state dimension of any hillsim system.
+pub const MAX_DIM: usize = 8;
+/// A state vector; only the first [`Ode::dim`] entries are used.
+pub type State = [f64; MAX_DIM];
+
+/// A first-order ODE y' = f(t, y).
+pub trait Ode {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// Leading states that control the adaptive step (the rest are quadratures).
+    fn error_dim(&self) -> usize {
+        self.dim()
+    }
+    fn rhs(&mut self, t: f64, y: &State, dy: &mut State);
+}
+
+/// Counts reported in a run's summary.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StepStats {
+    pub accepted_steps: u64,
+    pub rejected_steps: u64,
+    pub rhs_evaluations: u64,
+    /// Smallest and largest accepted step [s].
+    pub min_step: f64,
+    pub max_step: f64,
+}
+
+impl StepStats {
+    fn record(&mut self, h: f64) {
+        if self.accepted_steps == 0 {
+            self.min_step = h;
+            self.max_step = h;
+        } else {
+            self.min_step = self.min_step.min(h);
+            self.max_step = self.max_step.max(h);
+        }
+        self.accepted_steps += 1;
+    }
+}
+
+#[inline]
+fn axpy(n: usize, y: &State, h: f64, terms: &[(f64, &State)]) -> State {
+    let mut out = *y;
+    for i in 0..n {
+        let mut sum = 0.0;
+        for (coefficient, k) in terms {
+            sum += coefficient * k[i];
+        }
+        out[i] += h * sum;
+    }
+    out
+}
+
+/// One forward-Euler step: y + h·f(t, y).
+pub fn euler_step(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
+    let mut k = [0.0; MAX_DIM];
+    ode.rhs(t, y, &mut k);
+    stats.rhs_evaluations += 1;
+    stats.record(h);
+    axpy(ode.dim(), y, h, &[(1.0, &k)])
+}
+
+/// One classical Runge–Kutta 4 step.
+pub fn rk4_step(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
+    let n = ode.dim();
+    let (mut k1, mut k2, mut k3, mut k4) = ([0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM]);
+    ode.rhs(t, y, &mut k1);
+    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, &[(1.0, &k1)]), &mut k2);
+    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, &[(1.0, &k2)]), &mut k3);
+    ode.rhs(t + h, &axpy(n, y, h, &[(1.0, &k3)]), &mut k4);
+    stats.rhs_evaluations += 4;
+    stats.record(h);
+    axpy(n, y, h / 6.0, &[(1.0, &k1), (2.0, &k2), (2.0, &k3), (1.0, &k4)])
+}
+
+// Dormand–Prince 5(4) tableau
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+const A2: [f64; 1] = [1.0 / 5.0];
+const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
+const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
+const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
+const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+/// 5th-order weights (also row 7 of A: the FSAL stage).
+const B: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+/// Error weights: 5th-order minus embedded 4th-order.
+const E: [f64; 7] = [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
+/// Dense output: y(t + θh) = y + h Σ_i k_i Σ_j P[i][j] θ^(j+1) (Shampine 1986, as in SciPy's RK45).
+const P: [[f64; 4]; 7] = [
+    [1.0, -8048581381.0 / 2820520608.0, 8663915743.0 / 2820520608.0, -12715105075.0 / 11282082432.0],
+    [0.0, 0.0, 0.0, 0.0],
+    [0.0, 131558114200.0 / 32700410799.0, -68118460800.0 / 10900136933.0, 87487479700.0 / 32700410799.0],
+    [0.0, -1754552775.0 / 470086768.0, 14199869525.0 / 1410260304.0, -10690763975.0 / 1880347072.0],
+    [0.0, 127303824393.0 / 49829197408.0, -318862633887.0 / 49829197408.0, 701980252875.0 / 199316789632.0],
+    [0.0, -282668133.0 / 205662961.0, 2019193451.0 / 616988883.0, -1453857185.0 / 822651844.0],
+    [0.0, 40617522.0 / 29380423.0, -110615467.0 / 29380423.0, 69997945.0 / 29380423.0],
+];
+
+/// An accepted Dormand–Prince step, kept for dense output on [t0, t0 + h].
+#[derive(Clone, Copy, Debug)]
+pub struct DopriStep {
+    pub t0: f64,
+    pub h: f64,
+    pub y0: State,
+    pub y1: State,
+    k: [State; 7],
+    n: usize,
+}
+
+impl DopriStep {
+    /// The 4th-order continuous extension at `t` in [t0, t0 + h].
+    pub fn interpolate(&self, t: f64) -> State {
+        let theta = if self.h > 0.0 { ((t - self.t0) / self.h).clamp(0.0, 1.0) } else { 1.0 };
+        let powers = [theta, theta * theta, theta * theta * theta, theta * theta * theta * theta];
+        let mut out = self.y0;
+        for (stage, k) in self.k.iter().enumerate() {
+            let weight: f64 = (0..4).map(|j| P[stage][j] * powers[j]).sum();
+            if weight != 0.0 {
+                for i in 0..self.n {
+                    out[i] += self.h * weight * k[i];
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Adaptive Dormand–Prince 5(4) with a mixed absolute/relative max-norm error test.
+#[derive(Clone, Debug)]
+pub struct Dopri45 {
+    pub tolerance: f64,
+    pub max_step: f64,
+    /// The next step to try [s] (0 = pick one from the first derivative).
+    pub next_step: f64,
+    pub stats: StepStats,
+    fsal: Option<(f64, State)>,
+}
+
+/// Smallest step before the integrator gives up [s].
+pub const MIN_STEP: f64 = 1e-14;
+
+impl Dopri45 {
+    pub fn new(tolerance: f64, max_step: f64) -> Self {
+        Dopri45 { tolerance, max_step, next_step: 0.0, stats: StepStats::default(), fsal: None }
+    }
+
+    /// Forget the stored derivative (after a discontinuity in the right-hand side).
+    pub fn reset(&mut self) {
+        self.fsal = None;
+    }
+
+    /// Take one accepted step from (t, y) not past `t_limit`. `None` when the step
+    /// would have to shrink below [`MIN_STEP`] (reported by the caller as a failure).
+    pub fn step(&mut self, ode: &mut impl Ode, t: f64, y: &State, t_limit: f64) -> Option<DopriStep> {
+        let n = ode.dim();
+        let error_n = ode.error_dim();
+        let mut k: [State; 7] = [[0.0; MAX_DIM]; 7];
+        match self.fsal {
+            Some((t_prev, k_prev)) if t_prev == t => k[0] = k_prev,
+            _ => {
+                ode.rhs(t, y, &mut k[0]);
+                self.stats.rhs_evaluations += 1;
+            }
+        }
+        if self.next_step <= 0.0 {
+            self.next_step = self.initial_step(y, &k[0], error_n, t_limit - t);
+        }
+        let mut h = self.next_step.min(self.max_step);
+        loop {
+            let remaining = t_limit - t;
+            let last = h >= remaining * (1.0 - 1e-12);
+            if last {
+                h = remaining;
+            }
+            // stages
+            let y2 = axpy(n, y, h, &[(A2[0], &k[0])]);
+            ode.rhs(t + C[1] * h, &y2, &mut k[1]);
+            let y3 = axpy(n, y, h, &[(A3[0], &k[0]), (A3[1], &k[1])]);
+            ode.rhs(t + C[2] * h, &y3, &mut k[2]);
+            let y4 = axpy(n, y, h, &[(A4[0], &k[0]), (A4[1], &k[1]), (A4[2], &k[2])]);
+            ode.rhs(t + C[3] * h, &y4, &mut k[3]);
+            let y5 = axpy(n, y, h, &[(A5[0], &k[0]), (A5[1], &k[1]), (A5[2], &k[2]), (A5[3], &k[3])]);
+            ode.rhs(t + C[4] * h, &y5, &mut k[4]);
+            let y6 = axpy(n, y, h, &[(A6[0], &k[0]), (A6[1], &k[1]), (A6[2], &k[2]), (A6[3], &k[3]), (A6[4], &k[4])]);
+            ode.rhs(t + h, &y6, &mut k[5]);
+            let y_new = axpy(n, y, h, &[(B[0], &k[0]), (B[2], &k[2]), (B[3], &k[3]), (B[4], &k[4]), (B[5], &k[5])]);
+            let t_new = if last { t_limit } else { t + h };
+            ode.rhs(t_new, &y_new, &mut k[6]);
+            self.stats.rhs_evaluations += 6;
+
+            // scaled max-norm of the embedded error estimate
+            let mut error: f64 = 0.0;
+            for i in 0..error_n {
+                let estimate: f64 = h * (0..7).map(|s| E[s] * k[s][i]).sum::<f64>();
+                let scale = self.tolerance * (1.0 + y[i].abs().max(y_new[i].abs()));
+                error = error.max((estimate / scale).abs());
+            }
+            if !error.is_finite() {
+                error = 1e10;
+            }
+            // step-size controller with safety factor and growth limits
+            let factor = if error == 0.0 { 5.0 } else { (0.9 * error.powf(-0.2)).clamp(0.2, 5.0) };
+            if error <= 1.0 {
+                self.stats.record(h);
+                self.next_step = if last && h < self.next_step { self.next_step } else { h * factor };
+                self.fsal = Some((t_new, k[6]));
+                return Some(DopriStep { t0: t, h, y0: *y, y1: y_new, k, n });
+            }
+            self.stats.rejected_steps += 1;
+            h *= factor.min(0.9);
+            if h < MIN_STEP {
+                return None;
+            }
+        }
+    }
+
+    /// Hairer's starting-step heuristic from the first derivative.
+    fn initial_step(&self, y: &State, dy: &State, n: usize, span: f64) -> f64 {
+        let (mut d0, mut d1): (f64, f64) = (0.0, 0.0);
+        for i in 0..n {
+            let scale = self.tolerance * (1.0 + y[i].abs());
+            d0 = d0.max((y[i] / scale).abs());
+            d1 = d1.max((dy[i] / scale).abs());
+        }
+        let h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        h.min(span.abs()).max(MIN_STEP * 10.0)
+    }
+}

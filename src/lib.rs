@@ -1,0 +1,76 @@
+//! # hillsim: Hill-type muscle simulation
+//!
+//! A pure Rust core with two muscle models, three systems and three integrators, driven by a
+//! JSON [`Scenario`]. The same core runs natively (the `hillsim` CLI), and in the browser
+//! through the thin binding layer in `wasm.rs`.
+//!
+//! ## Models
+//! **Course model** (the BME 355 assignment): activation α(t) = 1 − e^(−t/τ); active
+//! force-length by linear interpolation through (0.5, 0), (0.7, 0.8), (0.8, 1), (1, 1), (1.5, 0);
+//! Hill's equation v = b(α·fL(L) − F)/(F + a) with a = 0.25 F0max, b = 2 Lo/s; a linear tendon
+//! F_T = K_SE·ΔL_T that carries no force when slack; no passive element, no pennation.
+//! Each forward-Euler step of Δt follows the assignment's algorithm, in this order:
+//! 1. tendon force from the tendon stretch, F_T = K_SE·(L_MT − L_M − L_slack), zero if slack;
+//! 2. muscle force = tendon force;
+//! 3. shortening velocity from Hill's equation with the isometric force α(t)·fL(L_M/Lo);
+//! 4. with a mass, its acceleration F_T/m (minus gravity when suspended);
+//! 5. integrate: L_M(t+Δt) = L_M − v·Δt, and the mass velocity and position likewise.
+//!
+//! The lecture's force-state form dp/dt = K[dL/dt + b(p0 − p)/(p + a)] is the same physics
+//! (`force_state: true`), integrating force instead of length.
+//!
+//! **Millard 2013** ([`musculotendon`]), as OpenSim 4.6's `Millard2012EquilibriumMuscle`:
+//! quintic-Bézier curves ([`curves::millard`]), equilibrium
+//! F0(a·fL·fV + fPE + β·ṽ)·cos φ = F0·fT, with a damped (bracketed Newton), undamped
+//! (inverse force-velocity) or rigid tendon, fixed-width pennation, first-order activation.
+//!
+//! ## Units and signs
+//! | quantity | unit |
+//! |---|---|
+//! | length | m |
+//! | time | s |
+//! | force | N |
+//! | mass | kg |
+//! | angle | rad |
+//! | `norm_` lengths, velocities, forces, powers | Lo, Lo/s, F0max, F0max·Lo/s |
+//!
+//! Muscle velocity is **positive when shortening** everywhere in hillsim's outputs (the
+//! assignment's sign). OpenSim's curves take velocity positive when lengthening; the
+//! conversion happens inside [`musculotendon`] only.
+//!
+//! ## Modules
+//! - [`curves`]: course and Millard curves (value, derivative, integral)
+//! - [`activation`]: analytic and first-order activation, excitation patterns
+//! - [`musculotendon`]: Millard parameters, pennation, fiber-velocity solve, equilibrium
+//! - [`systems`]: isometric, horizontal mass, suspended mass, and the run driver
+//! - [`integrate`]: Euler, RK4, adaptive Dormand–Prince 5(4) with dense output
+//! - [`scenario`]: the JSON schema, presets, validation and `--set` overrides
+//! - [`output`]: columns, units and the run summary
+//! - `wasm` (feature `wasm`): the JS binding, the only code that knows about wasm-bindgen
+
+pub mod activation;
+pub mod curves;
+pub mod error;
+pub mod integrate;
+pub mod musculotendon;
+pub mod output;
+pub mod scenario;
+pub mod schema;
+pub mod systems;
+
+#[cfg(feature = "wasm")]
+mod wasm;
+
+pub use error::{Error, Result};
+pub use output::{Run, StopReason, Summary};
+pub use scenario::Scenario;
+
+/// Read, validate and run a scenario given as JSON text.
+pub fn simulate_json(text: &str) -> Result<Run> {
+    systems::simulate(&Scenario::from_json(text)?)
+}
+
+/// Run a validated scenario.
+pub fn simulate(scenario: &Scenario) -> Result<Run> {
+    systems::simulate(scenario)
+}

@@ -1,0 +1,463 @@
+//! The Millard 2013 musculotendon (OpenSim 4.6's `Millard2012EquilibriumMuscle`):
+//! parameters, pennation, the fiber-velocity solve and static equilibrium.
+//!
+//! Sign convention: OpenSim's normalized fiber velocity ṽ = v/(l_opt·v_max) is positive when
+//! **lengthening**, and the curves take it that way. Everything this module returns to the
+//! rest of hillsim is converted to the project's convention, **shortening positive**.
+
+use crate::curves::bezier::QuinticBezierCurve;
+use crate::curves::millard::{CurveMode, MillardCurves};
+use crate::activation::FirstOrderActivation;
+use serde::Serialize;
+
+/// OpenSim's default maximum pennation angle, acos(0.1) [rad].
+pub const MAXIMUM_PENNATION_ANGLE: f64 = 1.4706289056333368;
+/// Below this fiber damping OpenSim uses the undamped (inverse force-velocity) model.
+pub const MIN_DAMPING: f64 = 0.001;
+
+/// Millard model parameters, SI. Defaults are OpenSim 4.6's `Millard2012EquilibriumMuscle`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MillardParams {
+    /// Maximum isometric force F0 [N] (1000). Positive.
+    pub max_isometric_force: f64,
+    /// Optimal fiber length l_opt [m] (0.1). Positive.
+    pub optimal_fiber_length: f64,
+    /// Tendon slack length l_ts [m] (0.2). Positive.
+    pub tendon_slack_length: f64,
+    /// Pennation angle at optimal fiber length φ_opt [rad] (0). In [0, acos(0.1)).
+    pub pennation_angle_at_optimal: f64,
+    /// Maximum contraction velocity v_max [l_opt/s] (10). Positive.
+    pub max_contraction_velocity: f64,
+    /// Fiber damping β [-] (0.1), in F0 per unit ṽ. Below 0.001 the undamped model is used.
+    pub fiber_damping: f64,
+    /// Treat the tendon as rigid (false): fiber length follows the musculotendon length.
+    pub rigid_tendon: bool,
+    /// Activation time constant τ_act [s] (0.010).
+    pub tau_act: f64,
+    /// Deactivation time constant τ_deact [s] (0.040).
+    pub tau_deact: f64,
+    /// Minimum activation a_min [-] (0.01); at least 0.01 for the undamped elastic model.
+    pub minimum_activation: f64,
+    /// Tendon strain at one normalized force ε0 [-] (0.049).
+    pub tendon_strain_at_one_norm_force: f64,
+    /// Force-velocity multiplier at the maximum lengthening velocity [-] (1.4). Above 1.
+    pub max_eccentric_force_multiplier: f64,
+}
+
+impl Default for MillardParams {
+    fn default() -> Self {
+        MillardParams {
+            max_isometric_force: 1000.0,
+            optimal_fiber_length: 0.1,
+            tendon_slack_length: 0.2,
+            pennation_angle_at_optimal: 0.0,
+            max_contraction_velocity: 10.0,
+            fiber_damping: 0.1,
+            rigid_tendon: false,
+            tau_act: 0.010,
+            tau_deact: 0.040,
+            minimum_activation: 0.01,
+            tendon_strain_at_one_norm_force: 0.049,
+            max_eccentric_force_multiplier: 1.4,
+        }
+    }
+}
+
+impl MillardParams {
+    /// Which in-muscle curve set OpenSim uses for these parameters.
+    pub fn curve_mode(&self) -> CurveMode {
+        if self.fiber_damping >= MIN_DAMPING || self.rigid_tendon {
+            CurveMode::Damped
+        } else {
+            CurveMode::UndampedElastic
+        }
+    }
+
+    /// Fixed-width parallelogram height h = l_opt·sin φ_opt [m].
+    pub fn pennation_height(&self) -> f64 {
+        self.optimal_fiber_length * self.pennation_angle_at_optimal.sin()
+    }
+}
+
+/// OpenSim's minimum fiber length: the larger of the active-force-length curve's left end
+/// (0.4441 l_opt) and the length at which pennation reaches its maximum.
+pub fn minimum_fiber_length(p: &MillardParams) -> f64 {
+    let min_active = 0.4441 * p.optimal_fiber_length;
+    let min_pennated = p.pennation_height() / MAXIMUM_PENNATION_ANGLE.sin();
+    min_active.max(min_pennated).max(1e-12)
+}
+
+/// Everything the muscle produces at one instant (SI, shortening-positive velocities).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MillardOutputs {
+    pub activation: f64,
+    pub fiber_length: f64,
+    pub tendon_length: f64,
+    pub pennation_angle: f64,
+    /// Fiber velocity [m/s], positive when shortening.
+    pub fiber_shortening_velocity: f64,
+    pub tendon_force: f64,
+    /// Force along the fiber: active + passive elastic + damping [N].
+    pub fiber_force: f64,
+    pub active_fiber_force: f64,
+    pub passive_fiber_force: f64,
+    pub damping_force: f64,
+    pub active_force_length_multiplier: f64,
+    pub force_velocity_multiplier: f64,
+    pub passive_force_multiplier: f64,
+    /// Equilibrium residual (fiber force·cos φ − tendon force) [N].
+    pub residual: f64,
+    /// Newton iterations of the damped velocity solve (0 otherwise).
+    pub iterations: u32,
+    /// The fiber sits at its minimum-length clamp with no shortening allowed.
+    pub clamped: bool,
+}
+
+/// The status of a static-equilibrium solve. It is reported, never papered over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EquilibriumStatus {
+    /// The residual met the tolerance.
+    Converged,
+    /// No root above the minimum fiber length: the fiber starts at its clamp.
+    AtFiberLengthBound,
+    /// No root was found; the residual is reported.
+    Failed,
+}
+
+/// The result of a static-equilibrium solve.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Equilibrium {
+    pub status: EquilibriumStatus,
+    /// Fiber length [m].
+    pub fiber_length: f64,
+    /// Musculotendon length [m].
+    pub musculotendon_length: f64,
+    /// Force residual at the solution [N].
+    pub residual: f64,
+    pub iterations: u32,
+}
+
+/// A ready-to-evaluate Millard musculotendon.
+#[derive(Clone, Debug)]
+pub struct Millard {
+    pub params: MillardParams,
+    pub curves: MillardCurves,
+    pub activation: FirstOrderActivation,
+    pub mode: CurveMode,
+    /// Parallelogram height h [m].
+    height: f64,
+    /// Minimum fiber length [m].
+    pub min_fiber_length: f64,
+    /// Velocity scale l_opt·v_max [m/s].
+    velocity_scale: f64,
+}
+
+impl Millard {
+    pub fn new(params: MillardParams) -> Millard {
+        let mode = params.curve_mode();
+        Millard {
+            curves: MillardCurves::for_muscle(mode, params.tendon_strain_at_one_norm_force, params.max_eccentric_force_multiplier),
+            activation: FirstOrderActivation { tau_act: params.tau_act, tau_deact: params.tau_deact, minimum_activation: params.minimum_activation },
+            mode,
+            height: params.pennation_height(),
+            min_fiber_length: minimum_fiber_length(&params),
+            velocity_scale: params.optimal_fiber_length * params.max_contraction_velocity,
+            params,
+        }
+    }
+
+    pub fn is_rigid(&self) -> bool {
+        self.params.rigid_tendon
+    }
+
+    fn damped(&self) -> bool {
+        self.params.fiber_damping >= MIN_DAMPING
+    }
+
+    /// cos φ for fiber length `fiber_length` (fixed-width parallelogram).
+    #[inline]
+    pub fn cos_pennation(&self, fiber_length: f64) -> f64 {
+        if self.height <= 0.0 {
+            return 1.0;
+        }
+        // at or below the minimum length the angle is held at its maximum
+        let sin_phi = (self.height / fiber_length.max(self.min_fiber_length)).min(MAXIMUM_PENNATION_ANGLE.sin());
+        (1.0 - sin_phi * sin_phi).sqrt()
+    }
+
+    /// Fiber length for a rigid tendon at musculotendon length `l_mt` [m].
+    #[inline]
+    pub fn rigid_fiber_length(&self, l_mt: f64) -> f64 {
+        let along_tendon = l_mt - self.params.tendon_slack_length;
+        (self.height * self.height + along_tendon * along_tendon).sqrt().max(self.min_fiber_length)
+    }
+
+    /// Tendon force [N] at tendon length `tendon_length` [m].
+    #[inline]
+    pub fn tendon_force(&self, tendon_length: f64) -> f64 {
+        self.params.max_isometric_force * self.curves.tendon_force_length.value(tendon_length / self.params.tendon_slack_length)
+    }
+
+    /// Elastic energy stored in the tendon [J] at `tendon_length` [m]: F0·l_ts·∫ fT dε̃.
+    pub fn tendon_energy(&self, tendon_length: f64) -> f64 {
+        let curve: &QuinticBezierCurve = &self.curves.tendon_force_length;
+        let (start, _) = curve.domain();
+        let norm = tendon_length / self.params.tendon_slack_length;
+        if norm <= start {
+            return 0.0;
+        }
+        self.params.max_isometric_force * self.params.tendon_slack_length * curve.integral(norm)
+    }
+
+    /// Elastic energy stored in the passive fiber element [J] at `fiber_length` [m].
+    pub fn passive_fiber_energy(&self, fiber_length: f64) -> f64 {
+        let curve = &self.curves.fiber_force_length;
+        let (start, _) = curve.domain();
+        let norm = fiber_length / self.params.optimal_fiber_length;
+        if norm <= start {
+            return 0.0;
+        }
+        self.params.max_isometric_force * self.params.optimal_fiber_length * curve.integral(norm)
+    }
+
+    /// Evaluate the muscle at activation state `activation`, fiber length `fiber_length`
+    /// (ignored for a rigid tendon), musculotendon length `l_mt` and its lengthening speed
+    /// `v_mt` [m/s]. `guess` is a starting normalized velocity for the damped solve.
+    pub fn evaluate(&self, activation: f64, fiber_length: f64, l_mt: f64, v_mt: f64, guess: f64) -> MillardOutputs {
+        let p = &self.params;
+        let f0 = p.max_isometric_force;
+        let a = self.activation.clamp(activation);
+        let beta = if self.damped() { p.fiber_damping } else { 0.0 };
+
+        // fiber geometry: from the state (elastic) or from the path (rigid)
+        let lf = if self.is_rigid() { self.rigid_fiber_length(l_mt) } else { fiber_length.max(self.min_fiber_length) };
+        let cos_phi = self.cos_pennation(lf);
+        let norm_lf = lf / p.optimal_fiber_length;
+        let fl = self.curves.active_force_length.value(norm_lf);
+        let fpe = self.curves.fiber_force_length.value(norm_lf);
+
+        // tendon
+        let tendon_length = if self.is_rigid() { p.tendon_slack_length } else { l_mt - lf * cos_phi };
+
+        // normalized fiber velocity (lengthening positive, OpenSim's sign) and tendon force
+        let (norm_v, fv, ft, iterations) = if self.is_rigid() {
+            // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model
+            let norm_v = v_mt * cos_phi / self.velocity_scale;
+            let fv = self.curves.force_velocity.value(norm_v);
+            let ft = (a * fl * fv + fpe + beta * norm_v) * cos_phi;
+            (norm_v, fv, ft, 0)
+        } else {
+            let ft = self.curves.tendon_force_length.value(tendon_length / p.tendon_slack_length);
+            if beta > 0.0 {
+                let (norm_v, iterations) = self.solve_damped_velocity(a * fl, fpe, ft, beta, cos_phi, guess);
+                (norm_v, self.curves.force_velocity.value(norm_v), ft, iterations)
+            } else {
+                // undamped: invert force-velocity; a ≥ a_min and fL ≥ 0.1 keep this finite
+                let afl = (a * fl).max(1e-12);
+                let fv = (ft / cos_phi - fpe) / afl;
+                (self.curves.force_velocity_inverse.value(fv), fv, ft, 0)
+            }
+        };
+
+        // minimum-length clamp: a fiber at its shortest may not shorten further
+        let clamped = !self.is_rigid() && lf <= self.min_fiber_length && norm_v <= 0.0;
+        let norm_v = if clamped { 0.0 } else { norm_v };
+
+        let active = f0 * a * fl * fv;
+        let passive = f0 * fpe;
+        let damping = f0 * beta * norm_v;
+        let fiber_force = active + passive + damping;
+        let tendon_force = f0 * ft;
+        MillardOutputs {
+            activation: a,
+            fiber_length: lf,
+            tendon_length,
+            pennation_angle: cos_phi.clamp(-1.0, 1.0).acos(),
+            fiber_shortening_velocity: -norm_v * self.velocity_scale,
+            tendon_force,
+            fiber_force,
+            active_fiber_force: active,
+            passive_fiber_force: passive,
+            damping_force: damping,
+            active_force_length_multiplier: fl,
+            force_velocity_multiplier: fv,
+            passive_force_multiplier: fpe,
+            residual: if clamped { 0.0 } else { fiber_force * cos_phi - tendon_force },
+            iterations,
+            clamped,
+        }
+    }
+
+    /// Solve (a·fL·fV(ṽ) + fPE + β·ṽ)·cos φ = fT for ṽ by Newton's method inside a bracket.
+    ///
+    /// The left side rises monotonically in ṽ (fV' ≥ 0, β > 0), and 0 ≤ a·fL·fV ≤ a·fL·fV_max
+    /// gives the bracket directly, so the solve always converges. Returns (ṽ, iterations).
+    fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, guess: f64) -> (f64, u32) {
+        let target = ft / cos_phi - fpe;
+        let fv_max = self.params.max_eccentric_force_multiplier;
+        // bracket from the bounds of the force-velocity term
+        let mut low = (target - afl * fv_max) / beta - 1e-12;
+        let mut high = target / beta + 1e-12;
+        let mut v = if guess > low && guess < high { guess } else { 0.5 * (low + high) };
+        let tolerance = 1e-13;
+        for iteration in 1..=60 {
+            let (fv, dfv) = self.curves.force_velocity.value_and_derivative(v);
+            let residual = afl * fv + beta * v - target;
+            if residual.abs() <= tolerance {
+                return (v, iteration);
+            }
+            // shrink the bracket around the root
+            if residual > 0.0 {
+                high = v;
+            } else {
+                low = v;
+            }
+            let slope = afl * dfv + beta;
+            let newton = v - residual / slope;
+            // take the Newton step when it stays inside the bracket, else bisect
+            v = if newton > low && newton < high { newton } else { 0.5 * (low + high) };
+            if high - low < 1e-15 * (1.0 + v.abs()) {
+                return (v, iteration);
+            }
+        }
+        (v, 60)
+    }
+
+    /// Static fiber equilibrium at activation `activation` and musculotendon length `l_mt`,
+    /// with zero velocity: (a·fL + fPE)·cos φ = fT. Bisection-safeguarded secant on the fiber length.
+    pub fn static_equilibrium(&self, activation: f64, l_mt: f64) -> Equilibrium {
+        let a = self.activation.clamp(activation);
+        let p = &self.params;
+        if self.is_rigid() {
+            let lf = self.rigid_fiber_length(l_mt);
+            let status = if l_mt - p.tendon_slack_length <= self.min_fiber_length * self.cos_pennation(self.min_fiber_length) {
+                EquilibriumStatus::AtFiberLengthBound
+            } else {
+                EquilibriumStatus::Converged
+            };
+            return Equilibrium { status, fiber_length: lf, musculotendon_length: l_mt, residual: 0.0, iterations: 0 };
+        }
+        // residual in normalized force: fiber minus tendon, rising with fiber length
+        let residual = |lf: f64| {
+            let cos_phi = self.cos_pennation(lf);
+            let norm_lf = lf / p.optimal_fiber_length;
+            let fiber = (a * self.curves.active_force_length.value(norm_lf) + self.curves.fiber_force_length.value(norm_lf)) * cos_phi;
+            let tendon = self.curves.tendon_force_length.value((l_mt - lf * cos_phi) / p.tendon_slack_length);
+            fiber - tendon
+        };
+        // the longest fiber has a slack tendon (residual ≥ 0); the shortest is the clamp
+        let mut low = self.min_fiber_length;
+        let along = (l_mt - p.tendon_slack_length).max(0.0);
+        let mut high = (self.height * self.height + along * along).sqrt().max(low);
+        let (mut r_low, r_high) = (residual(low), residual(high));
+        if r_low >= 0.0 {
+            let status = EquilibriumStatus::AtFiberLengthBound;
+            return Equilibrium { status, fiber_length: low, musculotendon_length: l_mt, residual: r_low * p.max_isometric_force, iterations: 0 };
+        }
+        if r_high < 0.0 {
+            return Equilibrium { status: EquilibriumStatus::Failed, fiber_length: high, musculotendon_length: l_mt, residual: r_high * p.max_isometric_force, iterations: 0 };
+        }
+        let mut r_high = r_high;
+        let mut lf = 0.5 * (low + high);
+        for iteration in 1..=200 {
+            // regula falsi (Illinois-free) step, bisection if it stalls
+            let secant = low - r_low * (high - low) / (r_high - r_low);
+            lf = if secant > low && secant < high && iteration % 4 != 0 { secant } else { 0.5 * (low + high) };
+            let r = residual(lf);
+            if r.abs() < 1e-13 || high - low < 1e-15 {
+                return Equilibrium { status: EquilibriumStatus::Converged, fiber_length: lf, musculotendon_length: l_mt, residual: r * p.max_isometric_force, iterations: iteration };
+            }
+            if r < 0.0 {
+                low = lf;
+                r_low = r;
+            } else {
+                high = lf;
+                r_high = r;
+            }
+        }
+        let r = residual(lf);
+        let status = if r.abs() < 1e-9 { EquilibriumStatus::Converged } else { EquilibriumStatus::Failed };
+        Equilibrium { status, fiber_length: lf, musculotendon_length: l_mt, residual: r * p.max_isometric_force, iterations: 200 }
+    }
+
+    /// Static equilibrium with a hanging load of weight `weight` [N]: the tendon and the
+    /// fiber both carry the weight. Solves the tendon length, then the fiber length, and
+    /// returns the musculotendon length that holds them.
+    pub fn hanging_equilibrium(&self, activation: f64, weight: f64) -> Equilibrium {
+        let a = self.activation.clamp(activation);
+        let p = &self.params;
+        let target = weight / p.max_isometric_force;
+        // fiber: (a fL + fPE) cos φ = weight / F0, first root from the shortest fiber
+        let fiber_residual = |lf: f64| {
+            let norm_lf = lf / p.optimal_fiber_length;
+            (a * self.curves.active_force_length.value(norm_lf) + self.curves.fiber_force_length.value(norm_lf)) * self.cos_pennation(lf) - target
+        };
+        let Some((fiber_length, r_fiber, it_fiber)) = first_root(fiber_residual, self.min_fiber_length, p.optimal_fiber_length * 0.02, 2000) else {
+            let r = fiber_residual(self.min_fiber_length) * p.max_isometric_force;
+            let status = if r > 0.0 { EquilibriumStatus::AtFiberLengthBound } else { EquilibriumStatus::Failed };
+            return Equilibrium { status, fiber_length: self.min_fiber_length, musculotendon_length: 0.0, residual: r, iterations: 0 };
+        };
+        let along_fiber = fiber_length * self.cos_pennation(fiber_length);
+        if self.is_rigid() {
+            return Equilibrium {
+                status: EquilibriumStatus::Converged,
+                fiber_length,
+                musculotendon_length: p.tendon_slack_length + along_fiber,
+                residual: r_fiber * p.max_isometric_force,
+                iterations: it_fiber,
+            };
+        }
+        // tendon: fT(l_T / l_ts) = weight / F0 (monotone above slack)
+        let tendon_residual = |lt: f64| self.curves.tendon_force_length.value(lt / p.tendon_slack_length) - target;
+        let Some((tendon_length, r_tendon, it_tendon)) = first_root(tendon_residual, p.tendon_slack_length, p.tendon_slack_length * 0.005, 20000) else {
+            return Equilibrium { status: EquilibriumStatus::Failed, fiber_length, musculotendon_length: p.tendon_slack_length + along_fiber, residual: tendon_residual(p.tendon_slack_length), iterations: it_fiber };
+        };
+        Equilibrium {
+            status: EquilibriumStatus::Converged,
+            fiber_length,
+            musculotendon_length: tendon_length + along_fiber,
+            residual: (r_fiber.abs() + r_tendon.abs()) * p.max_isometric_force,
+            iterations: it_fiber + it_tendon,
+        }
+    }
+}
+
+/// First sign change of `f` scanning up from `start` in steps of `step` (at most `max_steps`),
+/// refined by bisection-safeguarded secant. Returns (root, residual, iterations).
+fn first_root(f: impl Fn(f64) -> f64, start: f64, step: f64, max_steps: usize) -> Option<(f64, f64, u32)> {
+    let (mut low, mut r_low) = (start, f(start));
+    if r_low == 0.0 {
+        return Some((low, 0.0, 0));
+    }
+    if r_low > 0.0 {
+        return None;
+    }
+    for _ in 0..max_steps {
+        let high = low + step;
+        let r_high = f(high);
+        if r_high >= 0.0 {
+            let (mut lo, mut hi, mut r_lo, mut r_hi) = (low, high, r_low, r_high);
+            let mut x = hi;
+            for iteration in 1..=200u32 {
+                let secant = lo - r_lo * (hi - lo) / (r_hi - r_lo);
+                x = if secant > lo && secant < hi && iteration % 4 != 0 { secant } else { 0.5 * (lo + hi) };
+                let r = f(x);
+                if r.abs() < 1e-14 || hi - lo < 1e-16 {
+                    return Some((x, r, iteration));
+                }
+                if r < 0.0 {
+                    lo = x;
+                    r_lo = r;
+                } else {
+                    hi = x;
+                    r_hi = r;
+                }
+            }
+            return Some((x, f(x), 200));
+        }
+        low = high;
+        r_low = r_high;
+    }
+    None
+}

@@ -1,0 +1,509 @@
+//! The scenario: one JSON schema for the CLI, the JS API and the page's URL state.
+//!
+//! [`Scenario::from_json`] reads and validates; [`Scenario::to_json`] writes the complete
+//! form (every field, defaults filled in), which reads back unchanged. SI units throughout.
+
+use crate::activation::Excitation;
+use crate::error::{Error, Result};
+use crate::musculotendon::MillardParams;
+use crate::schema::{format_number, ObjectReader, Range};
+use serde::Serialize;
+use serde_json::Value;
+
+/// Most fixed steps or output rows a run may ask for.
+pub const MAX_STEPS_LIMIT: u64 = 10_000_000;
+/// The version tag written into every scenario.
+pub const SCHEMA_VERSION: &str = "hillsim-scenario/1";
+
+/// A complete, validated description of one run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Scenario {
+    /// Schema tag ("hillsim-scenario/1").
+    pub schema: String,
+    /// Free label, shown in legends and file names ("").
+    pub name: String,
+    pub model: Model,
+    pub system: System,
+    pub integrator: Integrator,
+    /// Simulated time at which the run stops [s] (1.0 course Part 1, 2.0 Part 2, 0.5 Millard).
+    pub t_end: f64,
+    /// Output sample interval [s]; null = every step for fixed-step methods, 0.0005 s for dopri45.
+    pub output_dt: Option<f64>,
+    /// Stop when muscle length ≤ this × optimal length [-] (0.6 course, null Millard = never).
+    pub stop_norm_muscle_length: Option<f64>,
+    /// Step cap; reaching it ends the run with stop reason "step_cap" (10^7).
+    pub max_steps: u64,
+}
+
+/// The muscle model and its parameters.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Model {
+    Course(CourseParams),
+    Millard(MillardModel),
+}
+
+/// The course assignment's Hill model (analytic activation, linear tendon, Hill's equation).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CourseParams {
+    /// Maximum isometric force F0max [N] (20).
+    pub max_isometric_force: f64,
+    /// Optimal muscle length Lo [m] (0.2).
+    pub optimal_length: f64,
+    /// Tendon slack length [m] (0.1). Not given by the assignment; it only offsets `tendon_length`.
+    pub tendon_slack_length: f64,
+    /// Series-elastic stiffness K_SE [N/m] (500).
+    pub k_se: f64,
+    /// Hill's constant a [F0max] (0.25).
+    pub hill_a: f64,
+    /// Hill's constant b [Lo/s] (2).
+    pub hill_b: f64,
+    /// Activation time constant τ of α(t) = 1 − e^(−t/τ) [s] (0.02).
+    pub tau: f64,
+    /// Integrate force instead of length: the lecture's dp/dt = K[dL/dt + v_Hill] (false).
+    pub force_state: bool,
+}
+
+impl Default for CourseParams {
+    fn default() -> Self {
+        CourseParams {
+            max_isometric_force: 20.0,
+            optimal_length: 0.2,
+            tendon_slack_length: 0.1,
+            k_se: 500.0,
+            hill_a: 0.25,
+            hill_b: 2.0,
+            tau: 0.02,
+            force_state: false,
+        }
+    }
+}
+
+/// The Millard 2013 model with its activation start and excitation pattern.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MillardModel {
+    #[serde(flatten)]
+    pub params: MillardParams,
+    /// Activation at t = 0 [-] (0.01); the fiber starts in equilibrium at this activation.
+    pub initial_activation: f64,
+    /// Excitation u(t) (a step to 1 at t = 0).
+    pub excitation: Excitation,
+}
+
+/// What the musculotendon is attached to.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum System {
+    /// Both ends fixed. `musculotendon_length` [m]; null = optimal length + tendon slack length.
+    Isometric { musculotendon_length: Option<f64> },
+    /// A mass on a frictionless horizontal track, no gravity (the assignment's Part 2).
+    /// Starts at rest; `initial_musculotendon_length` [m], null = optimal + slack length.
+    Mass { mass: f64, initial_musculotendon_length: Option<f64> },
+    /// A mass hanging under gravity, starting at static equilibrium (the lecture's 3-state system).
+    Suspended { mass: f64, gravity: f64 },
+}
+
+/// The time integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum Integrator {
+    /// Forward Euler with fixed step `dt` [s] (the course: 0.001).
+    Euler { dt: f64 },
+    /// Classical fixed-step Runge–Kutta 4 with step `dt` [s].
+    Rk4 { dt: f64 },
+    /// Adaptive Dormand–Prince 5(4) with error `tolerance` (relative and absolute, 1e-8)
+    /// and an optional `max_step` [s] (null = unlimited).
+    Dopri45 { tolerance: f64, max_step: Option<f64> },
+}
+
+// ---- presets ---------------------------------------------------------------------------------
+
+/// Names accepted by [`Scenario::preset`].
+pub const PRESET_NAMES: [&str; 5] =
+    ["assignment-part1", "assignment-part2", "millard-isometric", "millard-suspended", "course-suspended"];
+
+impl Scenario {
+    /// A named preset, complete and valid.
+    pub fn preset(name: &str) -> Result<Scenario> {
+        let course = |system, t_end| Scenario {
+            schema: SCHEMA_VERSION.into(),
+            name: name.into(),
+            model: Model::Course(CourseParams::default()),
+            system,
+            integrator: Integrator::Euler { dt: 0.001 },
+            t_end,
+            output_dt: None,
+            stop_norm_muscle_length: Some(0.6),
+            max_steps: MAX_STEPS_LIMIT,
+        };
+        let millard = |system| Scenario {
+            schema: SCHEMA_VERSION.into(),
+            name: name.into(),
+            model: Model::Millard(MillardModel {
+                params: MillardParams { max_isometric_force: 20.0, optimal_fiber_length: 0.2, tendon_slack_length: 0.1, ..MillardParams::default() },
+                initial_activation: 0.01,
+                excitation: Excitation::Step { t_on: 0.0, before: 0.0, value: 1.0 },
+            }),
+            system,
+            integrator: Integrator::Dopri45 { tolerance: 1e-7, max_step: None },
+            t_end: 0.5,
+            output_dt: Some(0.0005),
+            stop_norm_muscle_length: None,
+            max_steps: MAX_STEPS_LIMIT,
+        };
+        match name {
+            "assignment-part1" => Ok(course(System::Isometric { musculotendon_length: None }, 1.0)),
+            "assignment-part2" => Ok(course(System::Mass { mass: 5.0, initial_musculotendon_length: None }, 2.0)),
+            "course-suspended" => Ok(course(System::Suspended { mass: 1.0, gravity: 9.81 }, 1.0)),
+            "millard-isometric" => Ok(millard(System::Isometric { musculotendon_length: Some(0.3) })),
+            "millard-suspended" => Ok(millard(System::Suspended { mass: 2.0, gravity: 9.81 })),
+            other => Err(Error::InvalidField {
+                field: "preset".into(),
+                value: format!("\"{other}\""),
+                unit: "",
+                allowed: format!("must be one of {}", PRESET_NAMES.join(", ")),
+            }),
+        }
+    }
+
+    /// Optimal length of the muscle fiber [m], whichever the model.
+    pub fn optimal_length(&self) -> f64 {
+        match &self.model {
+            Model::Course(p) => p.optimal_length,
+            Model::Millard(m) => m.params.optimal_fiber_length,
+        }
+    }
+
+    pub fn tendon_slack_length(&self) -> f64 {
+        match &self.model {
+            Model::Course(p) => p.tendon_slack_length,
+            Model::Millard(m) => m.params.tendon_slack_length,
+        }
+    }
+
+    pub fn max_isometric_force(&self) -> f64 {
+        match &self.model {
+            Model::Course(p) => p.max_isometric_force,
+            Model::Millard(m) => m.params.max_isometric_force,
+        }
+    }
+
+    /// The complete scenario as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    pub fn to_value(&self) -> Value {
+        serde_json::to_value(self).unwrap_or(Value::Null)
+    }
+
+    /// Read and validate scenario JSON text.
+    pub fn from_json(text: &str) -> Result<Scenario> {
+        // guard against absurd input before parsing
+        if text.len() > 1_000_000 {
+            return Err(Error::InvalidField {
+                field: "scenario".into(),
+                value: format!("{} bytes", text.len()),
+                unit: "",
+                allowed: "must be at most 1000000 bytes of JSON".into(),
+            });
+        }
+        let value: Value = serde_json::from_str(text).map_err(|e| Error::Json { message: e.to_string() })?;
+        Scenario::from_value(&value)
+    }
+
+    /// Read and validate an already-parsed JSON value.
+    pub fn from_value(value: &Value) -> Result<Scenario> {
+        let mut root = ObjectReader::new("", value)?;
+        let schema = root.string("schema", SCHEMA_VERSION, 64)?;
+        if schema != SCHEMA_VERSION {
+            return Err(Error::InvalidField {
+                field: "schema".into(),
+                value: format!("\"{schema}\""),
+                unit: "",
+                allowed: format!("must be \"{SCHEMA_VERSION}\""),
+            });
+        }
+        let name = root.string("name", "", 200)?;
+        let model = read_model(&mut root.child("model", "an object with \"type\": \"course\" or \"millard\"")?)?;
+        let system = read_system(&mut root.child("system", "an object with \"type\": \"isometric\", \"mass\" or \"suspended\"")?, &model)?;
+        let default_integrator = match model {
+            Model::Course(_) => Integrator::Euler { dt: 0.001 },
+            Model::Millard(_) => Integrator::Dopri45 { tolerance: 1e-7, max_step: None },
+        };
+        let integrator = match root.optional_child("integrator")? {
+            Some(mut reader) => read_integrator(&mut reader)?,
+            None => default_integrator,
+        };
+        let (default_t_end, default_stop) = match (&model, &system) {
+            (Model::Course(_), System::Mass { .. }) => (2.0, Some(0.6)),
+            (Model::Course(_), _) => (1.0, Some(0.6)),
+            (Model::Millard(_), _) => (0.5, None),
+        };
+        let t_end = root.number("t_end", default_t_end, "s", Range::above(0.0, 1e4))?;
+        let output_dt = root.optional_number("output_dt", "s", Range::above(0.0, 1e4))?;
+        // absent means the model's default; an explicit null means never stop on length
+        let stop_present = root.has_key("stop_norm_muscle_length");
+        let stop_value = root.optional_number("stop_norm_muscle_length", "× optimal length", Range::below(0.0, 10.0))?;
+        let stop_norm_muscle_length = if stop_present { stop_value } else { default_stop };
+        let max_steps = root.integer("max_steps", MAX_STEPS_LIMIT, 1, MAX_STEPS_LIMIT)?;
+        root.finish()?;
+
+        let scenario = Scenario { schema, name, model, system, integrator, t_end, output_dt, stop_norm_muscle_length, max_steps };
+        scenario.check_sizes()?;
+        Ok(scenario)
+    }
+
+    /// Cross-field limits: run length against step size.
+    fn check_sizes(&self) -> Result<()> {
+        let too_many = |field: &str, value: f64, unit: &'static str, count: f64| Error::InvalidField {
+            field: field.into(),
+            value: format_number(value),
+            unit,
+            allowed: format!(
+                "t_end = {} s would need {} steps; at most {} are allowed, so use a larger {field} or a shorter t_end",
+                format_number(self.t_end),
+                format_number(count.ceil()),
+                format_number(MAX_STEPS_LIMIT as f64)
+            ),
+        };
+        if let Integrator::Euler { dt } | Integrator::Rk4 { dt } = self.integrator {
+            let steps = self.t_end / dt;
+            if steps > MAX_STEPS_LIMIT as f64 {
+                return Err(too_many("integrator.dt", dt, "s", steps));
+            }
+        }
+        if let Some(output_dt) = self.output_dt {
+            let rows = self.t_end / output_dt;
+            if rows > MAX_STEPS_LIMIT as f64 {
+                return Err(too_many("output_dt", output_dt, "s", rows));
+            }
+        }
+        Ok(())
+    }
+
+    /// Apply `key=value` overrides (the CLI's `--set`). `key` is a short alias
+    /// (see [`SET_ALIASES`]) or a dotted path such as `model.k_se`. `value` is JSON
+    /// (numbers, true/false, null, quoted or bare strings).
+    pub fn with_overrides<S: AsRef<str>>(&self, assignments: &[S]) -> Result<Scenario> {
+        let mut value = self.to_value();
+        for assignment in assignments {
+            let assignment = assignment.as_ref();
+            let Some((key, raw)) = assignment.split_once('=') else {
+                return Err(Error::InvalidField {
+                    field: "--set".into(),
+                    value: format!("\"{assignment}\""),
+                    unit: "",
+                    allowed: "must have the form key=value, e.g. k_se=10000".into(),
+                });
+            };
+            let path = resolve_alias(key.trim(), &value);
+            let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
+            set_path(&mut value, &path, parsed)?;
+        }
+        Scenario::from_value(&value)
+    }
+}
+
+/// Short `--set` keys and the field each one sets.
+pub const SET_ALIASES: [(&str, &str); 19] = [
+    ("tau", "model.tau"),
+    ("k_se", "model.k_se"),
+    ("f0", "model.max_isometric_force"),
+    ("lo", "model.optimal_length"),
+    ("hill_a", "model.hill_a"),
+    ("hill_b", "model.hill_b"),
+    ("mass", "system.mass"),
+    ("gravity", "system.gravity"),
+    ("dt", "integrator.dt"),
+    ("tolerance", "integrator.tolerance"),
+    ("method", "integrator.method"),
+    ("t_end", "t_end"),
+    ("output_dt", "output_dt"),
+    ("fiber_damping", "model.fiber_damping"),
+    ("rigid_tendon", "model.rigid_tendon"),
+    ("pennation", "model.pennation_angle_at_optimal"),
+    ("tau_act", "model.tau_act"),
+    ("tau_deact", "model.tau_deact"),
+    ("initial_activation", "model.initial_activation"),
+];
+
+fn resolve_alias(key: &str, scenario: &Value) -> String {
+    let is_millard = scenario.pointer("/model/type").and_then(Value::as_str) == Some("millard");
+    match key {
+        // the same physical parameter has the model's own field name
+        "f0" => "model.max_isometric_force".into(),
+        "lo" if is_millard => "model.optimal_fiber_length".into(),
+        "tendon_strain" => "model.tendon_strain_at_one_norm_force".into(),
+        _ => SET_ALIASES.iter().find(|(alias, _)| *alias == key).map(|(_, path)| path.to_string()).unwrap_or_else(|| key.to_string()),
+    }
+}
+
+fn set_path(root: &mut Value, path: &str, new_value: Value) -> Result<()> {
+    let mut node = root;
+    let parts: Vec<&str> = path.split('.').collect();
+    for (i, part) in parts.iter().enumerate() {
+        let Value::Object(map) = node else {
+            return Err(Error::UnknownField { field: path.into(), known: vec![] });
+        };
+        if i + 1 == parts.len() {
+            map.insert(part.to_string(), new_value);
+            return Ok(());
+        }
+        node = map.entry(part.to_string()).or_insert_with(|| Value::Object(Default::default()));
+    }
+    Ok(())
+}
+
+// ---- readers ---------------------------------------------------------------------------------
+
+fn read_model(reader: &mut ObjectReader) -> Result<Model> {
+    let kind = reader.tag("type", &["course", "millard"])?;
+    let model = match kind {
+        "course" => {
+            let d = CourseParams::default();
+            Model::Course(CourseParams {
+                max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::above(0.0, 1e6))?,
+                optimal_length: reader.number("optimal_length", d.optimal_length, "m", Range::closed(1e-4, 10.0))?,
+                tendon_slack_length: reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(0.0, 10.0))?,
+                k_se: reader.number("k_se", d.k_se, "N/m", Range::above(0.0, 1e9))?,
+                hill_a: reader.number("hill_a", d.hill_a, "× F0max", Range::closed(1e-3, 10.0))?,
+                hill_b: reader.number("hill_b", d.hill_b, "Lo/s", Range::closed(1e-3, 1e3))?,
+                tau: reader.number("tau", d.tau, "s", Range::closed(1e-5, 10.0))?,
+                force_state: reader.boolean("force_state", d.force_state)?,
+            })
+        }
+        _ => Model::Millard(read_millard(reader)?),
+    };
+    reader.finish()?;
+    Ok(model)
+}
+
+fn read_millard(reader: &mut ObjectReader) -> Result<MillardModel> {
+    let d = MillardParams::default();
+    let params = MillardParams {
+        max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::above(0.0, 1e6))?,
+        optimal_fiber_length: reader.number("optimal_fiber_length", d.optimal_fiber_length, "m", Range::closed(1e-4, 10.0))?,
+        tendon_slack_length: reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(1e-4, 10.0))?,
+        pennation_angle_at_optimal: reader.number("pennation_angle_at_optimal", d.pennation_angle_at_optimal, "rad", Range::below(0.0, crate::musculotendon::MAXIMUM_PENNATION_ANGLE))?,
+        max_contraction_velocity: reader.number("max_contraction_velocity", d.max_contraction_velocity, "optimal lengths/s", Range::closed(0.1, 1e3))?,
+        fiber_damping: reader.number("fiber_damping", d.fiber_damping, "", Range::closed(0.0, 10.0))?,
+        rigid_tendon: reader.boolean("rigid_tendon", d.rigid_tendon)?,
+        tau_act: reader.number("tau_act", d.tau_act, "s", Range::closed(1e-4, 10.0))?,
+        tau_deact: reader.number("tau_deact", d.tau_deact, "s", Range::closed(1e-4, 10.0))?,
+        minimum_activation: reader.number("minimum_activation", d.minimum_activation, "", Range::below(0.0, 1.0))?,
+        tendon_strain_at_one_norm_force: reader.number("tendon_strain_at_one_norm_force", d.tendon_strain_at_one_norm_force, "", Range::closed(1e-3, 1.0))?,
+        max_eccentric_force_multiplier: reader.number("max_eccentric_force_multiplier", d.max_eccentric_force_multiplier, "", Range::closed(1.05, 3.0))?,
+    };
+    // the undamped elastic model divides by activation: it needs a positive floor
+    if params.fiber_damping < crate::musculotendon::MIN_DAMPING && !params.rigid_tendon && params.minimum_activation < 0.01 {
+        return Err(reader.error(
+            "minimum_activation",
+            params.minimum_activation,
+            "",
+            "must be at least 0.01 when fiber_damping is 0 and the tendon is elastic (the undamped model is singular at zero activation)".into(),
+        ));
+    }
+    let initial_activation = reader.number("initial_activation", 0.01, "", Range::closed(0.0, 1.0))?;
+    if initial_activation < params.minimum_activation {
+        return Err(reader.error(
+            "initial_activation",
+            initial_activation,
+            "",
+            format!("must be in [minimum_activation = {}, 1]", format_number(params.minimum_activation)),
+        ));
+    }
+    let excitation = match reader.optional_child("excitation")? {
+        Some(mut child) => read_excitation(&mut child)?,
+        None => Excitation::default(),
+    };
+    Ok(MillardModel { params, initial_activation, excitation })
+}
+
+fn read_excitation(reader: &mut ObjectReader) -> Result<Excitation> {
+    let unit_range = Range::closed(0.0, 1.0);
+    let time_range = Range::closed(0.0, 1e4);
+    let excitation = match reader.tag("type", &["step", "ramp", "pulse_train"])? {
+        "step" => Excitation::Step {
+            t_on: reader.number("t_on", 0.0, "s", time_range)?,
+            before: reader.number("before", 0.0, "", unit_range)?,
+            value: reader.number("value", 1.0, "", unit_range)?,
+        },
+        "ramp" => {
+            let t_start = reader.number("t_start", 0.0, "s", time_range)?;
+            let t_stop = reader.number("t_stop", 0.1, "s", time_range)?;
+            if t_stop <= t_start {
+                return Err(reader.error("t_stop", t_stop, "s", format!("must be greater than t_start = {} s", format_number(t_start))));
+            }
+            Excitation::Ramp {
+                t_start,
+                t_stop,
+                from: reader.number("from", 0.0, "", unit_range)?,
+                to: reader.number("to", 1.0, "", unit_range)?,
+            }
+        }
+        _ => {
+            let t_start = reader.number("t_start", 0.0, "s", time_range)?;
+            let period = reader.number("period", 0.1, "s", Range::closed(1e-3, 1e4))?;
+            let width = reader.number("width", 0.05, "s", Range::above(0.0, 1e4))?;
+            if width >= period {
+                return Err(reader.error("width", width, "s", format!("must be less than period = {} s", format_number(period))));
+            }
+            Excitation::PulseTrain {
+                t_start,
+                period,
+                width,
+                low: reader.number("low", 0.0, "", unit_range)?,
+                high: reader.number("high", 1.0, "", unit_range)?,
+            }
+        }
+    };
+    reader.finish()?;
+    Ok(excitation)
+}
+
+fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
+    let length_range = Range::above(0.0, 100.0);
+    let mass_range = Range::closed(1e-3, 1e5);
+    let system = match reader.tag("type", &["isometric", "mass", "suspended"])? {
+        "isometric" => System::Isometric { musculotendon_length: reader.optional_number("musculotendon_length", "m", length_range)? },
+        "mass" => System::Mass {
+            mass: reader.number("mass", 5.0, "kg", mass_range)?,
+            initial_musculotendon_length: reader.optional_number("initial_musculotendon_length", "m", length_range)?,
+        },
+        _ => System::Suspended {
+            mass: reader.number("mass", 2.0, "kg", mass_range)?,
+            gravity: reader.number("gravity", 9.81, "m/s²", Range::closed(0.0, 100.0))?,
+        },
+    };
+    // a fixed length must leave room for the fiber
+    if let (System::Isometric { musculotendon_length: Some(l) } | System::Mass { initial_musculotendon_length: Some(l), .. }, Model::Millard(m)) = (system, model) {
+        let p = &m.params;
+        let key = if matches!(system, System::Isometric { .. }) { "musculotendon_length" } else { "initial_musculotendon_length" };
+        let min_length = p.tendon_slack_length * 0.5 + crate::musculotendon::minimum_fiber_length(p) * 1.0001;
+        if p.rigid_tendon && l <= p.tendon_slack_length + crate::musculotendon::minimum_fiber_length(p) {
+            return Err(reader.error(key, l, "m", format!(
+                "must exceed tendon_slack_length + minimum fiber length = {} m for a rigid tendon",
+                format_number(p.tendon_slack_length + crate::musculotendon::minimum_fiber_length(p))
+            )));
+        }
+        if l < min_length {
+            return Err(reader.error(key, l, "m", format!("must be at least {} m for this muscle", format_number(min_length))));
+        }
+    }
+    reader.finish()?;
+    Ok(system)
+}
+
+fn read_integrator(reader: &mut ObjectReader) -> Result<Integrator> {
+    let integrator = match reader.tag("method", &["euler", "rk4", "dopri45"])? {
+        "euler" => Integrator::Euler { dt: reader.number("dt", 0.001, "s", Range::closed(1e-7, 1.0))? },
+        "rk4" => Integrator::Rk4 { dt: reader.number("dt", 0.001, "s", Range::closed(1e-7, 1.0))? },
+        _ => Integrator::Dopri45 {
+            tolerance: reader.number("tolerance", 1e-7, "", Range::closed(1e-13, 1e-2))?,
+            max_step: reader.optional_number("max_step", "s", Range::closed(1e-7, 1e4))?,
+        },
+    };
+    reader.finish()?;
+    Ok(integrator)
+}

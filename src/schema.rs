@@ -1,0 +1,224 @@
+//! A small, strict reader for scenario JSON: every field is checked for type and range,
+//! unknown fields are rejected, and each error names the field, value, unit and allowed range.
+//!
+//! Non-finite numbers cannot appear in JSON; the binding layer and `--set` pass them as
+//! the strings "NaN", "Infinity" and "-Infinity", which are reported as such.
+
+use crate::error::{Error, Result};
+use serde_json::{Map, Value};
+
+/// An allowed interval for a number, with open or closed ends.
+#[derive(Clone, Copy, Debug)]
+pub struct Range {
+    pub min: f64,
+    pub min_inclusive: bool,
+    pub max: f64,
+    pub max_inclusive: bool,
+}
+
+impl Range {
+    /// [min, max]
+    pub const fn closed(min: f64, max: f64) -> Self {
+        Range { min, min_inclusive: true, max, max_inclusive: true }
+    }
+    /// (min, max]
+    pub const fn above(min: f64, max: f64) -> Self {
+        Range { min, min_inclusive: false, max, max_inclusive: true }
+    }
+    /// [min, max)
+    pub const fn below(min: f64, max: f64) -> Self {
+        Range { min, min_inclusive: true, max, max_inclusive: false }
+    }
+
+    pub fn contains(&self, x: f64) -> bool {
+        let above_min = if self.min_inclusive { x >= self.min } else { x > self.min };
+        let below_max = if self.max_inclusive { x <= self.max } else { x < self.max };
+        x.is_finite() && above_min && below_max
+    }
+
+    /// Human-readable, with the unit: "a finite number in (0, 1e9] N/m".
+    pub fn describe(&self, unit: &str) -> String {
+        let open = if self.min_inclusive { '[' } else { '(' };
+        let close = if self.max_inclusive { ']' } else { ')' };
+        let unit_text = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+        format!("must be a finite number in {open}{}, {}{close}{unit_text}", format_number(self.min), format_number(self.max))
+    }
+}
+
+/// Compact number text for messages: 0.001, 1e9.
+pub fn format_number(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "Infinity".into() } else { "-Infinity".into() }
+    } else if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-4) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// The value as the user wrote it, for messages (strings quoted, long text cut).
+fn show(value: &Value) -> String {
+    let text = match value {
+        Value::String(s) if is_non_finite_word(s) => s.clone(),
+        other => other.to_string(),
+    };
+    if text.chars().count() > 60 {
+        format!("{}…", text.chars().take(60).collect::<String>())
+    } else {
+        text
+    }
+}
+
+fn is_non_finite_word(s: &str) -> bool {
+    matches!(s, "NaN" | "Infinity" | "-Infinity" | "inf" | "-inf")
+}
+
+fn type_name(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// Reads one JSON object, remembering which keys were asked for so that
+/// [`ObjectReader::finish`] can reject the rest.
+pub struct ObjectReader<'a> {
+    path: String,
+    map: &'a Map<String, Value>,
+    known: Vec<&'static str>,
+}
+
+impl<'a> ObjectReader<'a> {
+    pub fn new(path: &str, value: &'a Value) -> Result<Self> {
+        match value {
+            Value::Object(map) => Ok(ObjectReader { path: path.to_string(), map, known: Vec::new() }),
+            other => Err(Error::InvalidField {
+                field: display_path(path),
+                value: show(other),
+                unit: "",
+                allowed: format!("must be an object, not {}", type_name(other)),
+            }),
+        }
+    }
+
+    fn field_path(&self, key: &str) -> String {
+        if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
+    }
+
+    /// The value at `key`; an explicit null counts as absent.
+    fn get(&mut self, key: &'static str) -> Option<&'a Value> {
+        self.known.push(key);
+        self.map.get(key).filter(|v| !v.is_null())
+    }
+
+    fn invalid(&self, key: &str, value: &Value, unit: &'static str, allowed: String) -> Error {
+        Error::InvalidField { field: self.field_path(key), value: show(value), unit, allowed }
+    }
+
+    /// A number in `range`, or `default` when absent.
+    pub fn number(&mut self, key: &'static str, default: f64, unit: &'static str, range: Range) -> Result<f64> {
+        Ok(self.optional_number(key, unit, range)?.unwrap_or(default))
+    }
+
+    /// A number in `range`, or `None` when absent or null.
+    pub fn optional_number(&mut self, key: &'static str, unit: &'static str, range: Range) -> Result<Option<f64>> {
+        let Some(value) = self.get(key) else { return Ok(None) };
+        let Some(x) = value.as_f64() else {
+            let allowed = match value {
+                Value::String(s) if is_non_finite_word(s) => range.describe(unit),
+                other => format!("{}, not {}", range.describe(unit), type_name(other)),
+            };
+            return Err(self.invalid(key, value, unit, allowed));
+        };
+        if !range.contains(x) {
+            return Err(self.invalid(key, value, unit, range.describe(unit)));
+        }
+        Ok(Some(x))
+    }
+
+    /// A whole number in [min, max], or `default` when absent.
+    pub fn integer(&mut self, key: &'static str, default: u64, min: u64, max: u64) -> Result<u64> {
+        let Some(value) = self.get(key) else { return Ok(default) };
+        match value.as_f64() {
+            Some(x) if x.fract() == 0.0 && x >= min as f64 && x <= max as f64 => Ok(x as u64),
+            _ => Err(self.invalid(key, value, "", format!("must be a whole number in [{min}, {}]", format_number(max as f64)))),
+        }
+    }
+
+    pub fn boolean(&mut self, key: &'static str, default: bool) -> Result<bool> {
+        let Some(value) = self.get(key) else { return Ok(default) };
+        value
+            .as_bool()
+            .ok_or_else(|| self.invalid(key, value, "", format!("must be true or false, not {}", type_name(value))))
+    }
+
+    pub fn string(&mut self, key: &'static str, default: &str, max_len: usize) -> Result<String> {
+        let Some(value) = self.get(key) else { return Ok(default.to_string()) };
+        match value.as_str() {
+            Some(s) if s.chars().count() <= max_len => Ok(s.to_string()),
+            _ => Err(self.invalid(key, value, "", format!("must be a string of at most {max_len} characters"))),
+        }
+    }
+
+    /// A required string naming one of `options` (the variant tag of an object).
+    pub fn tag(&mut self, key: &'static str, options: &[&'static str]) -> Result<&'a str> {
+        let allowed = format!("must be one of {}", options.iter().map(|o| format!("\"{o}\"")).collect::<Vec<_>>().join(", "));
+        let Some(value) = self.get(key) else {
+            return Err(Error::MissingField { field: self.field_path(key), expected: allowed.replace("must be ", "") });
+        };
+        match value.as_str() {
+            Some(s) if options.contains(&s) => Ok(s),
+            _ => Err(self.invalid(key, value, "", allowed)),
+        }
+    }
+
+    /// A required nested object.
+    pub fn child(&mut self, key: &'static str, expected: &str) -> Result<ObjectReader<'a>> {
+        let path = self.field_path(key);
+        match self.get(key) {
+            Some(value) => ObjectReader::new(&path, value),
+            None => Err(Error::MissingField { field: path, expected: expected.to_string() }),
+        }
+    }
+
+    /// A nested object, or `None` when absent.
+    pub fn optional_child(&mut self, key: &'static str) -> Result<Option<ObjectReader<'a>>> {
+        let path = self.field_path(key);
+        self.get(key).map(|value| ObjectReader::new(&path, value)).transpose()
+    }
+
+    /// Reject any key that was never asked for.
+    pub fn finish(&self) -> Result<()> {
+        let mut unknown: Vec<&String> = self.map.keys().filter(|k| !self.known.contains(&k.as_str())).collect();
+        unknown.sort();
+        match unknown.first() {
+            Some(key) => {
+                let mut known = self.known.clone();
+                known.sort();
+                known.dedup();
+                Err(Error::UnknownField { field: self.field_path(key), known })
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// Whether `key` is present at all (an explicit null counts as present here).
+    pub fn has_key(&self, key: &str) -> bool {
+        self.map.contains_key(key)
+    }
+
+    /// An error about `key` found by a cross-field check after reading.
+    pub fn error(&self, key: &str, value: f64, unit: &'static str, allowed: String) -> Error {
+        Error::InvalidField { field: self.field_path(key), value: format_number(value), unit, allowed }
+    }
+}
+
+fn display_path(path: &str) -> String {
+    if path.is_empty() { "scenario".to_string() } else { path.to_string() }
+}

@@ -1,0 +1,151 @@
+//! The JS binding: thin wrappers that forward to the core and turn errors into JS `Error`s.
+//! Nothing else in the crate depends on wasm-bindgen.
+
+use crate::output::COLUMNS;
+use crate::scenario::{Scenario, PRESET_NAMES};
+use js_sys::{Array, Float64Array, Object, Reflect};
+use serde::Serialize;
+use serde_json::Value;
+use wasm_bindgen::prelude::*;
+
+fn js_error(error: impl std::fmt::Display) -> JsError {
+    JsError::new(&error.to_string())
+}
+
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(js_error)
+}
+
+/// Turn a JS scenario (object or JSON text) into JSON, keeping NaN and ±Infinity as the
+/// strings "NaN"/"Infinity"/"-Infinity" so the validator can name them.
+fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
+    if let Some(text) = input.as_string() {
+        if text.len() > 1_000_000 {
+            return Err(js_error(format!("scenario = {} bytes is not allowed: must be at most 1000000 bytes of JSON", text.len())));
+        }
+        return serde_json::from_str(&text).map_err(|e| js_error(crate::Error::Json { message: e.to_string() }));
+    }
+    js_to_json(input, 0)
+}
+
+fn js_to_json(value: &JsValue, depth: usize) -> Result<Value, JsError> {
+    if depth > 16 {
+        return Err(js_error("scenario is nested too deeply (more than 16 levels)"));
+    }
+    if value.is_null() || value.is_undefined() {
+        return Ok(Value::Null);
+    }
+    if let Some(b) = value.as_bool() {
+        return Ok(Value::Bool(b));
+    }
+    if let Some(x) = value.as_f64() {
+        return Ok(serde_json::Number::from_f64(x).map(Value::Number).unwrap_or_else(|| {
+            Value::String(if x.is_nan() { "NaN" } else if x > 0.0 { "Infinity" } else { "-Infinity" }.into())
+        }));
+    }
+    if let Some(s) = value.as_string() {
+        return Ok(Value::String(s));
+    }
+    if Array::is_array(value) {
+        let array = Array::from(value);
+        return array.iter().map(|v| js_to_json(&v, depth + 1)).collect::<Result<Vec<_>, _>>().map(Value::Array);
+    }
+    if value.is_object() {
+        let mut map = serde_json::Map::new();
+        let entries = Object::entries(&Object::from(value.clone()));
+        for entry in entries.iter() {
+            let pair = Array::from(&entry);
+            let key = pair.get(0).as_string().unwrap_or_default();
+            map.insert(key, js_to_json(&pair.get(1), depth + 1)?);
+        }
+        return Ok(Value::Object(map));
+    }
+    Err(js_error("scenario must be an object or a JSON string"))
+}
+
+/// Run a scenario (a JS object or JSON text).
+///
+/// Returns `{ names, units, columns: {name: Float64Array}, data: Float64Array, rows, summary }`.
+/// All columns are views (`subarray`) into the one `data` buffer, column-major, copied across
+/// the boundary once. Throws an `Error` naming the field, value, unit and range on bad input.
+#[wasm_bindgen]
+pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsError> {
+    let value = scenario_value(scenario)?;
+    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let run = crate::simulate(&scenario).map_err(js_error)?;
+
+    let rows = run.rows();
+    let mut packed = Vec::with_capacity(rows * run.columns.len());
+    for column in &run.data {
+        packed.extend_from_slice(column);
+    }
+    let data = Float64Array::from(packed.as_slice());
+    let columns = Object::new();
+    let names = Array::new();
+    let units = Object::new();
+    for (i, column) in run.columns.iter().enumerate() {
+        let info = column.info();
+        let view = data.subarray((i * rows) as u32, ((i + 1) * rows) as u32);
+        Reflect::set(&columns, &info.name.into(), &view).map_err(|_| js_error("could not build the result"))?;
+        Reflect::set(&units, &info.name.into(), &info.unit.into()).map_err(|_| js_error("could not build the result"))?;
+        names.push(&info.name.into());
+    }
+    let result = Object::new();
+    let set = |key: &str, value: &JsValue| Reflect::set(&result, &key.into(), value).map_err(|_| js_error("could not build the result"));
+    set("names", &names)?;
+    set("units", &units)?;
+    set("columns", &columns)?;
+    set("data", &data)?;
+    set("rows", &JsValue::from(rows as u32))?;
+    set("summary", &to_js(&run.summary)?)?;
+    set("scenario", &to_js(&scenario)?)?;
+    Ok(result.into())
+}
+
+/// Validate a scenario and return its complete form (defaults filled in), or throw.
+#[wasm_bindgen(js_name = validateScenario)]
+pub fn validate_scenario(scenario: &JsValue) -> Result<JsValue, JsError> {
+    let value = scenario_value(scenario)?;
+    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    to_js(&scenario)
+}
+
+/// The complete scenario of a named preset.
+#[wasm_bindgen(js_name = presetScenario)]
+pub fn preset_scenario(name: &str) -> Result<JsValue, JsError> {
+    to_js(&Scenario::preset(name).map_err(js_error)?)
+}
+
+/// Names of the presets.
+#[wasm_bindgen(js_name = presetNames)]
+pub fn preset_names() -> Array {
+    PRESET_NAMES.iter().map(|n| JsValue::from(*n)).collect()
+}
+
+/// Every column's name, unit and description.
+#[wasm_bindgen(js_name = columnInfo)]
+pub fn column_info() -> Result<JsValue, JsError> {
+    to_js(&COLUMNS)
+}
+
+/// Sample a model's normalized curves for charts: `{ x, value, derivative }` for each `x`.
+/// `curve` is one of `active_force_length`, `fiber_force_length`, `force_velocity`,
+/// `force_velocity_inverse`, `tendon_force_length` (Millard, OpenSim's arguments and signs), or
+/// `course_force_length`, `course_force_velocity` (shortening velocity in Lo/s against force).
+#[wasm_bindgen(js_name = curveSamples)]
+pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsValue, JsError> {
+    let value = scenario_value(scenario)?;
+    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let (values, derivatives) = crate::curves::sample_for_scenario(&scenario, curve, x).map_err(js_error)?;
+    let result = Object::new();
+    let _ = Reflect::set(&result, &"x".into(), &Float64Array::from(x));
+    let _ = Reflect::set(&result, &"value".into(), &Float64Array::from(values.as_slice()));
+    let _ = Reflect::set(&result, &"derivative".into(), &Float64Array::from(derivatives.as_slice()));
+    Ok(result.into())
+}
+
+/// The crate version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
