@@ -121,7 +121,9 @@ fn matches_opensim_reference_samples() {
                 set_d = set_d.max(ed);
             }
         }
-        report.push_str(&format!("{set}: max |value err| {set_v:.3e}, max |deriv err| {set_d:.3e}\n"));
+        report.push_str(&format!(
+            "{set}: max |value err| {set_v:.3e}, max |deriv err| {set_d:.3e}\n"
+        ));
         worst_value = worst_value.max(set_v);
         worst_deriv = worst_deriv.max(set_d);
     }
@@ -145,11 +147,19 @@ fn parameters_in_use_match_opensim() {
     assert_eq!(c_t, num(&tp["curviness_in_use"]));
     let a = ActiveForceLengthParams::default();
     let ap = &p["ActiveForceLengthCurve"];
-    assert!((a.min_norm_active_fiber_length - num(&ap["min_norm_active_fiber_length"])).abs() < 1e-15);
-    assert_eq!(a.transition_norm_fiber_length, num(&ap["transition_norm_fiber_length"]));
+    assert!(
+        (a.min_norm_active_fiber_length - num(&ap["min_norm_active_fiber_length"])).abs() < 1e-15
+    );
+    assert_eq!(
+        a.transition_norm_fiber_length,
+        num(&ap["transition_norm_fiber_length"])
+    );
     assert_eq!(a.minimum_value, num(&ap["minimum_value"]));
     let fv = ForceVelocityParams::default();
-    assert_eq!(fv.concentric_slope_at_vmax, num(&p["ForceVelocityCurve"]["concentric_slope_at_vmax"]));
+    assert_eq!(
+        fv.concentric_slope_at_vmax,
+        num(&p["ForceVelocityCurve"]["concentric_slope_at_vmax"])
+    );
     let inv = ForceVelocityParams::inverse_defaults();
     assert_eq!(
         inv.eccentric_slope_at_vmax,
@@ -200,9 +210,15 @@ fn value_and_derivatives_consistent() {
         for x in linspace(lo, hi, 301) {
             let (v, d, dd) = c.value_and_derivatives(x);
             assert_eq!(v, c.value(x), "{set} {name}");
-            assert!((d - c.derivative(x)).abs() <= 1e-15 * d.abs().max(1.0), "{set} {name}");
+            assert!(
+                (d - c.derivative(x)).abs() <= 1e-15 * d.abs().max(1.0),
+                "{set} {name}"
+            );
             assert_eq!(dd, c.second_derivative(x), "{set} {name}");
-            assert!(v.is_finite() && d.is_finite() && dd.is_finite(), "{set} {name} x={x}");
+            assert!(
+                v.is_finite() && d.is_finite() && dd.is_finite(),
+                "{set} {name} x={x}"
+            );
         }
     }
 }
@@ -215,7 +231,10 @@ fn c0_c1_c2_continuous_at_every_joint() {
         let knots = c.segment_boundaries();
         assert_eq!(knots.first(), Some(&a));
         assert_eq!(knots.last(), Some(&b));
-        assert!(knots.windows(2).all(|w| w[1] > w[0]), "{set} {name}: knots not increasing");
+        assert!(
+            knots.windows(2).all(|w| w[1] > w[0]),
+            "{set} {name}: knots not increasing"
+        );
         // scales of the value and its derivatives over the test range
         // (scale[3] bounds d3, from differences of d2 on the grid)
         let mut scale = [0.0_f64; 4];
@@ -249,7 +268,11 @@ fn c0_c1_c2_continuous_at_every_joint() {
                 );
             }
             // and the curvature at a joint is zero (interior control points are doubled)
-            assert!(at.2.abs() <= 1e-6 * scale[2].max(1.0), "{set} {name}: d2 {} at {xj}", at.2);
+            assert!(
+                at.2.abs() <= 1e-6 * scale[2].max(1.0),
+                "{set} {name}: d2 {} at {xj}",
+                at.2
+            );
         }
     }
 }
@@ -265,15 +288,24 @@ fn force_velocity_inverse_round_trip() {
         for v in linspace(-1.2, 1.2, 2401) {
             let f = fv.value(v);
             let back = c.force_velocity_inverse.value(f);
-            assert!((back - v).abs() <= 1e-12, "{mode:?} v={v}: fv_inv(fv(v)) = {back}");
+            assert!(
+                (back - v).abs() <= 1e-12,
+                "{mode:?} v={v}: fv_inv(fv(v)) = {back}"
+            );
             // inverse function theorem
             let prod = c.force_velocity_inverse.derivative(f) * fv.derivative(v);
-            assert!((prod - 1.0).abs() <= 1e-9, "{mode:?} v={v}: slope product {prod}");
+            assert!(
+                (prod - 1.0).abs() <= 1e-9,
+                "{mode:?} v={v}: slope product {prod}"
+            );
         }
         // and the other way round over the inverse's domain
         for f in linspace(-0.05, 1.45, 1501) {
             let back = fv.value(c.force_velocity_inverse.value(f));
-            assert!((back - f).abs() <= 1e-12, "{mode:?} f={f}: fv(fv_inv(f)) = {back}");
+            assert!(
+                (back - f).abs() <= 1e-12,
+                "{mode:?} f={f}: fv(fv_inv(f)) = {back}"
+            );
         }
         // the muscle's own FV curve
         let mut worst: f64 = 0.0;
@@ -373,7 +405,10 @@ fn tendon_landmarks() {
         let t = tendon_force_length_curve(&p);
         let k = 1.375 / strain;
         // one normalized force at the strain at one normalized force, on the linear region
-        assert!((t.value(1.0 + strain) - 1.0).abs() < 1e-12, "strain {strain}");
+        assert!(
+            (t.value(1.0 + strain) - 1.0).abs() < 1e-12,
+            "strain {strain}"
+        );
         assert!((t.derivative(1.0 + strain) - k).abs() < 1e-9 * k);
         // slack: zero force and slope at and below l = 1
         assert_eq!(t.value(1.0), 0.0);
@@ -388,7 +423,10 @@ fn tendon_landmarks() {
         let mut prev = (-1.0, -1.0);
         for x in linspace(0.99, 1.0 + 1.2 * strain, 1000) {
             let (v, d) = t.value_and_derivative(x);
-            assert!(v >= prev.0 - 1e-15 && d >= prev.1 - 1e-9 * k, "strain {strain} x={x}");
+            assert!(
+                v >= prev.0 - 1e-15 && d >= prev.1 - 1e-9 * k,
+                "strain {strain} x={x}"
+            );
             prev = (v, d);
         }
         // elastic energy at one normalized force: less than the linear spring's 0.5·strain
@@ -401,7 +439,10 @@ fn tendon_landmarks() {
 fn active_force_length_landmarks() {
     for p in [
         ActiveForceLengthParams::default(),
-        ActiveForceLengthParams { minimum_value: 0.0, ..Default::default() },
+        ActiveForceLengthParams {
+            minimum_value: 0.0,
+            ..Default::default()
+        },
     ] {
         let c = active_force_length_curve(&p);
         // peak of 1 with zero slope at the optimal length, and the maximum
@@ -410,7 +451,10 @@ fn active_force_length_landmarks() {
         assert!(c.second_derivative(0.99) < 0.0 && c.second_derivative(1.01) < 0.0);
         for x in linspace(0.0, 2.5, 2501) {
             let v = c.value(x);
-            assert!(v <= 1.0 + 1e-14 && v >= p.minimum_value - 1e-14, "x={x}: {v}");
+            assert!(
+                v <= 1.0 + 1e-14 && v >= p.minimum_value - 1e-14,
+                "x={x}: {v}"
+            );
             // rising before the peak, falling after
             let d = c.derivative(x);
             if x < 1.0 {
@@ -421,7 +465,13 @@ fn active_force_length_landmarks() {
         }
         // minimum value, flat, at and beyond both ends
         let (a, b) = c.domain();
-        assert_eq!((a, b), (p.min_norm_active_fiber_length, p.max_norm_active_fiber_length));
+        assert_eq!(
+            (a, b),
+            (
+                p.min_norm_active_fiber_length,
+                p.max_norm_active_fiber_length
+            )
+        );
         for x in [0.1, a, b, 2.2] {
             assert!((c.value(x) - p.minimum_value).abs() < 1e-15);
             assert!(c.derivative(x).abs() < 1e-12);
@@ -447,7 +497,10 @@ fn fiber_force_length_landmarks() {
     assert!((c.derivative(knots[1]) - k_low).abs() < 1e-12);
     // convex and increasing on the domain
     for x in linspace(1.0, 1.7, 701) {
-        assert!(c.derivative(x) >= 0.0 && c.second_derivative(x) >= -1e-9, "x={x}");
+        assert!(
+            c.derivative(x) >= 0.0 && c.second_derivative(x) >= -1e-9,
+            "x={x}"
+        );
     }
     // a shifted curve is the same curve translated
     let q = FiberForceLengthParams {

@@ -390,9 +390,15 @@ impl QuinticBezierCurve {
             let dydx = if dxdu != 0.0 { dydu / dxdu } else { 0.0 };
             (y, dydx)
         } else if x < self.x_left {
-            (self.y_left + self.slope_left * (x - self.x_left), self.slope_left)
+            (
+                self.y_left + self.slope_left * (x - self.x_left),
+                self.slope_left,
+            )
         } else {
-            (self.y_right + self.slope_right * (x - self.x_right), self.slope_right)
+            (
+                self.y_right + self.slope_right * (x - self.x_right),
+                self.slope_right,
+            )
         }
     }
 

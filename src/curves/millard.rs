@@ -295,11 +295,30 @@ fn force_velocity_segments(p: &ForceVelocityParams) -> ([[f64; 6]; 4], [[f64; 6]
 
     let s = [
         corner_control_points(x_c, y_c, dydx_c, x_near_c, y_near_c, dydx_near_c, c_conc),
-        corner_control_points(x_near_c, y_near_c, dydx_near_c, x_iso, y_iso, dydx_iso, c_conc),
-        corner_control_points(x_iso, y_iso, dydx_iso, x_near_e, y_near_e, dydx_near_e, c_ecc),
+        corner_control_points(
+            x_near_c,
+            y_near_c,
+            dydx_near_c,
+            x_iso,
+            y_iso,
+            dydx_iso,
+            c_conc,
+        ),
+        corner_control_points(
+            x_iso,
+            y_iso,
+            dydx_iso,
+            x_near_e,
+            y_near_e,
+            dydx_near_e,
+            c_ecc,
+        ),
         corner_control_points(x_near_e, y_near_e, dydx_near_e, x_e, y_e, dydx_e, c_ecc),
     ];
-    ([s[0].0, s[1].0, s[2].0, s[3].0], [s[0].1, s[1].1, s[2].1, s[3].1])
+    (
+        [s[0].0, s[1].0, s[2].0, s[3].0],
+        [s[0].1, s[1].1, s[2].1, s[3].1],
+    )
 }
 
 /// The force-velocity curve on `[-1, 1]`: 0 at −1, 1 at 0, fmax at 1, linear beyond.
