@@ -46,6 +46,7 @@
 //! - [`integrate`]: Euler, RK4, adaptive Dormand–Prince 5(4) with dense output
 //! - [`scenario`]: the JSON schema, presets, validation and `--set` overrides
 //! - [`output`]: columns, units and the run summary
+//! - [`sweep`]: one scenario re-run over many values of a field
 //! - `wasm` (feature `wasm`): the JS binding, the only code that knows about wasm-bindgen
 
 pub mod activation;
@@ -56,10 +57,11 @@ pub mod musculotendon;
 pub mod output;
 pub mod scenario;
 pub mod schema;
+pub mod sweep;
 pub mod systems;
 
 #[cfg(feature = "wasm")]
-mod wasm;
+pub mod wasm;
 
 pub use error::{Error, Result};
 pub use output::{Run, StopReason, Summary};

@@ -144,6 +144,38 @@ pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsVal
     Ok(result.into())
 }
 
+/// Run a scenario and return only its summary (no columns cross the boundary).
+#[wasm_bindgen]
+pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsError> {
+    let value = scenario_value(scenario)?;
+    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    to_js(&crate::simulate(&scenario).map_err(js_error)?.summary)
+}
+
+/// Re-run `scenario` for each of `values` of the field `key` (a `--set` key such as `k_se`,
+/// or a dotted path). Returns `{ key, values, peak_muscle_power, peak_mass_power,
+/// power_amplification, muscle_work, peak_tendon_force, stop_time }`, each a `Float64Array`.
+#[wasm_bindgen]
+pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, JsError> {
+    let value = scenario_value(scenario)?;
+    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let result = crate::sweep::sweep(&scenario, key, values).map_err(js_error)?;
+    let out = Object::new();
+    let _ = Reflect::set(&out, &"key".into(), &result.key.as_str().into());
+    for (name, data) in [
+        ("values", &result.values),
+        ("peak_muscle_power", &result.peak_muscle_power),
+        ("peak_mass_power", &result.peak_mass_power),
+        ("power_amplification", &result.power_amplification),
+        ("muscle_work", &result.muscle_work),
+        ("peak_tendon_force", &result.peak_tendon_force),
+        ("stop_time", &result.stop_time),
+    ] {
+        let _ = Reflect::set(&out, &name.into(), &Float64Array::from(data.as_slice()));
+    }
+    Ok(out.into())
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {

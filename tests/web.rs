@@ -1,0 +1,100 @@
+//! The JS API, run inside wasm: under Node (`wasm-pack test --node`) and in headless Chrome
+//! (`WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome`).
+#![cfg(target_arch = "wasm32")]
+
+use hillsim::wasm;
+use js_sys::{Float64Array, Reflect};
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::*;
+
+fn get(object: &JsValue, key: &str) -> JsValue {
+    Reflect::get(object, &key.into()).expect(key)
+}
+
+fn column(run: &JsValue, name: &str) -> Vec<f64> {
+    get(&get(run, "columns"), name).dyn_into::<Float64Array>().expect(name).to_vec()
+}
+
+fn preset(name: &str) -> JsValue {
+    wasm::preset_scenario(name).map_err(JsValue::from).expect("preset")
+}
+
+fn set(object: &JsValue, path: &[&str], value: JsValue) {
+    let mut node = object.clone();
+    for key in &path[..path.len() - 1] {
+        node = get(&node, key);
+    }
+    Reflect::set(&node, &(*path.last().unwrap()).into(), &value).unwrap();
+}
+
+#[wasm_bindgen_test]
+fn part1_settles_at_the_force_length_balance() {
+    // K = 500 N/m: K·(Lo − Lm) = F0·fL(Lm) at Lm = 0.8 Lo (see tests/course_model.rs)
+    let run = wasm::simulate(&preset("assignment-part1")).map_err(JsValue::from).unwrap();
+    let length = column(&run, "norm_muscle_length");
+    assert_eq!(length.len(), 1001);
+    assert!((length[1000] - 0.8).abs() < 1e-4);
+    let (muscle, tendon) = (column(&run, "muscle_force"), column(&run, "tendon_force"));
+    assert_eq!(muscle, tendon);
+    let summary = get(&run, "summary");
+    assert_eq!(get(&summary, "stop_reason").as_string().unwrap(), "time_limit");
+}
+
+#[wasm_bindgen_test]
+fn columns_are_views_of_one_buffer() {
+    let run = wasm::simulate(&preset("assignment-part2")).map_err(JsValue::from).unwrap();
+    let data = get(&run, "data").dyn_into::<Float64Array>().unwrap();
+    let time = get(&get(&run, "columns"), "time").dyn_into::<Float64Array>().unwrap();
+    assert_eq!(time.buffer(), data.buffer());
+    let rows = get(&run, "rows").as_f64().unwrap() as u32;
+    let names = js_sys::Array::from(&get(&run, "names"));
+    assert_eq!(data.length(), rows * names.length());
+    assert_eq!(get(&get(&run, "summary"), "stop_reason").as_string().unwrap(), "min_muscle_length");
+}
+
+#[wasm_bindgen_test]
+fn scenario_as_json_text_gives_the_same_run() {
+    let scenario = preset("assignment-part2");
+    let text = js_sys::JSON::stringify(&scenario).unwrap();
+    let from_object = column(&wasm::simulate(&scenario).map_err(JsValue::from).unwrap(), "mass_velocity");
+    let from_text = column(&wasm::simulate(&text.into()).map_err(JsValue::from).unwrap(), "mass_velocity");
+    assert_eq!(from_object, from_text);
+}
+
+#[wasm_bindgen_test]
+fn invalid_input_throws_an_error_naming_field_value_unit_and_range() {
+    let cases: [(&[&str], JsValue, &str); 4] = [
+        (&["model", "k_se"], JsValue::from(-5.0), "model.k_se = -5"),
+        (&["model", "tau"], JsValue::from(f64::NAN), "model.tau = NaN"),
+        (&["system", "mass"], JsValue::from("heavy"), "system.mass = \"heavy\""),
+        (&["t_end"], JsValue::from(f64::INFINITY), "t_end = Infinity"),
+    ];
+    for (path, value, expected) in cases {
+        let scenario = preset("assignment-part2");
+        set(&scenario, path, value);
+        let error = JsValue::from(wasm::simulate(&scenario).unwrap_err());
+        let error: js_sys::Error = error.dyn_into().expect("a JS Error");
+        let message: String = error.message().into();
+        assert!(message.starts_with(expected), "{message}");
+        assert!(message.contains("must be"), "{message}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn millard_isometric_matches_opensim_steady_force() {
+    // OpenSim 4.6 tight run: steady tendon force 19.995531 N, t90 = 43.05 ms (β = 0.1)
+    let run = wasm::simulate(&preset("millard-isometric")).map_err(JsValue::from).unwrap();
+    let force = column(&run, "tendon_force");
+    assert!((force.last().unwrap() - 19.995531444973146).abs() < 2e-3);
+    let t90 = get(&get(&run, "summary"), "time_to_90_percent_force").as_f64().unwrap();
+    assert!((t90 - 0.04305).abs() < 1e-4, "t90 = {t90}");
+}
+
+#[wasm_bindgen_test]
+fn sweep_over_stiffness_returns_one_figure_per_value() {
+    let values = [500.0, 2000.0, 10000.0];
+    let result = wasm::sweep(&preset("assignment-part2"), "k_se", &values).map_err(JsValue::from).unwrap();
+    let amplification = get(&result, "power_amplification").dyn_into::<Float64Array>().unwrap().to_vec();
+    assert_eq!(amplification.len(), 3);
+    assert!(amplification[0] > amplification[2], "{amplification:?}");
+}
