@@ -11,7 +11,7 @@ CHROMEDRIVER ?= /usr/bin/chromedriver
 WASM_PACK := wasm-pack
 PKG := www/pkg/hillsim_bg.wasm
 
-.PHONY: run serve build tools test test-rust test-core test-wasm-node test-wasm-chrome test-e2e bench dist clean
+.PHONY: run serve build tools test test-rust test-core test-wasm-node test-wasm-chrome test-artifact test-e2e bench dist clean
 
 run: tools build
 	@echo "hillsim is served at http://127.0.0.1:$(PORT)/index.html  (Ctrl-C to stop)"
@@ -48,7 +48,7 @@ dist: build
 	node tools/build-dist.mjs
 
 # ---- tests -------------------------------------------------------------------------------
-test: tools test-rust test-core test-wasm-node test-wasm-chrome test-e2e
+test: tools test-rust test-core test-wasm-node test-wasm-chrome test-artifact test-e2e
 
 test-rust:
 	cargo test --release
@@ -65,6 +65,10 @@ test-wasm-chrome: tools
 	grep -q "Running headless tests in Chrome" target/wasm-chrome.log
 	grep -Eq "test result: ok\. [1-9][0-9]* passed" target/wasm-chrome.log
 	! grep -qi "skipping" target/wasm-chrome.log
+
+# size budget and a smoke run of the release artifact (not timings)
+test-artifact: build
+	node tools/check-artifact.mjs
 
 test-e2e: build
 	node tests/e2e/run.mjs

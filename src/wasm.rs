@@ -176,6 +176,19 @@ pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, J
     Ok(out.into())
 }
 
+/// Benchmark hook: parse the scenario once, then run it `repeats` times inside wasm with no
+/// boundary crossing per run. Returns the sum of the final tendon forces (so the work is kept).
+#[wasm_bindgen(js_name = benchRepeat)]
+pub fn bench_repeat(scenario: &JsValue, repeats: u32) -> Result<f64, JsError> {
+    let value = scenario_value(scenario)?;
+    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let mut checksum = 0.0;
+    for _ in 0..repeats {
+        checksum += crate::simulate(&scenario).map_err(js_error)?.summary.final_tendon_force;
+    }
+    Ok(checksum)
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {
