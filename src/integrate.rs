@@ -230,3 +230,74 @@ impl Dopri45 {
         h.min(span.abs()).max(MIN_STEP * 10.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = −y (decay) and y'' = −y (oscillator), solutions e^(−t), cos t and sin t.
+    struct Test;
+    impl Ode for Test {
+        fn dim(&self) -> usize {
+            3
+        }
+        fn rhs(&mut self, _t: f64, y: &State, dy: &mut State) {
+            dy[0] = -y[0];
+            dy[1] = y[2];
+            dy[2] = -y[1];
+        }
+    }
+
+    fn start() -> State {
+        let mut y = [0.0; MAX_DIM];
+        y[0] = 1.0;
+        y[1] = 1.0;
+        y
+    }
+
+    fn error_at_one(y: &State) -> f64 {
+        let t: f64 = 1.0;
+        (y[0] - (-t).exp()).abs().max((y[1] - t.cos()).abs()).max((y[2] + t.sin()).abs())
+    }
+
+    fn fixed(step: fn(&mut Test, f64, &State, f64, &mut StepStats) -> State, n: usize) -> f64 {
+        let (mut y, h, mut stats) = (start(), 1.0 / n as f64, StepStats::default());
+        for i in 0..n {
+            y = step(&mut Test, i as f64 * h, &y, h, &mut stats);
+        }
+        error_at_one(&y)
+    }
+
+    #[test]
+    fn euler_and_rk4_converge_at_their_orders() {
+        for (step, order) in [(euler_step as fn(&mut Test, f64, &State, f64, &mut StepStats) -> State, 1.0), (rk4_step, 4.0)] {
+            let (coarse, fine) = (fixed(step, 100), fixed(step, 200));
+            let observed = (coarse / fine).log2();
+            assert!((observed - order).abs() < 0.1, "order {observed}, expected {order}");
+        }
+    }
+
+    #[test]
+    fn dopri_meets_tolerance_and_dense_output_is_continuous() {
+        for tolerance in [1e-6, 1e-9, 1e-12] {
+            let mut integrator = Dopri45::new(tolerance, f64::INFINITY);
+            let (mut t, mut y) = (0.0, start());
+            let mut worst_dense: f64 = 0.0;
+            while t < 1.0 {
+                let step = integrator.step(&mut Test, t, &y, 1.0).unwrap();
+                // the continuous extension ends exactly on the step's end and tracks the solution inside
+                let end = step.interpolate(step.t0 + step.h);
+                assert!((0..3).all(|i| (end[i] - step.y1[i]).abs() < 1e-15));
+                let mid = step.interpolate(step.t0 + 0.5 * step.h);
+                let tm = step.t0 + 0.5 * step.h;
+                worst_dense = worst_dense.max((mid[0] - (-tm).exp()).abs()).max((mid[1] - tm.cos()).abs());
+                t = step.t0 + step.h;
+                y = step.y1;
+            }
+            let error = error_at_one(&y);
+            assert!(error < 50.0 * tolerance, "tolerance {tolerance}: error {error}");
+            assert!(worst_dense < 50.0 * tolerance, "tolerance {tolerance}: dense error {worst_dense}");
+            assert!(integrator.stats.accepted_steps > 0 && integrator.stats.rhs_evaluations >= 6 * integrator.stats.accepted_steps);
+        }
+    }
+}

@@ -351,7 +351,8 @@ impl Millard {
         let along = (l_mt - p.tendon_slack_length).max(0.0);
         let mut high = (self.height * self.height + along * along).sqrt().max(low);
         let (mut r_low, r_high) = (residual(low), residual(high));
-        if r_low >= 0.0 {
+        // round-off in the curves is ~1e-16; a residual this small at the clamp is zero
+        if r_low >= -1e-12 {
             let status = EquilibriumStatus::AtFiberLengthBound;
             return Equilibrium { status, fiber_length: low, musculotendon_length: l_mt, residual: r_low * p.max_isometric_force, iterations: 0 };
         }

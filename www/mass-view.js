@@ -1,0 +1,238 @@
+// The animation: each case's musculotendon drawn to one common scale — the contractile
+// element as a striated (sarcomere-like) block, the tendon as a spring with a fixed number
+// of coils (so stretch spreads them) — and the load: a hanging mass, a mass on a track
+// pulled sideways, or a second wall. Drawing allocates nothing per frame except readout text.
+
+import { fade, INK } from './charts.js';
+import { fmt } from './format.js';
+
+const STRIPES = 9; // Z-lines in the contractile element
+const COILS = 10; // tendon spring coils
+const BOX = 30; // mass box size [css px]
+const MARGIN = 26;
+
+/** Index and fraction of time `t` in a sorted `times` column (clamped to its ends). */
+export function locate(times, t) {
+  const n = times.length;
+  if (t <= times[0]) return [0, 0];
+  if (t >= times[n - 1]) return [n - 1, 0];
+  let lo = 0;
+  let hi = n - 1;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (times[mid] <= t) lo = mid; else hi = mid;
+  }
+  return [lo, (t - times[lo]) / (times[hi] - times[lo])];
+}
+
+const lerp = (c, i, f) => (f > 0 ? c[i] + (c[i + 1] - c[i]) * f : c[i]);
+
+export class MassView {
+  constructor(canvas, readout) {
+    this.canvas = canvas;
+    this.readout = readout;
+    this.ctx = canvas.getContext('2d');
+    this.runs = [];
+    this.cssWidth = 0;
+    this.cssHeight = 0;
+    this.lastT = 0;
+    this.observer = new ResizeObserver(() => this.resize());
+    this.observer.observe(canvas);
+  }
+
+  resize() {
+    const w = Math.floor(this.canvas.clientWidth);
+    const h = Math.floor(this.canvas.clientHeight);
+    if (!w || !h) return;
+    const dpr = window.devicePixelRatio || 1;
+    this.cssWidth = w;
+    this.cssHeight = h;
+    this.canvas.width = Math.round(w * dpr);
+    this.canvas.height = Math.round(h * dpr);
+    this.ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    this.draw(this.lastT);
+  }
+
+  /** `runs`: [{letter, color, scenario, columns, summary, stiffnessText}] (pins excluded). */
+  setRuns(runs) {
+    this.runs = runs;
+    this.vertical = runs.length > 0 && runs[0].scenario.system.type === 'suspended';
+    let maxLength = 0;
+    for (const r of runs) {
+      const c = r.columns.musculotendon_length;
+      for (let i = 0; i < c.length; i += 1) if (c[i] > maxLength) maxLength = c[i];
+    }
+    this.maxLength = maxLength || 1;
+    this.draw(this.lastT);
+  }
+
+  draw(t) {
+    this.lastT = t;
+    const { ctx, cssWidth: W, cssHeight: H } = this;
+    if (!W) return;
+    ctx.clearRect(0, 0, W, H);
+    ctx.fillStyle = '#ffffff';
+    ctx.fillRect(0, 0, W, H);
+    const n = this.runs.length;
+    if (!n) return;
+    const hasMass = this.runs[0].scenario.system.type !== 'isometric';
+    // one scale for every lane and every instant, so lengths compare honestly
+    const span = (this.vertical ? H : W) - 2 * MARGIN - (hasMass ? BOX + 8 : 8) - (this.vertical ? 30 : 70);
+    const scale = span / this.maxLength; // px per m
+    const parts = [];
+    for (let k = 0; k < n; k += 1) {
+      const run = this.runs[k];
+      const c = run.columns;
+      const [i, f] = locate(c.time, t);
+      const lm = lerp(c.muscle_length, i, f);
+      const lmt = lerp(c.musculotendon_length, i, f);
+      const force = lerp(c.tendon_force, i, f);
+      const act = lerp(c.activation, i, f);
+      const ended = t > c.time[c.time.length - 1] + 1e-12;
+      if (this.vertical) this.drawVertical(k, n, run, lm, lmt, act, scale, hasMass);
+      else this.drawHorizontal(k, n, run, lm, lmt, act, scale, hasMass);
+      let text = `${run.letter}: F_T ${fmt(force)} N, L_M ${fmt(lm)} m`;
+      if (c.mass_position) text += `, mass ${fmt(lerp(c.mass_position, i, f))} m`;
+      if (ended) text += ' (run ended)';
+      parts.push(text);
+    }
+    this.drawScaleBar(scale);
+    if (this.readout) this.readout.textContent = parts.join(' · ');
+  }
+
+  drawHorizontal(k, n, run, lm, lmt, act, scale, hasMass) {
+    const { ctx, cssHeight: H } = this;
+    const laneH = (H - 20) / n;
+    const y = 10 + laneH * (k + 0.5);
+    const x0 = MARGIN + 40;
+    const xm = x0 + lm * scale;
+    const xe = x0 + lmt * scale;
+    this.wall(x0, y, false);
+    this.muscle(x0, y, xm, y, act, run.color);
+    this.spring(xm, y, xe, y);
+    if (hasMass) {
+      // track under the mass
+      ctx.strokeStyle = 'rgba(0,0,0,0.35)';
+      ctx.lineWidth = 1;
+      ctx.beginPath(); ctx.moveTo(x0, y + BOX / 2 + 1); ctx.lineTo(this.cssWidth - 8, y + BOX / 2 + 1); ctx.stroke();
+      this.massBox(xe, y - BOX / 2, run);
+    } else {
+      this.wall(xe, y, true);
+    }
+    this.laneLabel(run, 6, y - laneH / 2 + 14);
+  }
+
+  drawVertical(k, n, run, lm, lmt, act, scale, hasMass) {
+    const { ctx, cssWidth: W } = this;
+    const laneW = W / n;
+    const x = laneW * (k + 0.5);
+    const y0 = MARGIN + 16;
+    ctx.fillStyle = 'rgba(0,0,0,0.18)';
+    ctx.fillRect(x - 34, y0 - 8, 68, 8); // ceiling
+    const ym = y0 + lm * scale;
+    const ye = y0 + lmt * scale;
+    this.muscle(x, y0, x, ym, act, run.color);
+    this.spring(x, ym, x, ye);
+    if (hasMass) this.massBox(x - BOX / 2, ye, run, true);
+    this.laneLabel(run, x - laneW / 2 + 6, 14);
+  }
+
+  /** The contractile element: a block whose fill deepens with activation, with Z-lines. */
+  muscle(x1, y1, x2, y2, act, color) {
+    const { ctx } = this;
+    const horizontal = y1 === y2;
+    const len = horizontal ? x2 - x1 : y2 - y1;
+    const thick = 18;
+    ctx.fillStyle = fade(color, 0.12 + 0.7 * Math.max(0, Math.min(1, act)));
+    ctx.strokeStyle = color;
+    ctx.lineWidth = 1.5;
+    if (horizontal) { ctx.fillRect(x1, y1 - thick / 2, len, thick); ctx.strokeRect(x1, y1 - thick / 2, len, thick); } else { ctx.fillRect(x1 - thick / 2, y1, thick, len); ctx.strokeRect(x1 - thick / 2, y1, thick, len); }
+    ctx.strokeStyle = 'rgba(0,0,0,0.45)';
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    for (let s = 1; s < STRIPES; s += 1) {
+      const p = (len * s) / STRIPES;
+      if (horizontal) { ctx.moveTo(x1 + p, y1 - thick / 2); ctx.lineTo(x1 + p, y1 + thick / 2); } else { ctx.moveTo(x1 - thick / 2, y1 + p); ctx.lineTo(x1 + thick / 2, y1 + p); }
+    }
+    ctx.stroke();
+  }
+
+  /** The tendon as a zig-zag spring: short straight ends, COILS zig-zags between them. */
+  spring(x1, y1, x2, y2) {
+    const { ctx } = this;
+    const horizontal = y1 === y2;
+    const len = horizontal ? x2 - x1 : y2 - y1;
+    const end = Math.min(6, len / 6);
+    const amp = 6;
+    ctx.strokeStyle = INK;
+    ctx.lineWidth = 1.8;
+    ctx.beginPath();
+    const at = (p, o) => (horizontal ? [x1 + p, y1 + o] : [x1 + o, y1 + p]);
+    let [px, py] = at(0, 0);
+    ctx.moveTo(px, py);
+    [px, py] = at(end, 0);
+    ctx.lineTo(px, py);
+    const body = len - 2 * end;
+    for (let s = 0; s < COILS * 2; s += 1) {
+      [px, py] = at(end + (body * (s + 0.5)) / (COILS * 2), s % 2 ? -amp : amp);
+      ctx.lineTo(px, py);
+    }
+    [px, py] = at(len - end, 0);
+    ctx.lineTo(px, py);
+    [px, py] = at(len, 0);
+    ctx.lineTo(px, py);
+    ctx.stroke();
+  }
+
+  wall(x, y, right) {
+    const { ctx } = this;
+    ctx.fillStyle = 'rgba(0,0,0,0.18)';
+    ctx.fillRect(right ? x : x - 8, y - 24, 8, 48);
+  }
+
+  massBox(x, y, run, hanging) {
+    const { ctx } = this;
+    ctx.fillStyle = '#555555';
+    ctx.fillRect(x, y, BOX, BOX);
+    ctx.fillStyle = '#ffffff';
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'middle';
+    ctx.fillText(`${fmt(run.scenario.system.mass, 3)} kg`, x + BOX / 2, y + BOX / 2);
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'alphabetic';
+    if (hanging && run.scenario.system.gravity > 0) {
+      // gravity arrow
+      ctx.strokeStyle = INK; ctx.fillStyle = INK; ctx.lineWidth = 1.5;
+      const ax = x + BOX + 8;
+      ctx.beginPath(); ctx.moveTo(ax, y + 4); ctx.lineTo(ax, y + BOX); ctx.stroke();
+      ctx.beginPath(); ctx.moveTo(ax - 4, y + BOX - 6); ctx.lineTo(ax, y + BOX); ctx.lineTo(ax + 4, y + BOX - 6); ctx.fill();
+    }
+  }
+
+  laneLabel(run, x, y) {
+    const { ctx } = this;
+    ctx.fillStyle = run.color;
+    ctx.font = 'bold 12px system-ui, sans-serif';
+    ctx.fillText(`${run.letter} · ${run.stiffnessText}`, x, y);
+  }
+
+  drawScaleBar(scale) {
+    const { ctx, cssWidth: W, cssHeight: H } = this;
+    // a round length that is 40–120 px long
+    let len = 0.01;
+    for (const l of [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5]) if (l * scale <= 120) len = l;
+    const px = len * scale;
+    const x = W - px - 12;
+    const y = H - 10;
+    ctx.strokeStyle = INK; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(x, y); ctx.lineTo(x + px, y); ctx.moveTo(x, y - 4); ctx.lineTo(x, y + 1); ctx.moveTo(x + px, y - 4); ctx.lineTo(x + px, y + 1); ctx.stroke();
+    ctx.fillStyle = INK; ctx.font = '11px system-ui, sans-serif'; ctx.textAlign = 'right';
+    ctx.fillText(len >= 1 ? `${len} m` : `${Math.round(len * 100)} cm`, x - 6, y + 3);
+    ctx.textAlign = 'left';
+  }
+
+  destroy() {
+    this.observer.disconnect();
+  }
+}

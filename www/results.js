@@ -1,0 +1,42 @@
+// The results table: one column per run, every number straight from the wasm summary
+// (or, for the stiffness, from the core's tendon curve). Cells carry data-value with the
+// unrounded number so tests can compare against the CLI.
+
+import { h, clear } from './dom.js';
+import { fmt } from './format.js';
+
+const METRICS = [
+  { key: 'stiffness', label: 'Tendon stiffness', unit: 'N/m', get: (r) => r.stiffness },
+  { key: 'peak_muscle_force', label: 'Peak muscle force', unit: 'N' },
+  { key: 'time_to_90_percent_force', label: 'Time to 90 % of peak force, t90', unit: 's' },
+  { key: 'peak_muscle_power', label: 'Peak muscle power', unit: 'W' },
+  { key: 'muscle_work', label: 'Muscle work', unit: 'J' },
+  { key: 'peak_mass_power', label: 'Peak mass power', unit: 'W', mass: true },
+  { key: 'power_amplification', label: 'Power amplification (peak mass ÷ peak muscle power)', unit: '×', mass: true },
+  { key: 'peak_mass_velocity', label: 'Peak mass velocity', unit: 'm/s', mass: true },
+  { key: 'peak_tendon_energy', label: 'Peak tendon elastic energy', unit: 'J', get: (r) => r.derived.peakTendonEnergy },
+];
+
+export function renderResults(container, runs) {
+  clear(container);
+  if (!runs.length) return;
+  const anyMass = runs.some((r) => r.summary.peak_mass_power != null);
+  const head = h('tr', {}, h('th', { attrs: { scope: 'col' }, text: 'Quantity' }),
+    runs.map((r) => h('th', { attrs: { scope: 'col' }, class: r.ghost ? 'hs-ghost' : '' },
+      h('span', { class: 'hs-swatch', style: { background: r.color, opacity: r.ghost ? '0.45' : '1' } }), r.label)));
+  const rows = METRICS.filter((m) => !m.mass || anyMass).map((m) => h('tr', {},
+    h('th', { attrs: { scope: 'row' } }, m.label, m.unit ? h('span', { class: 'hs-unit', text: ` [${m.unit}]` }) : null),
+    runs.map((r) => {
+      const v = m.get ? m.get(r) : r.summary[m.key];
+      return h('td', { dataset: { metric: m.key, case: r.key, value: v == null ? '' : String(v) }, text: fmt(v) });
+    })));
+  const stop = h('tr', {}, h('th', { attrs: { scope: 'row' }, text: 'Stop reason' }),
+    runs.map((r) => h('td', { class: 'hs-stop', dataset: { metric: 'stop_reason', case: r.key, value: r.summary.stop_reason },
+      text: `${r.summary.stop_reason_text} at t = ${fmt(r.summary.stop_time)} s` })));
+  const table = h('table', { class: 'hs-table' }, h('thead', {}, head), h('tbody', {}, rows, stop));
+  container.append(h('div', { class: 'hs-table-wrap' }, table));
+  const warnings = runs.flatMap((r) => r.summary.warnings.map((w) => `${r.label}: ${w}`));
+  if (warnings.length) {
+    container.append(h('ul', { class: 'hs-warnings', attrs: { 'aria-label': 'Warnings' } }, warnings.map((w) => h('li', { text: w }))));
+  }
+}
