@@ -61,7 +61,8 @@ test-wasm-node: tools
 
 # the log must say it ran in Chrome and count the tests; "skipping" is a failure
 test-wasm-chrome: tools
-	WASM_BINDGEN_USE_BROWSER=1 $(WASM_PACK) test --headless --chrome --chromedriver $(CHROMEDRIVER) --release --mode no-install 2>&1 | tee target/wasm-chrome.log
+	mkdir -p target
+	set -o pipefail; WASM_BINDGEN_USE_BROWSER=1 $(WASM_PACK) test --headless --chrome --chromedriver $(CHROMEDRIVER) --release --mode no-install 2>&1 | tee target/wasm-chrome.log
 	grep -q "Running headless tests in Chrome" target/wasm-chrome.log
 	grep -Eq "test result: ok\. [1-9][0-9]* passed" target/wasm-chrome.log
 	! grep -qi "skipping" target/wasm-chrome.log
