@@ -7,7 +7,10 @@ import { fmt } from './format.js';
 const W = (x) => `${fmt(x)} W`;
 const J = (x) => `${fmt(x)} J`;
 const S = (x) => `${fmt(x)} s`;
-const K = (r) => (Number.isFinite(r.stiffness) ? `K = ${fmt(r.stiffness)} N/m` : 'a rigid tendon');
+const K = (r) => {
+  if (!Number.isFinite(r.stiffness)) return 'a rigid tendon';
+  return r.scenario.model.type === 'course' ? `K_SE = ${fmt(r.stiffness)} N/m` : `tendon stiffness ≈ ${fmt(r.stiffness)} N/m`;
+};
 
 /** Paragraphs (strings) answering the question for the current (non-pinned) runs. */
 export function composeAnswer(runs) {

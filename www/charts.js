@@ -19,7 +19,15 @@ export function fade(hex, alpha) {
   return `rgba(${(n >> 16) & 255},${(n >> 8) & 255},${n & 255},${alpha})`;
 }
 
-const valueText = (u, v) => (v == null ? '—' : fmt(v));
+/** The CSS border style closest to a dash pattern (legend swatches are CSS borders). */
+function markerStyle(dash) {
+  if (!dash || !dash.length) return 'solid';
+  if (dash.length > 2) return 'double'; // dash-dot has no CSS border; 'double' keeps it distinct
+  return dash[0] <= 2 ? 'dotted' : 'dashed';
+}
+
+// differences of nearly equal lengths leave ~1e-17 m of rounding: show that as 0
+const valueText = (u, v) => (v == null ? '—' : fmt(Math.abs(v) < 1e-12 ? 0 : v));
 
 export class Chart {
   /**
@@ -34,7 +42,9 @@ export class Chart {
     this.pngButton = h('button', { type: 'button', class: 'hs-btn hs-btn-small', text: 'PNG', attrs: { 'aria-label': `Download ${spec.title} as PNG` } });
     this.note = h('p', { class: 'hs-note', text: spec.note || '' });
     this.note.hidden = !spec.note;
-    this.card = h('figure', { class: 'hs-card', dataset: { chart: spec.id } },
+    // axis titles are drawn on the canvas; repeat them for assistive technology (and tests)
+    const axes = `${spec.yLabel}${spec.y2Label ? ` and ${spec.y2Label}` : ''} against ${spec.xLabel}`;
+    this.card = h('figure', { class: 'hs-card', dataset: { chart: spec.id, axes }, attrs: { 'aria-label': `${spec.title}: ${axes}` } },
       h('figcaption', { class: 'hs-card-head' }, h('span', { class: 'hs-card-title', text: spec.title }), this.pngButton),
       this.plot, this.note);
     parent.append(this.card);
@@ -48,6 +58,11 @@ export class Chart {
       }
     });
     this.observer.observe(this.plot);
+    if (spec.onPointer) {
+      // the app needs to know a cursor move is the user's, not one it set itself
+      this.plot.addEventListener('pointerenter', () => spec.onPointer(true));
+      this.plot.addEventListener('pointerleave', () => spec.onPointer(false));
+    }
   }
 
   height() {
@@ -110,10 +125,15 @@ export class Chart {
       cursor: {
         sync: s.syncKey ? { key: s.syncKey, setSeries: false } : undefined,
         drag: { x: false, y: false, setScale: false },
+        y: false, // time charts: a vertical line only
         points: { size: 6 },
         focus: { prox: -1 },
       },
-      legend: { live: true },
+      legend: {
+        live: true,
+        // legend swatches repeat the line style, so series never differ by colour alone
+        markers: { dash: (u, i) => markerStyle(u.series[i].dash) },
+      },
       hooks,
     };
   }

@@ -23,13 +23,14 @@ export function createSlider(def, onValue) {
   const unitText = def.unit || '';
   const number = h('input', {
     type: 'number', class: 'hs-number', step: 'any', inputMode: 'decimal',
-    attrs: { 'aria-label': `${def.label} ${def.sym}${unitText ? ` in ${unitText}` : ''}`, 'aria-describedby': `${id}-err` },
+    attrs: { 'aria-label': `${def.label} ${def.sym}${def.context ? ` (${def.context})` : ''}${unitText ? ` in ${unitText}` : ''}`, 'aria-describedby': `${id}-err` },
   });
   const error = h('div', { class: 'hs-error', id: `${id}-err`, attrs: { role: 'alert' } });
   error.hidden = true;
   const extra = h('div', { class: 'hs-extra' });
   extra.hidden = true;
-  const label = h('label', { htmlFor: id, class: 'hs-label' }, def.label, ' ', h('span', { class: 'hs-sym' }, def.sym));
+  const label = h('label', { htmlFor: id, class: 'hs-label' }, def.label, ' ', h('span', { class: 'hs-sym' }, def.sym),
+    def.context ? h('span', { class: 'hs-sr', text: ` (${def.context})` }) : null);
   const el = h('div', { class: 'hs-control', dataset: { param: def.id } },
     label,
     h('div', { class: 'hs-control-row' }, range, number, h('span', { class: 'hs-unit' }, unitText || '–')),

@@ -167,20 +167,18 @@ export class MassView {
     ctx.strokeStyle = INK;
     ctx.lineWidth = 1.8;
     ctx.beginPath();
-    const at = (p, o) => (horizontal ? [x1 + p, y1 + o] : [x1 + o, y1 + p]);
-    let [px, py] = at(0, 0);
-    ctx.moveTo(px, py);
-    [px, py] = at(end, 0);
-    ctx.lineTo(px, py);
+    // (p along the tendon, o across it) → canvas; no arrays, this runs every frame
+    const line = (p, o, first) => {
+      const px = horizontal ? x1 + p : x1 + o;
+      const py = horizontal ? y1 + o : y1 + p;
+      if (first) ctx.moveTo(px, py); else ctx.lineTo(px, py);
+    };
+    line(0, 0, true);
+    line(end, 0);
     const body = len - 2 * end;
-    for (let s = 0; s < COILS * 2; s += 1) {
-      [px, py] = at(end + (body * (s + 0.5)) / (COILS * 2), s % 2 ? -amp : amp);
-      ctx.lineTo(px, py);
-    }
-    [px, py] = at(len - end, 0);
-    ctx.lineTo(px, py);
-    [px, py] = at(len, 0);
-    ctx.lineTo(px, py);
+    for (let s = 0; s < COILS * 2; s += 1) line(end + (body * (s + 0.5)) / (COILS * 2), s % 2 ? -amp : amp);
+    line(len - end, 0);
+    line(len, 0);
     ctx.stroke();
   }
 

@@ -22,6 +22,7 @@ export class Playback {
     this.scrub = h('input', { type: 'range', id: scrubId, class: 'hs-range hs-scrub', min: '0', max: String(SCRUB_STEPS), step: '1', value: '0' });
     this.scrub.addEventListener('input', () => {
       this.pause();
+      this.onScrub?.();
       this.seek((Number(this.scrub.value) / SCRUB_STEPS) * this.tMax);
     });
     this.speedSelect = h('select', { id: speedId, class: 'hs-select' },

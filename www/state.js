@@ -86,7 +86,8 @@ export function withSystem(s, type) {
 /** Switch a case to another model, keeping F0, Lo, slack length, system and stiffness [N/m]. */
 export function withModel(core, s, type) {
   if (s.model.type === type) return clone(s);
-  const k = stiffnessOf(core, s);
+  // a rigid Millard tendon still has a strain: carry that stiffness over
+  const k = stiffnessOf(core, isMillard(s) ? { ...s, model: { ...s.model, rigid_tendon: false } } : s);
   const base = core.presetScenario(type === 'course' ? 'assignment-part1' : 'millard-isometric');
   base.name = s.name;
   base.model.max_isometric_force = s.model.max_isometric_force;

@@ -35,21 +35,27 @@ export class Sweep {
     const n = pairs.length;
     const data = [Float64Array.from(pairs.map((p) => p.k)), new Array(n).fill(null), new Array(n).fill(null), new Array(n).fill(null)];
     let next = 0;
+    const flagged = [];
     const step = () => {
       if (token !== this.token) return;
       const t0 = performance.now();
       while (next < n && performance.now() - t0 < FRAME_BUDGET_MS) {
         try {
           const sum = this.core.simulate(pairs[next].s).summary;
-          data[1][next] = sum.peak_muscle_power;
-          data[2][next] = sum.peak_mass_power;
-          data[3][next] = sum.muscle_work;
+          if (sum.stop_reason === 'unstable' || sum.warnings.some((w) => /unstable/i.test(w))) {
+            // the core says this run is a numerical artefact: do not plot it as physics
+            flagged.push(data[0][next]);
+          } else {
+            data[1][next] = sum.peak_muscle_power;
+            data[2][next] = sum.peak_mass_power;
+            data[3][next] = sum.muscle_work;
+          }
         } catch {
           // a point the core rejects (e.g. no equilibrium) stays a gap
         }
         next += 1;
       }
-      this.onProgress(data, next >= n, { done: next, total: n, course: isCourse(base) });
+      this.onProgress(data, next >= n, { done: next, total: n, course: isCourse(base), flagged });
       if (next < n) this.frame = requestAnimationFrame(step);
     };
     cancelAnimationFrame(this.frame);

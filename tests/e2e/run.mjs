@@ -1,0 +1,572 @@
+#!/usr/bin/env node
+// End-to-end tests of the page in Chromium (playwright-core, system /usr/bin/chromium).
+// Starts its own static server on 127.0.0.1 (with the page's CSP header), compares what the
+// page shows with the CLI (`target/release/hillsim`), and exits non-zero on any failure.
+// Screenshots go to tests/e2e/screenshots/ (gitignored).
+//
+//   node tests/e2e/run.mjs            (after `make build`)
+
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from './server.mjs';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const SHOTS = path.join(ROOT, 'tests', 'e2e', 'screenshots');
+const TMP = fs.mkdtempSync(path.join(os.tmpdir(), 'hillsim-e2e-'));
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+  '--disable-sync', '--no-first-run', '--disable-quic'];
+const started = Date.now();
+
+// ---- reporting -------------------------------------------------------------------------------
+
+let passed = 0;
+const failures = [];
+async function check(name, fn) {
+  const t0 = Date.now();
+  try {
+    await fn();
+    passed += 1;
+    console.log(`ok   ${name} (${Date.now() - t0} ms)`);
+  } catch (e) {
+    failures.push(name);
+    console.log(`FAIL ${name}: ${e.message.split('\n').slice(0, 6).join('\n     ')}`);
+  }
+}
+function assert(condition, message) {
+  if (!condition) throw new Error(message);
+}
+const rel = (a, b) => Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b), 1e-300);
+
+// ---- the CLI ---------------------------------------------------------------------------------
+
+/** Newest modification time of the Rust sources. */
+function newestSource() {
+  let newest = 0;
+  const walk = (dir) => {
+    for (const e of fs.readdirSync(dir, { withFileTypes: true })) {
+      const p = path.join(dir, e.name);
+      if (e.isDirectory()) walk(p);
+      else if (p.endsWith('.rs')) newest = Math.max(newest, fs.statSync(p).mtimeMs);
+    }
+  };
+  walk(path.join(ROOT, 'src'));
+  for (const f of ['Cargo.toml', 'Cargo.lock']) newest = Math.max(newest, fs.statSync(path.join(ROOT, f)).mtimeMs);
+  return newest;
+}
+
+/** The page and the CLI must come from the same sources, or their numbers differ. */
+function ensureFreshWasm() {
+  const wasm = path.join(ROOT, 'www', 'pkg', 'hillsim_bg.wasm');
+  if (fs.existsSync(wasm) && fs.statSync(wasm).mtimeMs >= newestSource()) return;
+  console.log('note: www/pkg is older than src/: running `make build`');
+  try {
+    execFileSync('make', ['build'], { cwd: ROOT, stdio: ['ignore', 'ignore', 'pipe'] });
+  } catch (e) {
+    console.log(`note: make build failed, testing the last good www/pkg: ${String(e.stderr).slice(-300)}`);
+  }
+}
+ensureFreshWasm();
+
+function cliBinary() {
+  const bin = path.join(ROOT, 'target', 'release', 'hillsim');
+  try {
+    // cheap when up to date; keeps the CLI in step with the wasm built from the same sources
+    execFileSync('cargo', ['build', '--release', '-q', '--bin', 'hillsim'], { cwd: ROOT, stdio: ['ignore', 'ignore', 'pipe'] });
+  } catch (e) {
+    if (!fs.existsSync(bin)) throw new Error(`cannot build the CLI: ${e.stderr}`);
+    console.log('note: cargo build failed; using the existing target/release/hillsim');
+  }
+  return bin;
+}
+const HILLSIM = cliBinary();
+const cli = (args) => execFileSync(HILLSIM, args, { encoding: 'utf8', maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] });
+const cliRun = (source, sets = []) => JSON.parse(cli(['run', source, ...sets.flatMap((s) => ['--set', s]), '--format', 'json']));
+
+// ---- page helpers ----------------------------------------------------------------------------
+
+const SUPER = { '⁻': '-', '⁰': 0, '¹': 1, '²': 2, '³': 3, '⁴': 4, '⁵': 5, '⁶': 6, '⁷': 7, '⁸': 8, '⁹': 9 };
+/** Parse a number as the page shows it ("−1.234", "2.5·10⁻⁴"). */
+function parseShown(text) {
+  const t = text.replace(/−/g, '-').trim();
+  const m = /^(-?[\d.]+)·10([⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+)$/.exec(t);
+  if (m) return Number(m[1]) * 10 ** Number([...m[2]].map((c) => SUPER[c]).join(''));
+  return Number(t);
+}
+
+let browser;
+async function openPage(url, { width = 1280, height = 900, ready = true } = {}) {
+  const context = await browser.newContext({ viewport: { width, height }, acceptDownloads: true });
+  const page = await context.newPage();
+  page.errors = [];
+  page.requests = [];
+  page.on('console', (m) => { if (m.type() === 'error') page.errors.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => page.errors.push(`pageerror: ${e.message}`));
+  page.on('request', (r) => page.requests.push(r.url()));
+  await page.addInitScript(() => {
+    window.__csp = [];
+    document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
+  });
+  await page.goto(url);
+  if (ready) await waitReady(page);
+  return page;
+}
+const waitReady = (page) => page.waitForFunction(() => performance.getEntriesByName('hillsim:ready').length > 0, null, { timeout: 15000 });
+const closePage = (page) => page.context().close();
+const updateCount = (page) => page.evaluate(() => performance.getEntriesByName('hillsim:update').length);
+async function settle(page) {
+  // two frames: the coalesced update runs in one, the draw is done by the next
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+async function waitUpdate(page, before) {
+  await page.waitForFunction((n) => performance.getEntriesByName('hillsim:update').length > n, before, { timeout: 5000 });
+  await settle(page);
+}
+/** The results table: { 'A:peak_muscle_power': {value, text}, … } */
+const readResults = (page, scope = '') => page.$$eval(`${scope} td[data-metric]`, (tds) => Object.fromEntries(
+  tds.map((td) => [`${td.dataset.case}:${td.dataset.metric}`, { value: td.dataset.value, text: td.textContent }])));
+const chartPixels = (page, id, scope = '') => page.$eval(`${scope} [data-chart=${id}] canvas`, (c) => c.toDataURL());
+const inputValue = (page, sel) => page.$eval(sel, (el) => el.value);
+
+const METRICS = ['peak_muscle_force', 'time_to_90_percent_force', 'peak_muscle_power', 'muscle_work', 'peak_mass_power', 'power_amplification'];
+
+/** The page's numbers for case `letter` equal the CLI summary: unrounded (data-value) and as shown (4 digits). */
+function expectMatches(shown, letter, summary, metrics = METRICS) {
+  for (const m of metrics) {
+    const want = summary[m];
+    const cell = shown[`${letter}:${m}`];
+    if (want == null) { assert(!cell || cell.value === '', `${letter} ${m}: page shows ${cell?.text}, CLI has none`); continue; }
+    assert(cell, `${letter} ${m}: not shown`);
+    // wasm and native libm differ in the last bits; adaptive steps can grow that to ~1e-8
+    assert(rel(Number(cell.value), want) < 1e-6, `${letter} ${m}: page ${cell.value} ≠ CLI ${want}`);
+    assert(rel(parseShown(cell.text), want) < 5e-4, `${letter} ${m}: shown "${cell.text}" ≠ CLI ${want} to 4 digits`);
+  }
+  assert(shown[`${letter}:stop_reason`]?.value === summary.stop_reason, `${letter} stop reason ${shown[`${letter}:stop_reason`]?.value} ≠ ${summary.stop_reason}`);
+}
+
+function expectClean(page, origin) {
+  assert(!page.errors.length, `console/page errors: ${page.errors.join(' | ')}`);
+  const foreign = page.requests.filter((u) => !(u.startsWith(origin) || u.startsWith('data:') || u.startsWith('blob:')));
+  assert(!foreign.length, `requests outside ${origin}: ${foreign.join(', ')}`);
+}
+
+async function cspViolations(page) {
+  return page.evaluate(() => window.__csp);
+}
+
+async function download(page, click) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), click()]);
+  const file = path.join(TMP, dl.suggestedFilename());
+  await dl.saveAs(file);
+  return file;
+}
+
+function parseCSV(text) {
+  const lines = text.trim().split('\n');
+  return { header: lines[0].split(','), second: lines[1], rows: lines.slice(2).map((l) => l.split(',')) };
+}
+
+// ---- the tests -------------------------------------------------------------------------------
+
+async function main() {
+  fs.mkdirSync(SHOTS, { recursive: true });
+  for (const need of ['www/pkg/hillsim.js', 'www/pkg/hillsim_bg.wasm', 'www/vendor/uPlot.esm.js']) {
+    if (!fs.existsSync(path.join(ROOT, need))) throw new Error(`${need} is missing: run \`make build\` first`);
+  }
+  const server = await startServer(ROOT, { csp: true });
+  browser = await chromium.launch({ executablePath: CHROMIUM, args: ARGS });
+  const origin = server.url;
+  const INDEX = `${origin}/index.html`;
+  const part2 = { A: cliRun('assignment-part2', ['k_se=500']).summary, B: cliRun('assignment-part2', ['k_se=10000']).summary };
+
+  const page = await openPage(INDEX);
+  let shown;
+  let tau;
+  let kB;
+  let mass;
+
+  await check('page loads under the CSP header, charts drawn, ready mark set', async () => {
+    const csp = await page.evaluate(async () => (await fetch(location.href)).headers.get('content-security-policy'));
+    assert(csp && csp.includes("script-src 'self' 'wasm-unsafe-eval'"), `CSP header missing: ${csp}`);
+    const charts = await page.$$eval('[data-chart] canvas', (cs) => cs.length);
+    assert(charts >= 9, `expected ≥ 9 chart canvases, found ${charts}`);
+    const inlineStyles = await page.evaluate(() => document.querySelectorAll('style').length);
+    assert(inlineStyles === 0, `${inlineStyles} <style> elements in the served page`);
+    assert((await cspViolations(page)).length === 0, `CSP violations: ${(await cspViolations(page)).join(', ')}`);
+    expectClean(page, origin);
+  });
+
+  await check('issue 2 charts: activation, forces, lengths, velocity, power, each with K_SE 500 and 10000 overlaid', async () => {
+    const legends = await page.$$eval('[data-chart]', (cards) => Object.fromEntries(cards.map((c) => [c.dataset.chart, [...c.querySelectorAll('.u-legend .u-label')].map((l) => l.textContent)])));
+    for (const id of ['activation', 'force', 'length', 'velocity', 'power']) {
+      const labels = legends[id] || [];
+      assert(labels.some((l) => l.startsWith('A ·')) && labels.some((l) => l.startsWith('B ·')), `${id}: legend ${labels.join(', ')}`);
+    }
+    const axes = await page.$eval('[data-chart=force]', (c) => c.dataset.axes);
+    assert(/\[N\]/.test(axes) && /\[s\]/.test(axes), `force axes lack units: ${axes}`);
+    const kValues = [await inputValue(page, '.hs-case[data-case=A] input[type=number]'), await inputValue(page, '.hs-case[data-case=B] input[type=number]')];
+    assert(kValues[0] === '500' && kValues[1] === '10000', `default K_SE ${kValues}`);
+  });
+
+  await check('default results equal the CLI (assignment-part2, K_SE 500 and 10000 N/m)', async () => {
+    shown = await readResults(page);
+    expectMatches(shown, 'A', part2.A);
+    expectMatches(shown, 'B', part2.B);
+  });
+
+  await check('τ slider moved by the mouse: charts change, results equal the CLI', async () => {
+    const before = await chartPixels(page, 'force');
+    const n = await updateCount(page);
+    const box = await page.locator('[data-param=tau] input[type=range]').boundingBox();
+    await page.mouse.click(box.x + box.width * 0.7, box.y + box.height / 2);
+    await waitUpdate(page, n);
+    tau = await inputValue(page, '[data-param=tau] input[type=number]');
+    assert(tau !== '0.02', `τ did not change (${tau})`);
+    assert((await chartPixels(page, 'force')) !== before, 'force chart unchanged');
+    shown = await readResults(page);
+    expectMatches(shown, 'A', cliRun('assignment-part2', [`tau=${tau}`, 'k_se=500']).summary);
+    expectMatches(shown, 'B', cliRun('assignment-part2', [`tau=${tau}`, 'k_se=10000']).summary);
+  });
+
+  await check('case B K_SE slider moved by the keyboard: charts change, results equal the CLI', async () => {
+    const before = await chartPixels(page, 'power');
+    const n = await updateCount(page);
+    await page.focus('.hs-case[data-case=B] input[type=range]');
+    for (let i = 0; i < 3; i += 1) await page.keyboard.press('PageDown');
+    for (let i = 0; i < 5; i += 1) await page.keyboard.press('ArrowLeft');
+    await waitUpdate(page, n);
+    await page.waitForTimeout(50);
+    await settle(page);
+    kB = await inputValue(page, '.hs-case[data-case=B] input[type=number]');
+    assert(Number(kB) < 10000, `K_SE B did not go down (${kB})`);
+    assert((await chartPixels(page, 'power')) !== before, 'power chart unchanged');
+    shown = await readResults(page);
+    expectMatches(shown, 'A', cliRun('assignment-part2', [`tau=${tau}`, 'k_se=500']).summary);
+    expectMatches(shown, 'B', cliRun('assignment-part2', [`tau=${tau}`, `k_se=${kB}`]).summary);
+  });
+
+  await check('typed number (mass 2.5 kg) re-simulates; results equal the CLI', async () => {
+    const n = await updateCount(page);
+    await page.fill('[data-param=mass] input[type=number]', '2.5');
+    await waitUpdate(page, n);
+    mass = '2.5';
+    const range = await inputValue(page, '[data-param=mass] input[type=range]');
+    shown = await readResults(page);
+    expectMatches(shown, 'A', cliRun('assignment-part2', [`tau=${tau}`, 'k_se=500', 'mass=2.5']).summary);
+    expectMatches(shown, 'B', cliRun('assignment-part2', [`tau=${tau}`, `k_se=${kB}`, 'mass=2.5']).summary);
+    assert(range !== '', 'slider did not follow the number');
+  });
+
+  await check('invalid input (mass −5) shows the core\'s message inline and keeps the last valid run', async () => {
+    const before = await chartPixels(page, 'force');
+    const n = await updateCount(page);
+    await page.fill('[data-param=mass] input[type=number]', '-5');
+    await waitUpdate(page, n);
+    const err = page.locator('[data-param=mass] .hs-error');
+    assert(await err.isVisible(), 'no inline error');
+    const text = await err.textContent();
+    assert(/system\.mass = -5(\.0)? kg is not allowed/.test(text), `message: ${text}`);
+    assert(JSON.stringify(await readResults(page)) === JSON.stringify(shown), 'results changed');
+    assert((await chartPixels(page, 'force')) === before, 'charts changed');
+    const n2 = await updateCount(page);
+    await page.fill('[data-param=mass] input[type=number]', '2.5');
+    await waitUpdate(page, n2);
+    assert(!(await err.isVisible()), 'error stays after a valid value');
+    assert(page.errors.length === 0, page.errors.join(' | '));
+  });
+
+  await check('playback: Play moves the mass and the FL operating point; label is "Play" when paused', async () => {
+    const play = page.locator('.hs-play');
+    assert((await play.textContent()) === 'Play', `label ${await play.textContent()}`);
+    const readout0 = await page.textContent('.hs-readout');
+    const anim0 = await page.$eval('canvas.hs-anim', (c) => c.toDataURL());
+    const fl0 = await chartPixels(page, 'force_length');
+    await page.selectOption('.hs-playback select', '0.25');
+    await play.click();
+    assert((await play.textContent()) === 'Pause', 'label is not Pause while playing');
+    await page.waitForTimeout(250);
+    await play.click();
+    assert((await play.textContent()) === 'Play', 'label is not Play after pausing');
+    const readout1 = await page.textContent('.hs-readout');
+    const massA = (s) => Number(/A:.*?mass (−?[\d.]+)/.exec(s)[1].replace('−', '-'));
+    assert(massA(readout1) > massA(readout0), `mass did not move: ${readout0} → ${readout1}`);
+    assert((await page.$eval('canvas.hs-anim', (c) => c.toDataURL())) !== anim0, 'animation canvas unchanged');
+    assert((await chartPixels(page, 'force_length')) !== fl0, 'FL operating point did not move');
+  });
+
+  await check('scrubbing to the end shows the final mass position the CLI computes', async () => {
+    await page.mouse.move(1, 1); // not hovering a chart (a hover previews that time instead)
+    await page.focus('.hs-scrub');
+    await page.keyboard.press('End');
+    await settle(page);
+    const readout = await page.textContent('.hs-readout');
+    const m = /A:.*?mass (−?[\d.]+) m/.exec(readout);
+    const want = cliRun('assignment-part2', [`tau=${tau}`, 'k_se=500', 'mass=2.5']).summary.final_mass_position;
+    assert(m && rel(Number(m[1]), want) < 5e-4, `readout "${readout}" vs CLI final_mass_position ${want}`);
+    const time = await page.textContent('.hs-time');
+    assert(/t = 0\.\d{3} s/.test(time), `time readout ${time}`);
+  });
+
+  await check('hovering a chart moves the animation to that time (cursor sync); leaving restores it', async () => {
+    await page.mouse.move(1, 1);
+    await settle(page);
+    await page.locator('[data-chart=velocity] .u-over').scrollIntoViewIfNeeded();
+    await page.mouse.move(1, 1);
+    await settle(page);
+    const atEnd = await page.textContent('.hs-readout');
+    const box = await page.locator('[data-chart=velocity] .u-over').boundingBox();
+    await page.mouse.move(box.x + box.width * 0.3, box.y + box.height / 2, { steps: 3 });
+    await settle(page);
+    const hovered = await page.textContent('.hs-readout');
+    assert(hovered !== atEnd, 'readout did not follow the hover');
+    const legendT = await page.$$eval('.u-legend .u-series:first-child .u-value', (vs) => vs.slice(0, 6).map((v) => v.textContent));
+    assert(new Set(legendT).size === 1 && legendT[0] !== '—', `time charts not in sync: ${legendT}`);
+    await page.mouse.move(1, 1);
+    await settle(page);
+    await settle(page);
+    assert((await page.textContent('.hs-readout')) === atEnd, 'readout not restored after leaving the chart');
+  });
+
+  await check('URL round trip restores the state', async () => {
+    await page.waitForTimeout(300); // the hash is written shortly after the last change
+    const url = page.url();
+    assert(url.includes('#s='), `no state in the URL: ${url}`);
+    const copy = await openPage(url);
+    const again = await readResults(copy);
+    assert(JSON.stringify(again) === JSON.stringify(await readResults(page)), 'results differ after reload');
+    for (const sel of ['[data-param=tau] input[type=number]', '[data-param=mass] input[type=number]', '.hs-case[data-case=B] input[type=number]']) {
+      assert((await inputValue(copy, sel)) === (await inputValue(page, sel)), `${sel} differs`);
+    }
+    expectClean(copy, origin);
+    await closePage(copy);
+  });
+
+  await check('invalid, oversized and out-of-range hashes show a message and fall back to defaults', async () => {
+    const defaults = { A: part2.A, B: part2.B };
+    const cases = [
+      ['#s=%7Bnot-json', /not valid JSON/],
+      [`#s=${'x'.repeat(9000)}`, /at most 8192/],
+      [`#s=${encodeURIComponent(JSON.stringify({ v: 1, cases: [{ ...cliRun('assignment-part2').scenario, system: { type: 'mass', mass: -1, initial_musculotendon_length: null } }] }))}`, /system\.mass = -1(\.0)? kg is not allowed/],
+    ];
+    for (const [hash, message] of cases) {
+      const p = await openPage(`${INDEX}${hash}`);
+      const banner = await p.textContent('.hs-banner');
+      assert(message.test(banner), `banner "${banner}" for ${hash.slice(0, 40)}`);
+      const r = await readResults(p);
+      expectMatches(r, 'A', defaults.A);
+      expectMatches(r, 'B', defaults.B);
+      assert(!p.errors.some((e) => e.startsWith('pageerror')), p.errors.join(' | '));
+      await closePage(p);
+    }
+  });
+
+  await check('exports: CSV equals `hillsim run --format csv` of the exported scenario JSON; PNG and results JSON', async () => {
+    const csvFile = await download(page, () => page.click('text=CSV (all cases)'));
+    const csv = parseCSV(fs.readFileSync(csvFile, 'utf8'));
+    assert(csv.header[0] === 'case' && csv.second.startsWith('#'), `header ${csv.header.slice(0, 3)} / ${csv.second.slice(0, 20)}`);
+    for (const letter of ['A', 'B']) {
+      const scenarioFile = await download(page, () => page.click(`text=Scenario ${letter} JSON`));
+      const scenario = JSON.parse(fs.readFileSync(scenarioFile, 'utf8'));
+      // exactly a scenario: the CLI reads it unchanged and writes back the same complete form
+      assert(JSON.stringify(JSON.parse(cli(['scenario', scenarioFile]))) === JSON.stringify(scenario), 'scenario JSON is not in the complete form');
+      const refLines = cli(['run', scenarioFile, '--format', 'csv']).trim().split('\n');
+      const refHeader = refLines[0].split(',');
+      const ref = { rows: refLines.slice(1).map((l) => l.split(',')) };
+      assert(JSON.stringify(csv.header.slice(1)) === JSON.stringify(refHeader), `CSV header ≠ CLI header:\n${csv.header.slice(1)}\n${refHeader}`);
+      const rows = csv.rows.filter((r) => r[0] === letter);
+      assert(rows.length === ref.rows.length, `${letter}: ${rows.length} rows, CLI ${ref.rows.length}`);
+      let worst = 0;
+      rows.forEach((r, i) => r.slice(1).forEach((v, j) => { worst = Math.max(worst, rel(Number(v), Number(ref.rows[i][j])) || 0); }));
+      assert(worst < 1e-9, `${letter}: largest relative difference ${worst}`);
+    }
+    const png = fs.readFileSync(await download(page, () => page.click('[data-chart=force] .hs-btn')));
+    assert(png.subarray(1, 4).toString() === 'PNG' && png.length > 2000, 'PNG export is not a PNG');
+    const results = JSON.parse(fs.readFileSync(await download(page, () => page.click('text=Results JSON')), 'utf8'));
+    assert(results.cases.length === 2 && results.cases[0].summary.peak_muscle_power > 0, 'results JSON');
+  });
+
+  await check('pin keeps the current runs as ghost traces; clear removes them', async () => {
+    await page.click('text=Pin');
+    await settle(page);
+    const legend = await page.$$eval('[data-chart=force] .u-legend .u-label', (ls) => ls.map((l) => l.textContent));
+    assert(legend.some((l) => l.startsWith('A pinned')), `legend ${legend}`);
+    const n = await updateCount(page);
+    await page.fill('[data-param=mass] input[type=number]', '4');
+    await waitUpdate(page, n);
+    const r = await readResults(page);
+    assert(r['A-pin:peak_muscle_power'].value === shown['A:peak_muscle_power'].value, 'pinned column does not keep the old run');
+    assert(r['A:peak_muscle_power'].value !== shown['A:peak_muscle_power'].value, 'current run did not change');
+    await page.click('text=Clear pins');
+    await settle(page);
+    assert(!(await page.$$eval('[data-chart=force] .u-legend .u-label', (ls) => ls.some((l) => l.textContent.includes('pinned')))), 'ghost still shown');
+  });
+
+  await check('Add case C and Copy link; the link restores three cases', async () => {
+    const n = await updateCount(page);
+    await page.click('text=Add case');
+    await waitUpdate(page, n);
+    const legend = await page.$$eval('[data-chart=force] .u-legend .u-label', (ls) => ls.map((l) => l.textContent));
+    assert(legend.some((l) => l.startsWith('C ·')), `legend ${legend}`);
+    const r = await readResults(page);
+    const kC = await inputValue(page, '.hs-case[data-case=C] input[type=number]');
+    expectMatches(r, 'C', cliRun('assignment-part2', [`tau=${tau}`, `k_se=${kC}`, 'mass=4']).summary);
+    await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin });
+    await page.click('text=Copy link');
+    await page.waitForFunction(() => /copied|Copy the selected/.test(document.querySelector('.hs-status').textContent));
+    const link = (await page.textContent('.hs-status')).includes('copied')
+      ? await page.evaluate(() => navigator.clipboard.readText())
+      : await inputValue(page, '.hs-linkbox');
+    const copy = await openPage(link);
+    const again = await readResults(copy);
+    assert(JSON.stringify(again) === JSON.stringify(r), 'copied link does not restore the results');
+    await closePage(copy);
+    const n2 = await updateCount(page);
+    await page.click('[aria-label="Remove case C"]');
+    await waitUpdate(page, n2);
+    assert(!(await page.$('.hs-case[data-case=C]')), 'case C not removed');
+  });
+
+  await check('stiffness sweep completes and is recomputed when the mass changes', async () => {
+    await page.waitForSelector('[data-chart=sweep][data-done=true]', { timeout: 15000 });
+    const before = await chartPixels(page, 'sweep');
+    const n = await updateCount(page);
+    await page.fill('[data-param=mass] input[type=number]', '1');
+    await waitUpdate(page, n);
+    await page.waitForSelector('[data-chart=sweep][data-done=true]', { timeout: 15000 });
+    await settle(page);
+    assert((await chartPixels(page, 'sweep')) !== before, 'sweep chart unchanged');
+    const note = await page.textContent('[data-chart=sweep] .hs-note');
+    assert(/runs of the core/.test(note), note);
+  });
+
+  await check('answer to the series-elasticity question is composed from the numbers on screen', async () => {
+    const text = await page.textContent('.hs-answer');
+    const r = await readResults(page);
+    for (const key of ['A:peak_muscle_power', 'A:peak_mass_power', 'B:peak_mass_power']) {
+      assert(text.includes(r[key].text), `answer lacks ${key} = ${r[key].text}: ${text.slice(0, 200)}`);
+    }
+  });
+
+  await check('Millard preset: results equal the CLI (strain for 500 and 10000 N/m), stiffness shown in N/m', async () => {
+    const n = await updateCount(page);
+    await page.selectOption('.hs-scenario select >> nth=0', 'millard-suspended');
+    await waitUpdate(page, n);
+    const r = await readResults(page);
+    expectMatches(r, 'A', cliRun('millard-suspended', ['tendon_strain=0.55']).summary);
+    expectMatches(r, 'B', cliRun('millard-suspended', ['tendon_strain=0.0275']).summary);
+    const extra = await page.textContent('.hs-case[data-case=A] .hs-extra');
+    assert(/≈ 500 N\/m/.test(extra), `stiffness text: ${extra}`);
+    assert(await page.isVisible('[data-param=tau_act]') && !(await page.isVisible('[data-param=tau]')), 'Millard controls not shown');
+  });
+
+  await check('updates are measured (performance.measure hillsim:update) and fit a frame', async () => {
+    const d = await page.evaluate(() => performance.getEntriesByName('hillsim:update').map((m) => m.duration).sort((a, b) => a - b));
+    assert(d.length >= 5, `${d.length} measures`);
+    const median = d[Math.floor(d.length / 2)];
+    console.log(`     ${d.length} updates: median ${median.toFixed(1)} ms, max ${d[d.length - 1].toFixed(1)} ms`);
+    assert(median < 16.7, `median update ${median.toFixed(1)} ms`);
+  });
+
+  await check('no console errors, no CSP violations, no requests outside the local server (main page)', async () => {
+    assert((await cspViolations(page)).length === 0, `CSP violations: ${(await cspViolations(page)).join(', ')}`);
+    expectClean(page, origin);
+  });
+  await closePage(page);
+
+  await check('screenshots at 1280×900 and 375×800; no horizontal overflow at 375 px', async () => {
+    const wide = await openPage(INDEX, { width: 1280, height: 900 });
+    await wide.waitForSelector('[data-chart=sweep][data-done=true]', { timeout: 15000 });
+    await wide.screenshot({ path: path.join(SHOTS, 'index-1280.png') });
+    await wide.screenshot({ path: path.join(SHOTS, 'index-1280-full.png'), fullPage: true });
+    await wide.emulateMedia({ media: 'print' });
+    assert(!(await wide.isVisible('.hs-side')), 'controls visible in print');
+    await wide.screenshot({ path: path.join(SHOTS, 'index-print.png'), fullPage: true });
+    await closePage(wide);
+    const narrow = await openPage(`${INDEX}#s=${encodeURIComponent(JSON.stringify({ v: 1, preset: 'course-suspended', cases: [cliRun('course-suspended', ['k_se=500']).scenario, cliRun('course-suspended', ['k_se=10000']).scenario] }))}`, { width: 375, height: 800 });
+    await narrow.screenshot({ path: path.join(SHOTS, 'index-375.png') });
+    await narrow.screenshot({ path: path.join(SHOTS, 'index-375-full.png'), fullPage: true });
+    const overflow = await narrow.evaluate(() => document.documentElement.scrollWidth);
+    assert(overflow <= 375, `page is ${overflow} px wide at 375 px`);
+    expectClean(narrow, origin);
+    await closePage(narrow);
+  });
+
+  await check('embed.html?preset=assignment-part1: compact page, results equal the CLI', async () => {
+    const p = await openPage(`${origin}/embed.html?preset=assignment-part1`, { width: 900, height: 800 });
+    const charts = await p.$$eval('[data-chart]', (cs) => cs.map((c) => c.dataset.chart));
+    assert(charts.length === 5, `charts ${charts}`);
+    const r = await readResults(p);
+    expectMatches(r, 'A', cliRun('assignment-part1', ['k_se=500']).summary);
+    expectMatches(r, 'B', cliRun('assignment-part1', ['k_se=10000']).summary);
+    await p.screenshot({ path: path.join(SHOTS, 'embed-900.png'), fullPage: true });
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('two instances on one page stay independent (mount API, destroy)', async () => {
+    const p = await openPage(`${origin}/tests/e2e/two-instances.html`, { ready: false });
+    await p.waitForFunction(() => window.hillsimInstances && document.querySelectorAll('#second td[data-metric]').length > 0, null, { timeout: 15000 });
+    const second = await readResults(p, '#second');
+    const n = await updateCount(p);
+    await p.fill('#first [data-param=tau] input[type=number]', '0.05');
+    await waitUpdate(p, n);
+    assert(JSON.stringify(await readResults(p, '#second')) === JSON.stringify(second), 'the second instance changed');
+    const r1 = await readResults(p, '#first');
+    expectMatches(r1, 'A', cliRun('assignment-part1', ['k_se=500', 'tau=0.05']).summary);
+    const left = await p.evaluate(async () => { const [a] = await window.hillsimInstances; a.destroy(); return document.querySelectorAll('#first *').length; });
+    assert(left === 0, `${left} elements left after destroy()`);
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('dist/hillsim.html (one file, ≤ 500 KB) works from file:// with no network', async () => {
+    execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: ['ignore', 'ignore', 'inherit'] });
+    const file = path.join(ROOT, 'dist', 'hillsim.html');
+    const size = fs.statSync(file).size;
+    assert(size <= 500 * 1024, `${size} bytes`);
+    const html = fs.readFileSync(file, 'utf8');
+    assert(!/<script[^>]+src=|<link[^>]+stylesheet/.test(html), 'the single file references other files');
+    assert(!/^\s*import\s|^\s*export\s/m.test(html), 'the single file still has ES import/export statements');
+    const p = await openPage(pathToFileURL(file).href);
+    const r = await readResults(p);
+    expectMatches(r, 'A', part2.A);
+    expectMatches(r, 'B', part2.B);
+    const n = await updateCount(p);
+    await p.fill('[data-param=tau] input[type=number]', '0.03');
+    await waitUpdate(p, n);
+    expectMatches(await readResults(p), 'A', cliRun('assignment-part2', ['k_se=500', 'tau=0.03']).summary);
+    await p.screenshot({ path: path.join(SHOTS, 'dist-file-1280.png') });
+    const foreign = p.requests.filter((u) => !/^(file|data|blob):/.test(u));
+    assert(!foreign.length, `network requests: ${foreign.join(', ')}`);
+    assert(!p.errors.length, p.errors.join(' | '));
+    await closePage(p);
+  });
+
+  await check('dist/site/ works from a static server (with the CSP header)', async () => {
+    const site = await startServer(path.join(ROOT, 'dist', 'site'), { csp: true });
+    const p = await openPage(`${site.url}/index.html`);
+    expectMatches(await readResults(p), 'A', part2.A);
+    assert((await cspViolations(p)).length === 0, 'CSP violations');
+    expectClean(p, site.url);
+    await closePage(p);
+    await site.close();
+  });
+
+  await browser.close();
+  await server.close();
+}
+
+try {
+  await main();
+} catch (e) {
+  failures.push(`setup: ${e.message}`);
+  console.log(`FAIL setup: ${e.stack}`);
+  await browser?.close();
+}
+fs.rmSync(TMP, { recursive: true, force: true });
+console.log(`\n${passed} passed, ${failures.length} failed (${((Date.now() - started) / 1000).toFixed(1)} s)`);
+process.exit(failures.length ? 1 : 0);
