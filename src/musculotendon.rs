@@ -199,6 +199,14 @@ impl Millard {
         self.params.max_isometric_force * self.curves.tendon_force_length.value(tendon_length / self.params.tendon_slack_length)
     }
 
+    /// Tendon stiffness on the linear part of the curve [N/m]: F0·fT'(1 + ε0)/l_ts.
+    /// With OpenSim's defaults fT' = 1.375/ε0, so ε0 = 0.049 gives F0·28.06/l_ts.
+    pub fn linear_tendon_stiffness(&self) -> f64 {
+        let p = &self.params;
+        let slope = self.curves.tendon_force_length.derivative(1.0 + p.tendon_strain_at_one_norm_force);
+        p.max_isometric_force * slope / p.tendon_slack_length
+    }
+
     /// Elastic energy stored in the tendon [J] at `tendon_length` [m]: F0·l_ts·∫ fT dε̃.
     pub fn tendon_energy(&self, tendon_length: f64) -> f64 {
         let curve: &QuinticBezierCurve = &self.curves.tendon_force_length;

@@ -189,6 +189,19 @@ pub fn bench_repeat(scenario: &JsValue, repeats: u32) -> Result<f64, JsError> {
     Ok(checksum)
 }
 
+/// Tendon stiffness of the scenario's model [N/m]: K_SE for the course model; for Millard the
+/// slope of the linear region, F0·fT'/l_ts (infinite for a rigid tendon).
+#[wasm_bindgen(js_name = tendonStiffness)]
+pub fn tendon_stiffness(scenario: &JsValue) -> Result<f64, JsError> {
+    let value = scenario_value(scenario)?;
+    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    Ok(match &scenario.model {
+        crate::scenario::Model::Course(p) => p.k_se,
+        crate::scenario::Model::Millard(m) if m.params.rigid_tendon => f64::INFINITY,
+        crate::scenario::Model::Millard(m) => crate::musculotendon::Millard::new(m.params).linear_tendon_stiffness(),
+    })
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {

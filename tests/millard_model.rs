@@ -130,3 +130,10 @@ fn course_model_runs_on_the_suspended_system() {
     let force = *col(&run, "tendon_force").last().unwrap();
     assert!((force - m * g).abs() < 0.5, "it ends near holding its weight: {force} N");
 }
+
+#[test]
+fn linear_tendon_stiffness_follows_opensims_default_slope() {
+    // OpenSim: stiffness at one normalized force = 1.375/ε0 = 28.0612 for ε0 = 0.049
+    let muscle = Millard::new(MillardParams { max_isometric_force: 20.0, optimal_fiber_length: 0.2, tendon_slack_length: 0.1, ..MillardParams::default() });
+    assert!((muscle.linear_tendon_stiffness() - 20.0 * 28.06122448979592 / 0.1).abs() < 1e-6);
+}
