@@ -35,11 +35,7 @@ export function optimalLength(s) {
 
 /** Tendon stiffness at one normalized force [N/m], from the core's own tendon curve. */
 export function stiffnessOf(core, s) {
-  if (isCourse(s)) return s.model.k_se;
-  if (s.model.rigid_tendon) return Infinity;
-  const e0 = s.model.tendon_strain_at_one_norm_force;
-  const c = core.curveSamples(s, 'tendon_force_length', new Float64Array([1 + e0]));
-  return (c.derivative[0] * s.model.max_isometric_force) / s.model.tendon_slack_length;
+  return core.tendonStiffness(s);
 }
 
 /** Millard strain ε0 whose stiffness at one normalized force is `k` N/m (clamped to the schema's range). */

@@ -41,7 +41,8 @@ export class Sweep {
       const t0 = performance.now();
       while (next < n && performance.now() - t0 < FRAME_BUDGET_MS) {
         try {
-          const sum = this.core.simulate(pairs[next].s).summary;
+          // summary only: no columns cross the wasm boundary
+          const sum = this.core.summarize(pairs[next].s);
           if (sum.stop_reason === 'unstable' || sum.warnings.some((w) => /unstable/i.test(w))) {
             // the core says this run is a numerical artefact: do not plot it as physics
             flagged.push(data[0][next]);
