@@ -73,6 +73,8 @@ pub fn simulate_json(text: &str) -> Result<Run> {
 }
 
 /// Run a validated scenario.
+// never inlined: every JS export calls it, and one copy keeps the wasm small
+#[inline(never)]
 pub fn simulate(scenario: &Scenario) -> Result<Run> {
     systems::simulate(scenario)
 }
