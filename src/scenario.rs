@@ -10,8 +10,13 @@ use crate::schema::{format_number, ObjectReader, Range};
 use serde::Serialize;
 use serde_json::Value;
 
-/// Most fixed steps or output rows a run may ask for.
+/// Most fixed steps a run may ask for (t_end/dt), and the largest `max_steps`.
 pub const MAX_STEPS_LIMIT: u64 = 10_000_000;
+/// Most output rows a run may write: each row holds up to 28 columns of f64, so 10^6 rows are
+/// ~220 MB (and the JS API copies them once more). Runs with more steps set `output_dt`.
+pub const MAX_OUTPUT_ROWS: u64 = 1_000_000;
+/// The output interval of dopri45 when `output_dt` is null [s].
+pub const DEFAULT_ADAPTIVE_OUTPUT_DT: f64 = 0.0005;
 /// The version tag written into every scenario.
 pub const SCHEMA_VERSION: &str = "hillsim-scenario/1";
 
@@ -254,30 +259,40 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// Cross-field limits: run length against step size.
+    /// Cross-field limits: run length against step size, and the number of output rows.
     fn check_sizes(&self) -> Result<()> {
-        let too_many = |field: &str, value: f64, unit: &'static str, count: f64| Error::InvalidField {
+        let t_end = format_number(self.t_end);
+        let too_many = |field: &str, value: String, unit: &'static str, count: f64, what: &str, limit: u64, advice: String| Error::InvalidField {
             field: field.into(),
-            value: format_number(value),
+            value,
             unit,
             allowed: format!(
-                "t_end = {} s would need {} steps; at most {} are allowed, so use a larger {field} or a shorter t_end",
-                format_number(self.t_end),
+                "t_end = {t_end} s would need {} {what}; at most {} are allowed, so {advice}",
                 format_number(count.ceil()),
-                format_number(MAX_STEPS_LIMIT as f64)
+                format_number(limit as f64)
             ),
         };
+
         if let Integrator::Euler { dt } | Integrator::Rk4 { dt } = self.integrator {
             let steps = self.t_end / dt;
             if steps > MAX_STEPS_LIMIT as f64 {
-                return Err(too_many("integrator.dt", dt, "s", steps));
+                return Err(too_many("integrator.dt", format_number(dt), "s", steps, "steps", MAX_STEPS_LIMIT, "use a larger integrator.dt or a shorter t_end".into()));
             }
         }
-        if let Some(output_dt) = self.output_dt {
-            let rows = self.t_end / output_dt;
-            if rows > MAX_STEPS_LIMIT as f64 {
-                return Err(too_many("output_dt", output_dt, "s", rows));
+        // the rows written: every output_dt, or (null) every fixed step or every 0.5 ms (dopri45)
+        // (fixed steps write every round(output_dt/dt)-th step, so count those too)
+        let rows = match self.integrator {
+            Integrator::Euler { dt } | Integrator::Rk4 { dt } => {
+                let steps = (self.t_end / dt - 1e-9).ceil().max(1.0);
+                let written = (steps / self.output_dt.map_or(1.0, |o| (o / dt).round().max(1.0))).ceil();
+                written.max(self.output_dt.map_or(0.0, |o| self.t_end / o))
             }
+            Integrator::Dopri45 { .. } => self.t_end / self.output_dt.unwrap_or(DEFAULT_ADAPTIVE_OUTPUT_DT),
+        };
+        if rows > MAX_OUTPUT_ROWS as f64 {
+            let (value, unit) = self.output_dt.map_or(("null".to_string(), ""), |o| (format_number(o), "s"));
+            let at_least = format_number(self.t_end / MAX_OUTPUT_ROWS as f64);
+            return Err(too_many("output_dt", value, unit, rows, "output rows", MAX_OUTPUT_ROWS, format!("set output_dt to at least {at_least} s or use a shorter t_end")));
         }
         Ok(())
     }
@@ -289,17 +304,26 @@ impl Scenario {
         let mut value = self.to_value();
         for assignment in assignments {
             let assignment = assignment.as_ref();
-            let Some((key, raw)) = assignment.split_once('=') else {
+            let parts = assignment.split_once('=').filter(|(key, _)| {
+                let key = key.trim();
+                !key.is_empty() && key.split('.').all(|part| !part.is_empty())
+            });
+            let Some((key, raw)) = parts else {
                 return Err(Error::InvalidField {
                     field: "--set".into(),
                     value: format!("\"{assignment}\""),
                     unit: "",
-                    allowed: "must have the form key=value, e.g. k_se=10000".into(),
+                    allowed: "must have the form key=value with a key such as k_se or model.k_se, e.g. k_se=10000".into(),
                 });
             };
             let path = resolve_alias(key.trim(), &value);
             let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
-            set_path(&mut value, &path, parsed)?;
+            set_path(&mut value, &path, parsed).map_err(|reason| Error::InvalidField {
+                field: "--set".into(),
+                value: format!("\"{assignment}\""),
+                unit: "",
+                allowed: format!("cannot set {path}: {reason}"),
+            })?;
         }
         Scenario::from_value(&value)
     }
@@ -339,12 +363,15 @@ fn resolve_alias(key: &str, scenario: &Value) -> String {
     }
 }
 
-fn set_path(root: &mut Value, path: &str, new_value: Value) -> Result<()> {
+/// Set the dotted `path` in `root`, creating objects on the way; the reason when a part of
+/// the path is not an object.
+fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Result<(), String> {
     let mut node = root;
     let parts: Vec<&str> = path.split('.').collect();
     for (i, part) in parts.iter().enumerate() {
         let Value::Object(map) = node else {
-            return Err(Error::UnknownField { field: path.into(), known: vec![] });
+            // e.g. model.tau.x: model.tau is a number, it has no fields
+            return Err(format!("{} is {}, not an object with fields", parts[..i].join("."), json_type(node)));
         };
         if i + 1 == parts.len() {
             map.insert(part.to_string(), new_value);
@@ -353,6 +380,17 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> Result<()> {
         node = map.entry(part.to_string()).or_insert_with(|| Value::Object(Default::default()));
     }
     Ok(())
+}
+
+fn json_type(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
 }
 
 // ---- readers ---------------------------------------------------------------------------------

@@ -62,6 +62,8 @@ pub fn format_number(x: f64) -> String {
 fn show(value: &Value) -> String {
     let text = match value {
         Value::String(s) if is_non_finite_word(s) => s.clone(),
+        // numbers as the messages write them elsewhere: 1e6, not 1000000.0
+        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), format_number),
         other => other.to_string(),
     };
     if text.chars().count() > 60 {
@@ -72,7 +74,7 @@ fn show(value: &Value) -> String {
 }
 
 fn is_non_finite_word(s: &str) -> bool {
-    matches!(s, "NaN" | "Infinity" | "-Infinity" | "inf" | "-inf")
+    matches!(s, "NaN" | "Infinity" | "-Infinity" | "+Infinity" | "nan" | "NAN" | "inf" | "-inf" | "+inf" | "infinity" | "-infinity")
 }
 
 fn type_name(value: &Value) -> &'static str {

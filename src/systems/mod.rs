@@ -16,6 +16,7 @@ use crate::integrate::{euler_step, rk4_step, Dopri45, Ode, State, StepStats, MAX
 use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
+use crate::schema::format_number;
 use muscle::{MuscleModel, MuscleSample};
 
 /// What the musculotendon's free end is attached to.
@@ -66,6 +67,32 @@ impl Simulation {
         sample
     }
 
+    /// With a rigid tendon the fiber cannot shorten below its minimum length, so the path cannot
+    /// be shorter than the tendon slack length plus the shortest fiber along the tendon. A moving
+    /// load can still drive it there; the run stops at that point.
+    fn rigid_path_overrun(&self, y: &State) -> bool {
+        match (&self.muscle, self.load) {
+            (MuscleModel::Millard { muscle, .. }, Load::Mass { .. }) if muscle.is_rigid() => {
+                let (l_mt, _) = self.path(y);
+                let shortest = muscle.min_fiber_length * muscle.cos_pennation(muscle.min_fiber_length);
+                l_mt - muscle.params.tendon_slack_length < shortest * (1.0 - 1e-12)
+            }
+            _ => false,
+        }
+    }
+
+    fn rigid_overrun_note(&self, t: f64) -> String {
+        let min = match &self.muscle {
+            MuscleModel::Millard { muscle, .. } => muscle.min_fiber_length,
+            MuscleModel::Course(_) => 0.0,
+        };
+        format!(
+            "the fiber reached its minimum length ({} m) with a rigid tendon at t = {} s: the musculotendon cannot shorten further, so the run stops there",
+            format_number(round_to(min, 6)),
+            format_number(round_to(t, 6))
+        )
+    }
+
     fn derivatives_from(&self, t: f64, y: &State, sample: &MuscleSample, dy: &mut State) {
         let (_, v_mt) = self.path(y);
         self.muscle.derivatives(t, &y[..self.load_index], sample, v_mt, &mut dy[..self.load_index]);
@@ -82,8 +109,11 @@ impl Ode for Simulation {
     fn dim(&self) -> usize {
         self.work_index + 2
     }
+    /// The work quadratures are error-controlled too, so that `muscle_work` is as accurate as
+    /// the states (it is checked against the energy balance; a kink such as a slack tendon
+    /// becoming taut would otherwise be stepped over).
     fn error_dim(&self) -> usize {
-        self.work_index
+        self.dim()
     }
     #[inline]
     fn rhs(&mut self, t: f64, y: &State, dy: &mut State) {
@@ -123,11 +153,15 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, State, Initialization
                     if eq.status == EquilibriumStatus::Failed {
                         return Err(Error::Numerical {
                             message: format!(
-                                "no static equilibrium for a {mass} kg mass under g = {gravity} m/s² at activation {a0}: residual {:.3e} N",
+                                "no static equilibrium for a {mass} kg mass under g = {gravity} m/s² at activation {a0}: residual {:.3e} N; the muscle cannot hold it, use a lighter mass",
                                 eq.residual
                             ),
                         });
                     }
+                    if let Some((true, message)) = holding_note(muscle, a0, mass, gravity, &eq) {
+                        return Err(Error::Numerical { message });
+                    }
+                    let eq = at_clamp_hanging(muscle, mass * gravity, eq);
                     (load, eq.musculotendon_length, Initialization::Equilibrium(eq))
                 }
             }
@@ -168,6 +202,94 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, State, Initialization
     Ok((simulation, y, init))
 }
 
+/// Whether a hanging equilibrium lies where the muscle model is meaningful. A weight that
+/// stretches the fiber past the end of the active force-length curve hangs on the passive
+/// element alone: the muscle cannot lift it (a warning, the run goes on, as in OpenSim). Past
+/// twice that length the (linearly extrapolated) passive curve is all that holds it, far
+/// outside any muscle's range: that is an error. Both name the largest weight the muscle holds
+/// within its active range at this activation. Returns (is_error, message).
+fn holding_note(muscle: &Millard, activation: f64, mass: f64, gravity: f64, eq: &crate::musculotendon::Equilibrium) -> Option<(bool, String)> {
+    let p = &muscle.params;
+    let end = muscle.curves.active_force_length.domain().1;
+    let longest = end * p.optimal_fiber_length;
+    if eq.fiber_length <= longest {
+        return None;
+    }
+    let a = muscle.activation.clamp(activation);
+    // the largest force held statically by fibers between the clamp and the longest length
+    let samples = 400;
+    let capacity = (0..=samples)
+        .map(|i| {
+            let lf = muscle.min_fiber_length + (longest - muscle.min_fiber_length) * i as f64 / samples as f64;
+            let norm = lf / p.optimal_fiber_length;
+            p.max_isometric_force * (a * muscle.curves.active_force_length.value(norm) + muscle.curves.fiber_force_length.value(norm)) * muscle.cos_pennation(lf)
+        })
+        .fold(0.0, f64::max);
+    let weight = mass * gravity;
+    let stretch = eq.fiber_length / p.optimal_fiber_length;
+    let capacity_text = format!(
+        "at the initial activation {} the muscle holds at most {} N within that range, a mass of {} kg",
+        format_number(activation),
+        format_number(round_to(capacity, 4)),
+        format_number(round_to(if gravity > 0.0 { capacity / gravity } else { f64::INFINITY }, 4))
+    );
+    if eq.fiber_length > 2.0 * longest {
+        Some((true, format!(
+            "the muscle cannot hold the {} kg mass under g = {} m/s²: its weight {} N would stretch the fiber to {} optimal lengths, more than twice the end of the active force-length curve ({} optimal lengths); {capacity_text}. Use a lighter mass or a higher initial_activation",
+            format_number(mass),
+            format_number(gravity),
+            format_number(round_to(weight, 4)),
+            format_number(round_to(stretch, 4)),
+            format_number(round_to(end, 4)),
+        )))
+    } else {
+        Some((false, format!(
+            "the muscle cannot lift the {} kg mass: its weight {} N stretches the fiber to {} optimal lengths, past the end of the active force-length curve ({} optimal lengths), so only the passive fiber holds it; {capacity_text}",
+            format_number(mass),
+            format_number(round_to(weight, 4)),
+            format_number(round_to(stretch, 4)),
+            format_number(round_to(end, 4)),
+        )))
+    }
+}
+
+/// `hanging_equilibrium` reports a fiber held at its minimum-length clamp (the weight is below
+/// what the shortest fiber pulls) with no musculotendon length. Then the tendon alone carries
+/// the weight: l_MT = l_T(weight) + shortest fiber along the tendon.
+fn at_clamp_hanging(muscle: &Millard, weight: f64, eq: crate::musculotendon::Equilibrium) -> crate::musculotendon::Equilibrium {
+    if eq.status != EquilibriumStatus::AtFiberLengthBound || eq.musculotendon_length > 0.0 {
+        return eq;
+    }
+    let p = &muscle.params;
+    let along = muscle.min_fiber_length * muscle.cos_pennation(muscle.min_fiber_length);
+    let tendon_length = if muscle.is_rigid() {
+        p.tendon_slack_length
+    } else {
+        // fT rises monotonically above slack: bisection on the normalized tendon length
+        let target = weight / p.max_isometric_force;
+        let f = |x: f64| muscle.curves.tendon_force_length.value(x) - target;
+        let (mut low, mut high) = (1.0, 1.0 + p.tendon_strain_at_one_norm_force.max(1e-3));
+        while f(high) < 0.0 && high < 1e3 {
+            high = 1.0 + 2.0 * (high - 1.0);
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (low + high);
+            if f(mid) < 0.0 { low = mid } else { high = mid }
+        }
+        high * p.tendon_slack_length
+    };
+    crate::musculotendon::Equilibrium { fiber_length: muscle.min_fiber_length, musculotendon_length: tendon_length + along, ..eq }
+}
+
+/// `x` rounded to `digits` significant digits, for messages.
+fn round_to(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
+}
+
 fn initial_activation(scenario: &Scenario) -> f64 {
     match &scenario.model {
         Model::Millard(m) => m.initial_activation,
@@ -179,6 +301,11 @@ fn initial_activation(scenario: &Scenario) -> f64 {
 pub fn simulate(scenario: &Scenario) -> Result<Run> {
     let (mut sim, y0, init) = prepare(scenario)?;
     let mut recorder = Recorder::new(&sim, scenario, &y0);
+    if let (MuscleModel::Millard { muscle, .. }, System::Suspended { mass, gravity }, Initialization::Equilibrium(eq)) = (&sim.muscle, scenario.system, init) {
+        if let Some((_, note)) = holding_note(muscle, initial_activation(scenario), mass, gravity, &eq) {
+            recorder.warn(note);
+        }
+    }
     let stop_length = scenario.stop_norm_muscle_length.map(|x| x * scenario.optimal_length());
     let t_end = scenario.t_end;
     let mut stats = StepStats::default();
@@ -187,7 +314,9 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
     let mut y = y0;
     let mut t = 0.0;
     let first = sim.sample(t, &y);
-    recorder.push(&sim, t, &y, &first);
+    if !recorder.push(&sim, t, &y, &first) {
+        return Err(Error::Numerical { message: "the initial state gives non-finite outputs; check the lengths and masses".into() });
+    }
     let below_stop = |sample: &MuscleSample| stop_length.is_some_and(|limit| sample.muscle_length <= limit);
     let name;
 
@@ -201,6 +330,7 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
                 name = if euler { "euler" } else { "rk4" };
                 let stride = scenario.output_dt.map_or(1, |o| ((o / dt).round() as u64).max(1));
                 let total = (t_end / dt - 1e-9).ceil().max(1.0) as u64;
+                let mut watch = StabilityWatch::new(recorder.max_isometric_force, dt, euler, &y0, first.tendon_force);
                 for n in 1..=total {
                     if n > scenario.max_steps {
                         stop = StopReason::StepCap;
@@ -210,15 +340,30 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
                     let h = if n == total { t_end - dt * (n - 1) as f64 } else { dt };
                     y = if euler { euler_step(&mut sim, t, &y, h, &mut stats) } else { rk4_step(&mut sim, t, &y, h, &mut stats) };
                     t = if n == total { t_end } else { dt * n as f64 };
-                    let sample = sim.sample(t, &y);
-                    let finished = n == total || below_stop(&sample);
                     if !y[..sim.dim()].iter().all(|v| v.is_finite()) {
                         stop = StopReason::Unstable;
-                        recorder.warn("the state became non-finite: the step is too large for this stiffness; use a smaller dt or the dopri45 integrator".into());
+                        recorder.warn(watch.non_finite_note(&sim, t));
                         break;
                     }
-                    if n % stride == 0 || finished {
-                        recorder.push(&sim, t, &y, &sample);
+                    if sim.rigid_path_overrun(&y) {
+                        stop = StopReason::MinMuscleLength;
+                        recorder.warn(sim.rigid_overrun_note(t));
+                        break;
+                    }
+                    let sample = sim.sample(t, &y);
+                    // step-to-step zig-zag or geometric growth: the explicit step is unstable here
+                    if let Some((note, trusted)) = watch.observe(&sim, t, &y, sample.tendon_force) {
+                        // the zig-zag of the last steps is numerical garbage: do not show it
+                        stop = StopReason::Unstable;
+                        recorder.truncate_after(trusted);
+                        recorder.warn(note);
+                        break;
+                    }
+                    let finished = n == total || below_stop(&sample);
+                    if (n % stride == 0 || finished) && !recorder.push(&sim, t, &y, &sample) {
+                        stop = StopReason::Unstable;
+                        recorder.warn(watch.non_finite_note(&sim, t));
+                        break;
                     }
                     if below_stop(&sample) {
                         stop = StopReason::MinMuscleLength;
@@ -229,7 +374,7 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
             Integrator::Dopri45 { tolerance, max_step } => {
                 name = "dopri45";
                 let mut integrator = Dopri45::new(tolerance, max_step.unwrap_or(f64::INFINITY));
-                let output_dt = scenario.output_dt.unwrap_or(0.0005);
+                let output_dt = scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT);
                 let mut breakpoints = match &sim.muscle {
                     MuscleModel::Millard { excitation, .. } => excitation.breakpoints(t_end),
                     MuscleModel::Course(_) => Vec::new(),
@@ -256,6 +401,12 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
                         integrator.reset();
                     }
                     let t_new = if step.t0 + step.h >= limit { limit } else { step.t0 + step.h };
+                    if t_new <= t {
+                        // a step below the spacing of floating-point times makes no progress
+                        stop = StopReason::StepTooSmall;
+                        recorder.warn(format!("the adaptive step fell below the resolution of the time at t = {t} s"));
+                        break;
+                    }
                     // dense output on the uniform grid inside this step
                     loop {
                         let t_out = next_output as f64 * output_dt;
@@ -264,8 +415,17 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
                         }
                         let t_out = t_out.min(t_end);
                         let y_out = step.interpolate(t_out);
+                        if sim.rigid_path_overrun(&y_out) {
+                            stop = StopReason::MinMuscleLength;
+                            recorder.warn(sim.rigid_overrun_note(t_out));
+                            break 'outer;
+                        }
                         let sample = sim.sample(t_out, &y_out);
-                        recorder.push(&sim, t_out, &y_out, &sample);
+                        if !recorder.push(&sim, t_out, &y_out, &sample) {
+                            stop = StopReason::Unstable;
+                            recorder.warn(format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t_out, 6))));
+                            break 'outer;
+                        }
                         next_output += 1;
                         if below_stop(&sample) {
                             stop = StopReason::MinMuscleLength;
@@ -274,17 +434,28 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
                     }
                     t = t_new;
                     y = step.y1;
+                    if sim.rigid_path_overrun(&y) {
+                        stop = StopReason::MinMuscleLength;
+                        recorder.warn(sim.rigid_overrun_note(t));
+                        break;
+                    }
                     let sample = sim.sample(t, &y);
                     if below_stop(&sample) {
-                        recorder.push(&sim, t, &y, &sample);
                         stop = StopReason::MinMuscleLength;
+                        if !recorder.push(&sim, t, &y, &sample) {
+                            stop = StopReason::Unstable;
+                            recorder.warn(format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6))));
+                        }
                         break;
                     }
                 }
                 // close on t_end if the grid did not land there
                 if stop == StopReason::TimeLimit && recorder.last_time() < t_end * (1.0 - 1e-12) {
                     let sample = sim.sample(t, &y);
-                    recorder.push(&sim, t, &y, &sample);
+                    if !recorder.push(&sim, t, &y, &sample) {
+                        stop = StopReason::Unstable;
+                        recorder.warn(format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6))));
+                    }
                 }
                 stats = integrator.stats;
             }
@@ -305,9 +476,12 @@ struct Recorder {
     max_isometric_force: f64,
     initial_tendon_energy: f64,
     initial_length: f64,
-    max_residual: f64,
-    clamped: usize,
+    /// |force-balance residual| and clamp flag of each recorded row (for truncation).
+    residuals: Vec<f64>,
+    clamps: Vec<bool>,
     warnings: Vec<String>,
+    /// Scratch buffer for one row.
+    row: Vec<f64>,
 }
 
 impl Recorder {
@@ -326,10 +500,12 @@ impl Recorder {
                 (millard || !millard_only) && (has_mass || !mass_only)
             })
             .collect();
-        let capacity = match scenario.integrator {
-            Integrator::Euler { dt } | Integrator::Rk4 { dt } => (scenario.t_end / dt).min(2e6) as usize + 2,
-            Integrator::Dopri45 { .. } => (scenario.t_end / scenario.output_dt.unwrap_or(0.0005)).min(2e6) as usize + 2,
+        // the expected row count, capped: the vectors grow if a run needs more
+        let rows = match scenario.integrator {
+            Integrator::Euler { dt } | Integrator::Rk4 { dt } => scenario.t_end / dt / scenario.output_dt.map_or(1.0, |o| (o / dt).round().max(1.0)),
+            Integrator::Dopri45 { .. } => scenario.t_end / scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT),
         };
+        let capacity = rows.min(1e5) as usize + 2;
         let data = columns.iter().map(|_| Vec::with_capacity(capacity)).collect();
         let l_mt0 = match sim.load {
             Load::Fixed { length } => length,
@@ -342,9 +518,10 @@ impl Recorder {
             max_isometric_force: sim.muscle.max_isometric_force(),
             initial_tendon_energy: f64::NAN,
             initial_length: l_mt0,
-            max_residual: 0.0,
-            clamped: 0,
+            residuals: Vec::with_capacity(capacity),
+            clamps: Vec::with_capacity(capacity),
             warnings: Vec::new(),
+            row: Vec::new(),
         }
     }
 
@@ -352,6 +529,16 @@ impl Recorder {
         if !self.warnings.contains(&text) {
             self.warnings.push(text);
         }
+    }
+
+    /// Drop the rows after time `t` (an unstable stretch of a fixed-step run); keeps row 0.
+    fn truncate_after(&mut self, t: f64) {
+        let keep = self.data[0].iter().position(|&time| time > t).unwrap_or(self.data[0].len()).max(1);
+        for column in &mut self.data {
+            column.truncate(keep);
+        }
+        self.residuals.truncate(keep);
+        self.clamps.truncate(keep);
     }
 
     fn last_time(&self) -> f64 {
@@ -366,7 +553,8 @@ impl Recorder {
         }
     }
 
-    fn push(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) {
+    /// Append one output row. A row with any non-finite value is not recorded: returns false.
+    fn push(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) -> bool {
         let (l_mt, v_mt) = sim.path(y);
         let (mass, gravity) = match sim.load {
             Load::Mass { mass, gravity } => (mass, gravity),
@@ -374,18 +562,13 @@ impl Recorder {
         };
         let mass_velocity = -v_mt;
         let tendon_energy = Self::tendon_energy(sim, s);
-        if self.initial_tendon_energy.is_nan() {
-            self.initial_tendon_energy = tendon_energy;
-        }
-        // tendon lengthening rate = path lengthening − fiber shortening along the tendon... with sign care
+        // tendon lengthening rate = path lengthening + fiber shortening along the tendon
         let tendon_lengthening = v_mt + s.muscle_velocity_along_tendon;
-        self.max_residual = self.max_residual.max(s.residual.abs());
-        if s.clamped {
-            self.clamped += 1;
-        }
         let lo = self.optimal_length;
         let f0 = self.max_isometric_force;
-        for (column, data) in self.columns.iter().zip(self.data.iter_mut()) {
+        let mut row = std::mem::take(&mut self.row);
+        row.clear();
+        for column in &self.columns {
             let value = match column {
                 Column::Time => t,
                 Column::Excitation => s.excitation,
@@ -416,8 +599,21 @@ impl Recorder {
                 Column::KineticEnergy => 0.5 * mass * mass_velocity * mass_velocity,
                 Column::PotentialEnergy => mass * gravity * (self.initial_length - l_mt),
             };
-            data.push(value);
+            row.push(value);
         }
+        let finite = row.iter().all(|v| v.is_finite()) && s.residual.is_finite();
+        if finite {
+            for (data, &value) in self.data.iter_mut().zip(&row) {
+                data.push(value);
+            }
+            if self.initial_tendon_energy.is_nan() {
+                self.initial_tendon_energy = tendon_energy;
+            }
+            self.residuals.push(s.residual.abs());
+            self.clamps.push(s.clamped);
+        }
+        self.row = row;
+        finite
     }
 
     fn finish(mut self, sim: &Simulation, scenario: &Scenario, stop: StopReason, integrator: &'static str, stats: StepStats, init: Initialization) -> Run {
@@ -439,14 +635,15 @@ impl Recorder {
         let lo = self.optimal_length;
         let f0 = self.max_isometric_force;
 
-        // oscillation detector for explicit steps on stiff tendons
-        if matches!(scenario.integrator, Integrator::Euler { .. } | Integrator::Rk4 { .. }) && stop != StopReason::Unstable {
-            if let Some(note) = detect_oscillation(&tendon_force, f0) {
+        // the energy balance tells an inaccurate (too coarse) solution from a good one
+        if stop != StopReason::Unstable {
+            if let Some(note) = self.energy_balance_note(scenario) {
                 self.warn(note);
             }
         }
-        if self.clamped > 0 {
-            self.warn(format!("the fiber reached its minimum length in {} samples and was held there", self.clamped));
+        let clamped = self.clamps.iter().filter(|&&c| c).count();
+        if clamped > 0 {
+            self.warn(format!("the fiber reached its minimum length in {clamped} samples and was held there"));
         }
         if let Initialization::Equilibrium(eq) = init {
             if eq.status == EquilibriumStatus::AtFiberLengthBound {
@@ -454,8 +651,19 @@ impl Recorder {
             }
         }
         if let (Load::Mass { gravity, mass }, Some(position)) = (sim.load, &mass_position) {
-            if gravity > 0.0 && position.last().copied().unwrap_or(0.0) < -1e-3 && peak_tendon_force < mass * gravity {
-                self.warn(format!("the muscle cannot lift the {mass} kg mass: peak tendon force {peak_tendon_force:.3} N is below its weight {:.3} N", mass * gravity));
+            let weight = mass * gravity;
+            let falls = position.last().copied().unwrap_or(0.0) < -1e-3 * lo;
+            if gravity > 0.0 && matches!(sim.muscle, MuscleModel::Course(_)) && weight > f0 {
+                // the course muscle's largest steady force is F0max (α = 1, fL = 1)
+                self.warn(format!(
+                    "the muscle cannot lift the {} kg mass: its weight {} N exceeds the maximum isometric force {} N, so the mass falls{}",
+                    format_number(mass),
+                    format_number(round_to(weight, 4)),
+                    format_number(f0),
+                    if falls { format!(" ({} m by the end)", format_number(round_to(-position.last().copied().unwrap_or(0.0), 3))) } else { String::new() }
+                ));
+            } else if gravity > 0.0 && falls && peak_tendon_force < weight {
+                self.warn(format!("the muscle cannot lift the {mass} kg mass: peak tendon force {peak_tendon_force:.3} N is below its weight {weight:.3} N"));
             }
         }
 
@@ -481,10 +689,10 @@ impl Recorder {
             power_amplification: peak_mass_power.map(|p| if peak_muscle_power > 0.0 { p / peak_muscle_power } else { 0.0 }),
             peak_mass_velocity: mass_velocity.map(|v| argmax(&v).1),
             final_mass_position: mass_position.and_then(|p| p.last().copied()),
-            max_force_residual: self.max_residual,
+            max_force_residual: self.residuals.iter().copied().fold(0.0, f64::max),
             velocity_solver_iterations: sim.solver_iterations,
             velocity_solver_max_iterations: sim.solver_max_iterations,
-            clamped_samples: self.clamped,
+            clamped_samples: clamped,
             integrator,
             integrator_stats: stats,
             initialization: init,
@@ -518,25 +726,220 @@ fn first_crossing(time: &[f64], values: &[f64], level: f64) -> Option<f64> {
     None
 }
 
-/// A fixed-step solution that flips direction every step with growing amplitude is the
-/// signature of explicit-integrator instability, not physics.
-fn detect_oscillation(force: &[f64], f0: f64) -> Option<String> {
-    let n = force.len();
-    if n < 8 {
-        return None;
-    }
-    let mut alternating = 0usize;
-    for i in 2..n {
-        let (d1, d2) = (force[i - 1] - force[i - 2], force[i] - force[i - 1]);
-        if d1 * d2 < 0.0 && d1.abs().max(d2.abs()) > 0.05 * f0 {
-            alternating += 1;
+/// Watches a fixed-step solution, step by step, for the signatures of an explicit integrator
+/// past its stability limit, which are never physics (a resolved solution changes smoothly over
+/// many steps):
+/// - the tendon force is *rough*: its step-to-step changes flip sign or spike, so that the
+///   second differences outweigh the first (Σ|Δ²F| ≥ 1.2·Σ|ΔF| over the last 12 steps, with
+///   changes above 5 % of F0max on average). Forward Euler on a stiff tendon zig-zags
+///   (1 + λ·dt < −1) and gives 1.8; a tendon snapping slack and taut every few steps gives ~2;
+///   a resolved oscillation of period P steps gives 2·sin(π/P), below 1.2 for P > 4.5 steps;
+/// - the tendon force grows geometrically, each change ≥ 1.5 × the previous for 6 steps
+///   (RK4 past its real-axis limit λ·dt < −2.785 grows without changing sign).
+struct StabilityWatch {
+    /// Mean change below which nothing is flagged (5 % of F0max) [N].
+    threshold: f64,
+    dt: f64,
+    euler: bool,
+    previous: Option<f64>,
+    /// The last step-to-step changes of the tendon force, oldest first.
+    changes: Vec<f64>,
+    /// The last states, for the stiffness estimate in the note.
+    states: Vec<(f64, State)>,
+    /// The state at t = 0 (the slack start of the course model is its stiffest point).
+    initial: State,
+}
+
+impl StabilityWatch {
+    /// Steps looked back over.
+    const WINDOW: usize = 12;
+    /// Σ|Δ²F| / Σ|ΔF| at or above which the force is too rough to be resolved.
+    const ROUGHNESS: f64 = 1.2;
+    /// Consecutive growing changes (each ≥ 1.5 × the previous) that mark a blow-up.
+    const GROWTH: usize = 6;
+
+    /// Start from the initial state `y0` and its tendon force.
+    fn new(max_isometric_force: f64, dt: f64, euler: bool, y0: &State, force0: f64) -> Self {
+        let mut states = Vec::with_capacity(Self::WINDOW + 2);
+        states.push((0.0, *y0));
+        StabilityWatch {
+            threshold: 0.05 * max_isometric_force,
+            dt,
+            euler,
+            previous: Some(force0),
+            changes: Vec::with_capacity(Self::WINDOW + 1),
+            states,
+            initial: *y0,
         }
     }
-    if alternating >= 4 {
-        Some(format!(
-            "the tendon force oscillates step to step ({alternating} reversals larger than 5 % of F0max): explicit integration is unstable at this stiffness and step; use a smaller dt or the dopri45 integrator"
-        ))
-    } else {
+
+    /// The time of the last state before the watched changes: what came after is suspect.
+    fn trusted_time(&self) -> f64 {
+        // changes[k] is the change from states[k] to states[k + 1]
+        self.states.first().map_or(0.0, |(t, _)| *t)
+    }
+
+    /// Record the tendon force after a step to (t, y). When the solution is unstable: the note
+    /// and the time after which the recorded rows are not to be trusted.
+    fn observe(&mut self, sim: &Simulation, t: f64, y: &State, force: f64) -> Option<(String, f64)> {
+        // the states around the window's changes: one more than there are changes
+        self.states.push((t, *y));
+        if self.states.len() > Self::WINDOW + 1 {
+            self.states.remove(0);
+        }
+        let previous = self.previous.replace(force)?;
+        self.changes.push(force - previous);
+        if self.changes.len() > Self::WINDOW {
+            self.changes.remove(0);
+        }
+        let n = self.changes.len();
+        let first: f64 = self.changes.iter().map(|d| d.abs()).sum();
+        let second: f64 = self.changes.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+        // (from 6 changes on: a zig-zag scores 2·(n − 1)/n ≥ 1.67 already)
+        if n >= 6 && first > self.threshold * n as f64 && second >= Self::ROUGHNESS * first {
+            let what = format!("the tendon force jumps back and forth from step to step (second differences {:.1} × the first over {n} steps)", second / first);
+            return Some((self.note(sim, t, &what), self.trusted_time()));
+        }
+        let growing = self
+            .changes
+            .windows(2)
+            .rev()
+            .take_while(|w| w[0] * w[1] > 0.0 && w[1].abs() > self.threshold && w[1].abs() >= 1.5 * w[0].abs())
+            .count();
+        if growing >= Self::GROWTH {
+            let ratio = (self.changes[n - 1] / self.changes[n - 1 - growing]).abs().powf(1.0 / growing as f64);
+            let what = format!("the tendon force grows geometrically (×{ratio:.2} per step for {growing} steps)");
+            return Some((self.note(sim, t, &what), self.trusted_time()));
+        }
         None
+    }
+
+    fn method(&self) -> &'static str {
+        if self.euler { "forward Euler" } else { "RK4" }
+    }
+
+    /// The note, with a step suggested from the stiffness: the largest |λ| of the Jacobian over
+    /// the recent states; forward Euler is stable for |λ|·dt < 2, RK4 for < 2.785 (real λ).
+    fn note(&self, sim: &Simulation, t: f64, what: &str) -> String {
+        let rho = self.states.iter().map(|(t, y)| stiffness(sim, *t, y)).fold(stiffness(sim, 0.0, &self.initial), f64::max);
+        let rho = if rho.is_finite() { rho } else { 0.0 };
+        // the course model is stiffest when the tendon is just taut at full activation:
+        // |∂v/∂L|·K = K·Lo·b·(1 + a)/(F0max·a²), whether or not the run has got there yet
+        let rho = match &sim.muscle {
+            MuscleModel::Course(p) => rho.max(p.k_se * p.optimal_length * p.hill_b * (1.0 + p.hill_a) / (p.max_isometric_force * p.hill_a * p.hill_a)),
+            MuscleModel::Millard { .. } => rho,
+        };
+        let limit = if self.euler { 2.0 } else { 2.785 };
+        let (scale, suggested) = if rho.is_finite() && rho * self.dt > 0.5 * limit {
+            (format!(" (its fastest time scale is about {} s)", format_number(round_to(1.0 / rho, 2))), round_down(0.5 * limit / rho))
+        } else {
+            (String::new(), round_down(0.1 * self.dt))
+        };
+        format!(
+            "{what} at t = {} s: {} is unstable with dt = {} s for this system{scale}; use dt ≤ {} s or the dopri45 integrator",
+            format_number(round_to(t, 6)),
+            self.method(),
+            format_number(self.dt),
+            format_number(suggested.min(round_down(0.5 * self.dt)))
+        )
+    }
+
+    fn non_finite_note(&self, sim: &Simulation, t: f64) -> String {
+        self.note(sim, t, "the solution became non-finite")
+    }
+}
+
+/// Spectral radius of the Jacobian of the dynamic states (not the work quadratures) at (t, y)
+/// [1/s]: central differences, then power iteration ‖Jᵏv‖^(1/k).
+fn stiffness(sim: &Simulation, t: f64, y: &State) -> f64 {
+    let mut sim = sim.clone();
+    let n = sim.work_index;
+    let mut jacobian = [[0.0; MAX_DIM]; MAX_DIM];
+    for j in 0..n {
+        let h = 1e-6 * y[j].abs() + 1e-9;
+        let (mut up, mut down) = (*y, *y);
+        up[j] += h;
+        down[j] -= h;
+        let (mut f_up, mut f_down) = ([0.0; MAX_DIM], [0.0; MAX_DIM]);
+        sim.rhs(t, &up, &mut f_up);
+        sim.rhs(t, &down, &mut f_down);
+        for i in 0..n {
+            jacobian[i][j] = (f_up[i] - f_down[i]) / (2.0 * h);
+        }
+    }
+    let mut v = [0.0; MAX_DIM];
+    for (i, x) in v.iter_mut().enumerate().take(n) {
+        *x = 1.0 + 0.1 * i as f64;
+    }
+    let (mut log_growth, mut iterations) = (0.0, 0);
+    for _ in 0..60 {
+        let mut w = [0.0; MAX_DIM];
+        for i in 0..n {
+            w[i] = (0..n).map(|j| jacobian[i][j] * v[j]).sum();
+        }
+        let (norm_v, norm_w) = ((0..n).map(|i| v[i] * v[i]).sum::<f64>().sqrt(), (0..n).map(|i| w[i] * w[i]).sum::<f64>().sqrt());
+        if !(norm_w > 0.0 && norm_w.is_finite() && norm_v > 0.0) {
+            break;
+        }
+        log_growth += (norm_w / norm_v).ln();
+        iterations += 1;
+        for i in 0..n {
+            v[i] = w[i] / norm_w;
+        }
+    }
+    if iterations == 0 { 0.0 } else { (log_growth / iterations as f64).exp() }
+}
+
+/// `x` rounded down to one significant digit (0.00037 → 0.0003).
+fn round_down(x: f64) -> f64 {
+    if x <= 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powf(x.log10().floor());
+    let rounded = (x / scale * (1.0 + 1e-12)).floor() * scale;
+    // shortest text for the digit: 3e-4, not 0.00030000000000000003
+    format!("{rounded:.0e}").parse().unwrap_or(rounded)
+}
+
+impl Recorder {
+    /// Energy balance: muscle work = Δ tendon energy + kinetic + potential energy of the load.
+    /// The worst imbalance over the rows, relative to the energy exchanged (∫|P|dt of the muscle
+    /// and the load, or the largest stored energy). A note when it exceeds 5 %: the step (or the
+    /// tolerance) is too coarse for this system. Forward Euler at the course's dt = 1 ms stays
+    /// below 1 % on the presets.
+    fn energy_balance_note(&self, scenario: &Scenario) -> Option<String> {
+        let column = |c: Column| self.columns.iter().position(|&x| x == c).map(|i| self.data[i].as_slice());
+        let (time, work, tendon, power) = (column(Column::Time)?, column(Column::MuscleWork)?, column(Column::TendonEnergy)?, column(Column::MusclePower)?);
+        let rows = time.len();
+        if rows < 2 {
+            return None;
+        }
+        let zeros = vec![0.0; rows];
+        let kinetic = column(Column::KineticEnergy).unwrap_or(&zeros);
+        let potential = column(Column::PotentialEnergy).unwrap_or(&zeros);
+        let flux = |p: &[f64]| (1..rows).map(|i| 0.5 * (p[i].abs() + p[i - 1].abs()) * (time[i] - time[i - 1])).sum::<f64>();
+        let stored = (0..rows).map(|i| work[i].abs().max(tendon[i]).max(kinetic[i]).max(potential[i].abs())).fold(0.0, f64::max);
+        // energies below 1e-9 F0max·Lo are round-off
+        let scale = stored.max(flux(power)).max(column(Column::MassPower).map_or(0.0, flux)).max(1e-9 * self.max_isometric_force * self.optimal_length);
+        if !scale.is_finite() {
+            return None;
+        }
+        let (worst, at) = (0..rows)
+            .map(|i| ((work[i] - (tendon[i] - tendon[0]) - kinetic[i] - potential[i]).abs(), time[i]))
+            .fold((0.0, 0.0), |best, x| if x.0 > best.0 { x } else { best });
+        let relative = worst / scale;
+        if relative <= 0.05 {
+            return None;
+        }
+        let advice = match scenario.integrator {
+            Integrator::Euler { dt } => format!("the step dt = {} s is too large for this system; use a smaller dt (e.g. {} s) or the dopri45 integrator", format_number(dt), format_number(round_down(dt / 10.0))),
+            Integrator::Rk4 { dt } => format!("the step dt = {} s is too large for this system; use a smaller dt (e.g. {} s) or the dopri45 integrator", format_number(dt), format_number(round_down(dt / 10.0))),
+            Integrator::Dopri45 { tolerance, .. } => format!("the tolerance {} is too loose for this system; use a smaller tolerance", format_number(tolerance)),
+        };
+        Some(format!(
+            "the results are inaccurate: the energy balance (muscle work = Δ tendon energy + kinetic + potential energy) is off by {} % of the energy exchanged at t = {} s; {advice}",
+            format_number(round_to(100.0 * relative, 2)),
+            format_number(round_to(at, 4))
+        ))
     }
 }

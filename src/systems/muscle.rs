@@ -71,7 +71,9 @@ impl MuscleModel {
             MuscleModel::Millard { muscle, excitation } => {
                 let (activation, fiber_length) = (y[0], if muscle.is_rigid() { 0.0 } else { y[1] });
                 let out = muscle.evaluate(activation, fiber_length, l_mt, v_mt, guess);
-                let cos_phi = out.pennation_angle.cos();
+                // cos φ from the geometry (square roots only), not cos(acos(·)): exact the same
+                // on every platform, where libm's cos and acos may round differently
+                let cos_phi = muscle.cos_pennation(out.fiber_length);
                 MuscleSample {
                     excitation: excitation.at(t),
                     activation: out.activation,
@@ -122,6 +124,7 @@ impl MuscleModel {
 /// 1. tendon force from tendon stretch, F_T = K_SE·ΔL_T (zero when slack);
 /// 2. muscle force = tendon force (no pennation, massless muscle);
 /// 3. shortening velocity from Hill's equation with isometric force α(t)·fL(L);
+///
 /// the caller then integrates L(t + Δt) = L − v·Δt.
 #[inline]
 fn course_sample(p: &CourseParams, t: f64, state: f64, l_mt: f64) -> MuscleSample {
