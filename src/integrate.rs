@@ -100,6 +100,26 @@ const P: [[f64; 4]; 7] = [
     [0.0, 40617522.0 / 29380423.0, -110615467.0 / 29380423.0, 69997945.0 / 29380423.0],
 ];
 
+/// The step-size factor 0.9·error^(−1/5), limited to [0.2, 5].
+///
+/// The fifth root is found with sqrt and Newton steps rather than `powf`, whose last bit differs
+/// between the native libm and wasm's, so native and wasm runs take identical steps.
+fn step_factor(error: f64) -> f64 {
+    // outside this range the limits apply: (0.9/5)^5 and (0.9/0.2)^5
+    if error <= 1.889568e-4 {
+        return 5.0;
+    }
+    if error >= 1845.28125 {
+        return 0.2;
+    }
+    // Newton on y^5 = error from error^(1/4), which lies on the convex side: monotone convergence
+    let mut root = error.sqrt().sqrt();
+    for _ in 0..8 {
+        root = 0.8 * root + 0.2 * error / (root * root * root * root);
+    }
+    (0.9 / root).clamp(0.2, 5.0)
+}
+
 /// An accepted Dormand–Prince step, kept for dense output on [t0, t0 + h].
 #[derive(Clone, Copy, Debug)]
 pub struct DopriStep {
@@ -203,7 +223,7 @@ impl Dopri45 {
                 error = 1e10;
             }
             // step-size controller with safety factor and growth limits
-            let factor = if error == 0.0 { 5.0 } else { (0.9 * error.powf(-0.2)).clamp(0.2, 5.0) };
+            let factor = step_factor(error);
             if error <= 1.0 {
                 self.stats.record(h);
                 self.next_step = if last && h < self.next_step { self.next_step } else { h * factor };
@@ -266,6 +286,16 @@ mod tests {
             y = step(&mut Test, i as f64 * h, &y, h, &mut stats);
         }
         error_at_one(&y)
+    }
+
+    #[test]
+    fn step_factor_is_the_fifth_root_law() {
+        for error in [2e-4, 1e-3, 0.1, 0.5, 1.0, 3.0, 100.0, 1800.0] {
+            let exact = 0.9 * f64::powf(error, -0.2);
+            assert!((step_factor(error) - exact).abs() < 1e-14 * exact, "{error}");
+        }
+        assert_eq!(step_factor(0.0), 5.0);
+        assert_eq!(step_factor(1e12), 0.2);
     }
 
     #[test]

@@ -186,11 +186,18 @@ impl Millard {
         (1.0 - sin_phi * sin_phi).sqrt()
     }
 
-    /// Fiber length for a rigid tendon at musculotendon length `l_mt` [m].
+    /// Fiber length for a rigid tendon at musculotendon length `l_mt` [m], at least the clamp.
     #[inline]
     pub fn rigid_fiber_length(&self, l_mt: f64) -> f64 {
+        self.rigid_path_fiber_length(l_mt).max(self.min_fiber_length)
+    }
+
+    /// The fiber length the path asks for with a rigid tendon, before the clamp [m].
+    #[inline]
+    fn rigid_path_fiber_length(&self, l_mt: f64) -> f64 {
+        // a path shorter than the slack tendon asks for a fiber of "negative" length: keep the sign
         let along_tendon = l_mt - self.params.tendon_slack_length;
-        (self.height * self.height + along_tendon * along_tendon).sqrt().max(self.min_fiber_length)
+        (self.height * self.height + along_tendon * along_tendon).sqrt().copysign(along_tendon)
     }
 
     /// Tendon force [N] at tendon length `tendon_length` [m].
@@ -238,8 +245,9 @@ impl Millard {
         let a = self.activation.clamp(activation);
         let beta = if self.damped() { p.fiber_damping } else { 0.0 };
 
-        // fiber geometry: from the state (elastic) or from the path (rigid)
-        let lf = if self.is_rigid() { self.rigid_fiber_length(l_mt) } else { fiber_length.max(self.min_fiber_length) };
+        // fiber geometry: from the state (elastic) or from the path (rigid), never below the clamp
+        let unclamped_lf = if self.is_rigid() { self.rigid_path_fiber_length(l_mt) } else { fiber_length };
+        let lf = unclamped_lf.max(self.min_fiber_length);
         let cos_phi = self.cos_pennation(lf);
         let norm_lf = lf / p.optimal_fiber_length;
         let fl = self.curves.active_force_length.value(norm_lf);
@@ -269,7 +277,7 @@ impl Millard {
         };
 
         // minimum-length clamp: a fiber at its shortest may not shorten further
-        let clamped = !self.is_rigid() && lf <= self.min_fiber_length && norm_v <= 0.0;
+        let clamped = unclamped_lf <= self.min_fiber_length && norm_v <= 0.0;
         let norm_v = if clamped { 0.0 } else { norm_v };
 
         let active = f0 * a * fl * fv;
@@ -397,36 +405,35 @@ impl Millard {
         let a = self.activation.clamp(activation);
         let p = &self.params;
         let target = weight / p.max_isometric_force;
+        // tendon: fT(l_T / l_ts) = weight / F0 (monotone above slack); rigid: the slack length
+        let (tendon_length, r_tendon, it_tendon) = if self.is_rigid() {
+            (p.tendon_slack_length, 0.0, 0)
+        } else {
+            let tendon_residual = |lt: f64| self.curves.tendon_force_length.value(lt / p.tendon_slack_length) - target;
+            match first_root(tendon_residual, p.tendon_slack_length, p.tendon_slack_length * 0.005, 20000) {
+                Some(root) => root,
+                None => {
+                    let residual = tendon_residual(p.tendon_slack_length) * p.max_isometric_force;
+                    return Equilibrium { status: EquilibriumStatus::Failed, fiber_length: self.min_fiber_length, musculotendon_length: p.tendon_slack_length, residual, iterations: 0 };
+                }
+            }
+        };
         // fiber: (a fL + fPE) cos φ = weight / F0, first root from the shortest fiber
         let fiber_residual = |lf: f64| {
             let norm_lf = lf / p.optimal_fiber_length;
             (a * self.curves.active_force_length.value(norm_lf) + self.curves.fiber_force_length.value(norm_lf)) * self.cos_pennation(lf) - target
         };
-        let Some((fiber_length, r_fiber, it_fiber)) = first_root(fiber_residual, self.min_fiber_length, p.optimal_fiber_length * 0.02, 2000) else {
-            let r = fiber_residual(self.min_fiber_length) * p.max_isometric_force;
-            let status = if r > 0.0 { EquilibriumStatus::AtFiberLengthBound } else { EquilibriumStatus::Failed };
-            return Equilibrium { status, fiber_length: self.min_fiber_length, musculotendon_length: 0.0, residual: r, iterations: 0 };
-        };
-        let along_fiber = fiber_length * self.cos_pennation(fiber_length);
-        if self.is_rigid() {
-            return Equilibrium {
-                status: EquilibriumStatus::Converged,
-                fiber_length,
-                musculotendon_length: p.tendon_slack_length + along_fiber,
-                residual: r_fiber * p.max_isometric_force,
-                iterations: it_fiber,
-            };
-        }
-        // tendon: fT(l_T / l_ts) = weight / F0 (monotone above slack)
-        let tendon_residual = |lt: f64| self.curves.tendon_force_length.value(lt / p.tendon_slack_length) - target;
-        let Some((tendon_length, r_tendon, it_tendon)) = first_root(tendon_residual, p.tendon_slack_length, p.tendon_slack_length * 0.005, 20000) else {
-            return Equilibrium { status: EquilibriumStatus::Failed, fiber_length, musculotendon_length: p.tendon_slack_length + along_fiber, residual: tendon_residual(p.tendon_slack_length), iterations: it_fiber };
+        let (status, fiber_length, r_fiber, it_fiber) = match first_root(fiber_residual, self.min_fiber_length, p.optimal_fiber_length * 0.02, 2000) {
+            Some((lf, r, it)) => (EquilibriumStatus::Converged, lf, r, it),
+            // the shortest fiber already pulls more than the weight: it starts at its clamp
+            None if fiber_residual(self.min_fiber_length) > 0.0 => (EquilibriumStatus::AtFiberLengthBound, self.min_fiber_length, fiber_residual(self.min_fiber_length), 0),
+            None => (EquilibriumStatus::Failed, self.min_fiber_length, fiber_residual(self.min_fiber_length), 0),
         };
         Equilibrium {
-            status: EquilibriumStatus::Converged,
+            status,
             fiber_length,
-            musculotendon_length: tendon_length + along_fiber,
-            residual: (r_fiber.abs() + r_tendon.abs()) * p.max_isometric_force,
+            musculotendon_length: tendon_length + fiber_length * self.cos_pennation(fiber_length),
+            residual: if status == EquilibriumStatus::Converged { (r_fiber.abs() + r_tendon.abs()) * p.max_isometric_force } else { r_fiber * p.max_isometric_force },
             iterations: it_fiber + it_tendon,
         }
     }

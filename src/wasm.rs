@@ -25,12 +25,14 @@ fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
         }
         return serde_json::from_str(&text).map_err(|e| js_error(crate::Error::Json { message: e.to_string() }));
     }
-    js_to_json(input, 0)
+    js_to_json(input, "", 0)
 }
 
-fn js_to_json(value: &JsValue, depth: usize) -> Result<Value, JsError> {
+/// Convert a JS value to JSON; `path` is the dotted field name, for messages.
+fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsError> {
+    let field = if path.is_empty() { "scenario" } else { path };
     if depth > 16 {
-        return Err(js_error("scenario is nested too deeply (more than 16 levels)"));
+        return Err(js_error(format!("{field} is nested too deeply (more than 16 levels)")));
     }
     if value.is_null() || value.is_undefined() {
         return Ok(Value::Null);
@@ -46,21 +48,26 @@ fn js_to_json(value: &JsValue, depth: usize) -> Result<Value, JsError> {
     if let Some(s) = value.as_string() {
         return Ok(Value::String(s));
     }
+    let child = |key: &str| if path.is_empty() { key.to_string() } else { format!("{path}.{key}") };
     if Array::is_array(value) {
         let array = Array::from(value);
-        return array.iter().map(|v| js_to_json(&v, depth + 1)).collect::<Result<Vec<_>, _>>().map(Value::Array);
+        return array.iter().enumerate().map(|(i, v)| js_to_json(&v, &child(&i.to_string()), depth + 1)).collect::<Result<Vec<_>, _>>().map(Value::Array);
     }
-    if value.is_object() {
+    if value.is_object() && !value.is_function() {
         let mut map = serde_json::Map::new();
         let entries = Object::entries(&Object::from(value.clone()));
         for entry in entries.iter() {
             let pair = Array::from(&entry);
             let key = pair.get(0).as_string().unwrap_or_default();
-            map.insert(key, js_to_json(&pair.get(1), depth + 1)?);
+            let converted = js_to_json(&pair.get(1), &child(&key), depth + 1)?;
+            map.insert(key, converted);
         }
         return Ok(Value::Object(map));
     }
-    Err(js_error("scenario must be an object or a JSON string"))
+    // BigInt, functions and symbols have no JSON form
+    let kind = value.js_typeof().as_string().unwrap_or_default();
+    let shown = if value.is_bigint() { format!("{}n", String::from(js_sys::BigInt::from(value.clone()).to_string(10).unwrap_or_default())) } else { format!("a {kind}") };
+    Err(js_error(format!("{field} = {shown} is not allowed: must be a number, string, boolean, null, array or object, not a {kind}")))
 }
 
 /// Run a scenario (a JS object or JSON text).

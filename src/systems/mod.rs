@@ -147,6 +147,8 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, State, Initialization
             let load = Load::Mass { mass, gravity };
             match &muscle {
                 MuscleModel::Course(_) => (load, lo + slack, Initialization::ReleasedAtTendonSlack),
+                // without weight nothing sets the hanging length: start as the horizontal mass does
+                MuscleModel::Millard { .. } if mass * gravity == 0.0 => (load, lo + slack, Initialization::Given),
                 MuscleModel::Millard { muscle, .. } => {
                     let a0 = initial_activation(scenario);
                     let eq = muscle.hanging_equilibrium(a0, mass * gravity);
@@ -161,7 +163,6 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, State, Initialization
                     if let Some((true, message)) = holding_note(muscle, a0, mass, gravity, &eq) {
                         return Err(Error::Numerical { message });
                     }
-                    let eq = at_clamp_hanging(muscle, mass * gravity, eq);
                     (load, eq.musculotendon_length, Initialization::Equilibrium(eq))
                 }
             }
@@ -251,34 +252,6 @@ fn holding_note(muscle: &Millard, activation: f64, mass: f64, gravity: f64, eq: 
             format_number(round_to(end, 4)),
         )))
     }
-}
-
-/// `hanging_equilibrium` reports a fiber held at its minimum-length clamp (the weight is below
-/// what the shortest fiber pulls) with no musculotendon length. Then the tendon alone carries
-/// the weight: l_MT = l_T(weight) + shortest fiber along the tendon.
-fn at_clamp_hanging(muscle: &Millard, weight: f64, eq: crate::musculotendon::Equilibrium) -> crate::musculotendon::Equilibrium {
-    if eq.status != EquilibriumStatus::AtFiberLengthBound || eq.musculotendon_length > 0.0 {
-        return eq;
-    }
-    let p = &muscle.params;
-    let along = muscle.min_fiber_length * muscle.cos_pennation(muscle.min_fiber_length);
-    let tendon_length = if muscle.is_rigid() {
-        p.tendon_slack_length
-    } else {
-        // fT rises monotonically above slack: bisection on the normalized tendon length
-        let target = weight / p.max_isometric_force;
-        let f = |x: f64| muscle.curves.tendon_force_length.value(x) - target;
-        let (mut low, mut high) = (1.0, 1.0 + p.tendon_strain_at_one_norm_force.max(1e-3));
-        while f(high) < 0.0 && high < 1e3 {
-            high = 1.0 + 2.0 * (high - 1.0);
-        }
-        for _ in 0..200 {
-            let mid = 0.5 * (low + high);
-            if f(mid) < 0.0 { low = mid } else { high = mid }
-        }
-        high * p.tendon_slack_length
-    };
-    crate::musculotendon::Equilibrium { fiber_length: muscle.min_fiber_length, musculotendon_length: tendon_length + along, ..eq }
 }
 
 /// `x` rounded to `digits` significant digits, for messages.
