@@ -42,6 +42,8 @@ pub struct Simulation {
     /// Velocity-solve counters.
     pub solver_iterations: u64,
     pub solver_max_iterations: u32,
+    /// The most recent sample and where it was taken.
+    last_sample: Option<(f64, State, MuscleSample)>,
 }
 
 impl Simulation {
@@ -57,6 +59,13 @@ impl Simulation {
     /// Evaluate the muscle at (t, y).
     #[inline]
     pub fn sample(&mut self, t: f64, y: &State) -> MuscleSample {
+        // a fixed-step driver asks twice for the same point: once for the output row, once for
+        // the next step's derivative
+        if let Some((ct, cy, cached)) = &self.last_sample {
+            if *ct == t && cy == y {
+                return *cached;
+            }
+        }
         let (l_mt, v_mt) = self.path(y);
         let sample = self.muscle.sample(t, &y[..self.load_index], l_mt, v_mt, self.velocity_guess);
         if let MuscleModel::Millard { muscle, .. } = &self.muscle {
@@ -64,6 +73,7 @@ impl Simulation {
         }
         self.solver_iterations += sample.iterations as u64;
         self.solver_max_iterations = self.solver_max_iterations.max(sample.iterations);
+        self.last_sample = Some((t, *y, sample));
         sample
     }
 
@@ -199,7 +209,7 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, State, Initialization
         y[load_index + 1] = 0.0;
     }
     let work_index = load_index + if matches!(load, Load::Mass { .. }) { 2 } else { 0 };
-    let simulation = Simulation { muscle, load, load_index, work_index, velocity_guess: 0.0, solver_iterations: 0, solver_max_iterations: 0 };
+    let simulation = Simulation { muscle, load, load_index, work_index, velocity_guess: 0.0, solver_iterations: 0, solver_max_iterations: 0, last_sample: None };
     Ok((simulation, y, init))
 }
 
@@ -590,17 +600,26 @@ impl Recorder {
     }
 
     fn finish(mut self, sim: &Simulation, scenario: &Scenario, stop: StopReason, integrator: &'static str, stats: StepStats, init: Initialization) -> Run {
-        let get = |c: Column, data: &Vec<Vec<f64>>, columns: &Vec<Column>| columns.iter().position(|&x| x == c).map(|i| data[i].clone());
-        let time = get(Column::Time, &self.data, &self.columns).unwrap_or_default();
-        let tendon_force = get(Column::TendonForce, &self.data, &self.columns).unwrap_or_default();
-        let muscle_force = get(Column::MuscleForce, &self.data, &self.columns).unwrap_or_default();
-        let power = get(Column::MusclePower, &self.data, &self.columns).unwrap_or_default();
-        let velocity = get(Column::MuscleVelocity, &self.data, &self.columns).unwrap_or_default();
-        let length = get(Column::MuscleLength, &self.data, &self.columns).unwrap_or_default();
-        let work = get(Column::MuscleWork, &self.data, &self.columns).unwrap_or_default();
-        let mass_power = get(Column::MassPower, &self.data, &self.columns);
-        let mass_velocity = get(Column::MassVelocity, &self.data, &self.columns);
-        let mass_position = get(Column::MassPosition, &self.data, &self.columns);
+        // the energy balance tells an inaccurate (too coarse) solution from a good one
+        if stop != StopReason::Unstable {
+            if let Some(note) = self.energy_balance_note(scenario) {
+                self.warn(note);
+            }
+        }
+        // borrow the columns the summary needs (taken out so warnings can still be added)
+        let data = std::mem::take(&mut self.data);
+        let columns = self.columns.clone();
+        let get = |c: Column| columns.iter().position(|&x| x == c).map(|i| data[i].as_slice());
+        let time = get(Column::Time).unwrap_or_default();
+        let tendon_force = get(Column::TendonForce).unwrap_or_default();
+        let muscle_force = get(Column::MuscleForce).unwrap_or_default();
+        let power = get(Column::MusclePower).unwrap_or_default();
+        let velocity = get(Column::MuscleVelocity).unwrap_or_default();
+        let length = get(Column::MuscleLength).unwrap_or_default();
+        let work = get(Column::MuscleWork).unwrap_or_default();
+        let mass_power = get(Column::MassPower);
+        let mass_velocity = get(Column::MassVelocity);
+        let mass_position = get(Column::MassPosition);
 
         let (peak_force_index, peak_tendon_force) = argmax(&tendon_force);
         let (peak_power_index, peak_muscle_power) = argmax(&power);
@@ -608,12 +627,6 @@ impl Recorder {
         let lo = self.optimal_length;
         let f0 = self.max_isometric_force;
 
-        // the energy balance tells an inaccurate (too coarse) solution from a good one
-        if stop != StopReason::Unstable {
-            if let Some(note) = self.energy_balance_note(scenario) {
-                self.warn(note);
-            }
-        }
         let clamped = self.clamps.iter().filter(|&&c| c).count();
         if clamped > 0 {
             self.warn(format!("the fiber reached its minimum length in {clamped} samples and was held there"));
@@ -671,7 +684,7 @@ impl Recorder {
             initialization: init,
             warnings: self.warnings,
         };
-        Run { columns: self.columns, data: self.data, summary }
+        Run { columns, data, summary }
     }
 }
 
