@@ -8,11 +8,14 @@
 //! Outside its domain the curve continues as the straight line through its end point with
 //! its end slope (again C2, since the curvature at the end is zero).
 //!
-//! Evaluation at `x` finds the segment from its x knots, solves `x(u) = x` for `u` by Halley's
-//! method (Newton's with a second-derivative correction) safeguarded by bisection, and then
-//! evaluates `y(u)` and its derivatives. The iteration starts from cubic Hermite interpolation
-//! of the exact inverse `u(x)` between `u = 0, ½, 1` (values and slopes `1/x'(u)` there, nothing
-//! fitted). Nothing is allocated at evaluation.
+//! Evaluation at `x` finds the segment from its x knots and solves `x(u) = x` for `u`, then
+//! evaluates `y(u)` and its derivatives. The solve starts from an estimate of the exact inverse
+//! `u(x)`: on each eighth of `u`, the quintic Hermite interpolant of `u(x)` between the piece's
+//! ends (value, slope `1/x'` and second derivative `−x''/x'³` there; nothing fitted). One step
+//! of Householder's fourth-order method (Halley's with a third-derivative term) from there is
+//! exact to ~1e-17 in `u`. A step larger than the piece's error bound allows, or a NaN, falls
+//! back to Halley's method safeguarded by bisection. The polynomials are evaluated in power
+//! form by Estrin's scheme. Nothing is allocated at evaluation.
 
 /// Maps OpenSim's user curviness in `[0, 1]` to the control-point fraction `0.1 + 0.8·curviness`
 /// (`SmoothSegmentedFunctionFactory::scaleCurviness`).
@@ -71,212 +74,455 @@ fn bernstein_to_power(p: &[f64; 6]) -> [f64; 6] {
     ]
 }
 
-/// `(p(u), p'(u), p''(u))` of a quintic in power form, by Horner's scheme.
+/// `p(u)` of a polynomial in power form (coefficient of `u^k` at index `k`), by Horner's scheme.
 #[inline(always)]
-fn poly5_d2(a: &[f64; 6], u: f64) -> (f64, f64, f64) {
-    let mut p = a[5];
-    let mut d1 = 0.0;
-    let mut d2 = 0.0;
-    for k in (0..5).rev() {
-        d2 = d2 * u + 2.0 * d1;
-        d1 = d1 * u + p;
-        p = p * u + a[k];
-    }
-    (p, d1, d2)
-}
-
-/// `(p(u), p'(u))` of a quintic in power form.
-#[inline(always)]
-fn poly5_d1(a: &[f64; 6], u: f64) -> (f64, f64) {
-    let mut p = a[5];
-    let mut d1 = 0.0;
-    for k in (0..5).rev() {
-        d1 = d1 * u + p;
-        p = p * u + a[k];
-    }
-    (p, d1)
-}
-
-/// `p(u)` of a quintic in power form.
-#[inline(always)]
-fn poly5(a: &[f64; 6], u: f64) -> f64 {
-    let mut p = a[5];
-    for k in (0..5).rev() {
+fn horner<const N: usize>(a: &[f64; N], u: f64) -> f64 {
+    let mut p = a[N - 1];
+    for k in (0..N - 1).rev() {
         p = p * u + a[k];
     }
     p
 }
 
-/// Stop once a Halley step is this small: the error after it is then of order K·step³
-/// (K ~ (x''/2x')² ~ 10 for these segments), far below the 1e-14 target.
+/// A quintic `p(u)` in power form with the polynomials of its Taylor coefficients at u,
+/// `p'(u)`, `p''(u)/2` and `p'''(u)/6`, each with its own coefficients so that they evaluate as
+/// independent short dependency chains (Estrin's scheme; the compiler shares u² and u⁴).
+#[derive(Clone, Copy, Debug)]
+struct Quintic {
+    p: [f64; 6],
+    d1: [f64; 5],
+    /// ½·p''
+    h2: [f64; 4],
+    /// ⅙·p'''
+    t3: [f64; 3],
+}
+
+impl Quintic {
+    fn new(p: [f64; 6]) -> Self {
+        Quintic {
+            p,
+            d1: [p[1], 2.0 * p[2], 3.0 * p[3], 4.0 * p[4], 5.0 * p[5]],
+            h2: [p[2], 3.0 * p[3], 6.0 * p[4], 10.0 * p[5]],
+            t3: [p[3], 4.0 * p[4], 10.0 * p[5]],
+        }
+    }
+
+    #[inline(always)]
+    fn value(&self, u: f64) -> f64 {
+        let a = &self.p;
+        let u2 = u * u;
+        ((a[0] + a[1] * u) + u2 * (a[2] + a[3] * u)) + (u2 * u2) * (a[4] + a[5] * u)
+    }
+
+    /// `c − (p(u) − p(0))`.
+    #[inline(always)]
+    fn residual(&self, c: f64, u: f64) -> f64 {
+        let a = &self.p;
+        let u2 = u * u;
+        ((c - a[1] * u) - u2 * (a[2] + a[3] * u)) - (u2 * u2) * (a[4] + a[5] * u)
+    }
+
+    #[inline(always)]
+    fn slope(&self, u: f64) -> f64 {
+        let a = &self.d1;
+        let u2 = u * u;
+        ((a[0] + a[1] * u) + u2 * (a[2] + a[3] * u)) + (u2 * u2) * a[4]
+    }
+
+    /// ½·p''(u)
+    #[inline(always)]
+    fn half_curvature(&self, u: f64) -> f64 {
+        let a = &self.h2;
+        (a[0] + a[1] * u) + (u * u) * (a[2] + a[3] * u)
+    }
+
+    #[inline(always)]
+    fn curvature(&self, u: f64) -> f64 {
+        2.0 * self.half_curvature(u)
+    }
+
+    /// ⅙·p'''(u)
+    #[inline(always)]
+    fn third_taylor(&self, u: f64) -> f64 {
+        let a = &self.t3;
+        (a[0] + a[1] * u) + (u * u) * a[2]
+    }
+
+    /// p''''(u)/24
+    fn fourth_taylor(&self, u: f64) -> f64 {
+        self.p[4] + 5.0 * self.p[5] * u
+    }
+}
+
+/// Pieces (equal intervals of u) of each segment's initial estimate of u(x); the first half
+/// are solved on the segment's left side, the second half on its right side.
+const PIECES: usize = 8;
+/// Their width in u.
+const PIECE_U: f64 = 1.0 / PIECES as f64;
+/// Bound on the error in the parameter that the one-step solve may leave (about the rounding
+/// of x(t) itself).
+const STEP_ERROR_TOL: f64 = 1e-15;
+/// Largest one-step correction ever accepted.
+const MAX_STEP: f64 = 1e-3;
+/// Stop the safeguarded iteration once a Halley step is this small: the error after it is then
+/// of order K·step³ (K = |x''²/(4x'²) − x'''/(6x')| ≤ ~10 for these segments).
 const STEP_TOL: f64 = 1e-6;
-/// Stop bisecting once the bracket on u is this narrow.
+/// Stop bisecting once the bracket on the parameter is this narrow.
 const BRACKET_TOL: f64 = 1e-15;
 /// Iteration cap; bisection alone needs about 50 halvings of [0, 1].
 const MAX_ITER: usize = 100;
 
-/// Cubic Hermite estimate of the inverse u(x) on half a segment, from `u = u0` to `u0 + ½`.
+/// One side of a segment: its x and y in the parameter measured from one end, `t = u` from
+/// the left knot or `t = 1 − u` from the right one, with x measured from that end towards the
+/// other, `X(t) = x − x_lo` or `x_hi − x` (so X(0) = 0 and X increases). A side serves the
+/// half of the segment at its end, `t ≤ ½`, where the power form is well conditioned (its
+/// terms shrink like t^k and round to a few ulps of the half's width).
 #[derive(Clone, Copy, Debug)]
-struct HalfGuess {
-    x0: f64,
-    inv_width: f64,
-    u0: f64,
-    /// u ≈ u0 + ½·t·(m0 + t·(k2 + t·k3)), t = (x − x0)·inv_width
-    m0: f64,
-    k2: f64,
-    k3: f64,
-}
-
-impl HalfGuess {
-    fn new(cx: &[f64; 6], x0: f64, x1: f64, u0: f64) -> Self {
-        // end slopes in units of the half's normalized t: dt/du = 2·x'(u)/(x1 − x0); kept in
-        // [0, 3] so the estimate is monotone
-        let width = x1 - x0;
-        let inv_width = if width > 0.0 { 1.0 / width } else { 0.0 };
-        let slope = |u: f64| -> f64 {
-            let dxdu = poly5_d1(cx, u).1;
-            if dxdu > 0.0 {
-                (2.0 * width / dxdu).clamp(0.0, 3.0)
-            } else {
-                0.0
-            }
-        };
-        let m0 = slope(u0);
-        let m1 = slope(u0 + 0.5);
-        // g(t) = m0 (t³ − 2t² + t) + (3t² − 2t³) + m1 (t³ − t²)
-        HalfGuess {
-            x0,
-            inv_width,
-            u0,
-            m0,
-            k2: 3.0 - 2.0 * m0 - m1,
-            k3: m0 + m1 - 2.0,
-        }
-    }
-
-    #[inline]
-    fn estimate(&self, x: f64) -> f64 {
-        let t = ((x - self.x0) * self.inv_width).clamp(0.0, 1.0);
-        (self.u0 + 0.5 * (t * (self.m0 + t * (self.k2 + t * self.k3)))).clamp(0.0, 1.0)
-    }
-}
-
-#[derive(Clone, Copy, Debug)]
-struct Segment {
-    /// x at u = 0 and u = 1
-    x_lo: f64,
-    x_hi: f64,
-    /// power-basis coefficients of x(u) − x_lo (relative to the left knot, so that the residual
-    /// of the u-solve is computed to the segment's width, not to |x|) and of y(u)
-    cx: [f64; 6],
-    cy: [f64; 6],
-    /// coefficients of the antiderivative ∫_0^u y(s) x'(s) ds (degree 10, no constant term)
+struct Side {
+    /// the end the side is measured from (x_lo or x_hi)
+    x_end: f64,
+    /// dx/dX: 1 on the left side, −1 on the right
+    dir: f64,
+    /// X(t), in power form with its Taylor polynomials (X(0) = 0)
+    x: Quintic,
+    /// y(t)
+    y: Quintic,
+    /// coefficients of ∫_0^t y·X' dt (degree 10, no constant term): ∫ y dx from the end to x(t),
+    /// in the direction of X
     ci: [f64; 11],
-    /// initial estimate of u(x): on each half, [0, ½] and [½, 1], the cubic Hermite
-    /// interpolant of the exact inverse at its ends (values and slopes 1/x'(u))
-    guess: [HalfGuess; 2],
-    /// x(½) − x_lo, where the halves meet
-    x_mid: f64,
-    /// ∫ y dx from the curve's left end to x_lo
-    cum_integral: f64,
+    /// ∫ y dx from x_lo to the side's end (0 on the left, the segment's integral on the right)
+    integral_base: f64,
 }
 
-impl Segment {
-    fn new(px: &[f64; 6], py: &[f64; 6]) -> Self {
-        let mut cx = bernstein_to_power(px);
-        cx[0] = 0.0;
-        let cy = bernstein_to_power(py);
-
-        // integrand y(u)·x'(u): degree 5 × degree 4 = degree 9
-        let mut dx = [0.0; 5];
-        for k in 0..5 {
-            dx[k] = (k + 1) as f64 * cx[k + 1];
-        }
+impl Side {
+    /// The side with control points `px`, `py` ordered from its end, whose x grows (dir 1) or
+    /// falls (dir −1) away from it.
+    fn new(px: [f64; 6], py: [f64; 6], dir: f64) -> Self {
+        let x_end = px[0];
+        let x = Quintic::new(bernstein_to_power(&px.map(|p| dir * (p - x_end))));
+        let y = Quintic::new(bernstein_to_power(&py));
+        // integrand y(t)·X'(t): degree 5 × degree 4 = degree 9
         let mut prod = [0.0; 10];
         for i in 0..6 {
             for j in 0..5 {
-                prod[i + j] += cy[i] * dx[j];
+                prod[i + j] += y.p[i] * x.d1[j];
             }
         }
         let mut ci = [0.0; 11];
         for m in 0..10 {
             ci[m + 1] = prod[m] / (m + 1) as f64;
         }
+        Side {
+            x_end,
+            dir,
+            x,
+            y,
+            ci,
+            integral_base: 0.0,
+        }
+    }
 
-        // halves in the relative coordinate x − x_lo
-        let x_mid = poly5(&cx, 0.5);
-        let guess = [
-            HalfGuess::new(&cx, 0.0, x_mid, 0.0),
-            HalfGuess::new(&cx, x_mid, px[5] - px[0], 0.5),
+    /// ∫_0^t y·X' dt.
+    #[inline]
+    fn integral_to(&self, t: f64) -> f64 {
+        horner(&self.ci, t)
+    }
+
+    /// X for absolute x.
+    #[inline(always)]
+    fn local_x(&self, x: f64) -> f64 {
+        self.dir * (x - self.x_end)
+    }
+}
+
+/// One piece of a segment's initial estimate of the parameter t of its side, between
+/// absolute `x0` and the next piece: the quintic Hermite interpolant of the exact inverse t(x)
+/// between the piece's ends (its value, slope and second derivative there, from X'(t) and
+/// X''(t)), as a quintic in `d = x − x0`. Nothing is fitted.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+struct Piece {
+    /// x at the piece's left end (absolute)
+    x0: f64,
+    /// t ≈ Σ c[k]·d^k
+    c: [f64; 6],
+    /// largest correction of the estimate that [`Segment::solve_on`] accepts from its one
+    /// step; 0 where X' is not safely positive
+    max_step: f64,
+}
+
+impl Piece {
+    /// The piece of `side` from absolute `x0` (at parameter `t0`) to `x1` (at `t1`).
+    fn new(side: &Side, x0: f64, x1: f64, t0: f64, t1: f64) -> Self {
+        let x = &side.x;
+        let width = x1 - x0;
+        let span = (t1 - t0).abs();
+        // the normalized inverse s(τ) = (t − t0)/(t1 − t0), τ = (x − x0)/width, at an end:
+        // with dt/dx = dir/X' and d²t/dx² = −X''/X'³, ds/dτ = width/(span·X') and
+        // d²s/dτ² = −dir·width²·X''/(span·X'³); an end where X' (nearly) vanishes (a
+        // degenerate segment) gets the secant's slope and no curvature
+        let ends = |t: f64| -> (f64, f64) {
+            let dxdt = x.slope(t);
+            if width > 0.0 && dxdt > 1e-3 * width / span {
+                let m = width / (span * dxdt);
+                (
+                    m,
+                    -side.dir * m * m * m * span * span * x.curvature(t) / width,
+                )
+            } else {
+                (1.0, 0.0)
+            }
+        };
+        let (m0, q0) = ends(t0);
+        let (m1, q1) = ends(t1);
+        // s(τ) with s(0) = 0, s(1) = 1, s'(0, 1) = m0, m1, s''(0, 1) = q0, q1
+        let s = [
+            0.0,
+            m0,
+            0.5 * q0,
+            10.0 - 6.0 * m0 - 4.0 * m1 - 1.5 * q0 + 0.5 * q1,
+            -15.0 + 8.0 * m0 + 7.0 * m1 + 1.5 * q0 - q1,
+            6.0 - 3.0 * m0 - 3.0 * m1 - 0.5 * q0 + 0.5 * q1,
         ];
+        // t = t0 + (t1 − t0)·s(d/width)
+        let inv_width = if width > 0.0 { 1.0 / width } else { 0.0 };
+        let mut c = [t0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mut scale = t1 - t0;
+        for k in 1..6 {
+            scale *= inv_width;
+            c[k] = s[k] * scale;
+        }
+
+        // The step of `Segment::solve_on` from an estimate off by e leaves the error
+        // (c4 − 2c2·c3 + c2³)·e⁴ + 4(c5 − 2c2·c4 − c3² + 3c2²·c3 − c2⁴)·e⁵ + …, c_k = f_k/f1
+        // with f_k = X⁽ᵏ⁾(t)/k!. Bound the two coefficients term by term at the piece's ends
+        // and middle, times 4 for their variation in between (K4, K5), and accept a step
+        // e ≤ MAX_STEP while (K4 + MAX_STEP·K5)·e⁴ ≤ STEP_ERROR_TOL. (Only IEEE-exact
+        // operations here, so the bound is the same on every platform.)
+        let mut k4: f64 = 0.0;
+        let mut k5: f64 = 0.0;
+        let mut positive = true;
+        for t in [t0, 0.5 * (t0 + t1), t1] {
+            let f1 = x.slope(t);
+            if !(f1 > 1e-3 * width / span) {
+                positive = false;
+                break;
+            }
+            let c2 = (x.half_curvature(t) / f1).abs();
+            let c3 = (x.third_taylor(t) / f1).abs();
+            let c4 = (x.fourth_taylor(t) / f1).abs();
+            let c5 = (x.p[5] / f1).abs();
+            k4 = k4.max(c4 + 2.0 * c2 * c3 + c2 * c2 * c2);
+            k5 = k5
+                .max(4.0 * (c5 + 2.0 * c2 * c4 + c3 * c3 + 3.0 * c2 * c2 * c3 + c2 * c2 * c2 * c2));
+        }
+        let k = 4.0 * (k4 + MAX_STEP * k5);
+        let max_step = if !positive {
+            0.0
+        } else if k > 0.0 {
+            (STEP_ERROR_TOL / k).sqrt().sqrt().min(MAX_STEP)
+        } else {
+            MAX_STEP
+        };
+        Piece { x0, c, max_step }
+    }
+
+    /// The estimate of t at absolute `x` in the piece.
+    #[inline(always)]
+    fn estimate(&self, x: f64) -> f64 {
+        let c = &self.c;
+        let d = x - self.x0;
+        let d2 = d * d;
+        ((c[0] + c[1] * d) + d2 * (c[2] + c[3] * d)) + (d2 * d2) * (c[4] + c[5] * d)
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    /// the initial estimate of the parameter, on each eighth of u
+    pieces: [Piece; PIECES],
+    /// x where the pieces meet (at u = ⅛, ¼, …, ⅞; absolute)
+    x_split: [f64; PIECES - 1],
+    /// the segment from its left end (u ≤ ½) and from its right end (u ≥ ½)
+    sides: [Side; 2],
+    /// x at u = 0 and u = 1
+    x_lo: f64,
+    x_hi: f64,
+    /// ∫ y dx over the segment
+    integral: f64,
+    /// ∫ y dx from the curve's left end to x_lo
+    cum_integral: f64,
+}
+
+impl Segment {
+    fn new(px: &[f64; 6], py: &[f64; 6]) -> Self {
+        let rev = |p: &[f64; 6]| [p[5], p[4], p[3], p[2], p[1], p[0]];
+        let left = Side::new(*px, *py, 1.0);
+        let mut right = Side::new(rev(px), rev(py), -1.0);
+        let integral = left.integral_to(0.5) + right.integral_to(0.5);
+        right.integral_base = integral;
+        let sides = [left, right];
+
+        // the pieces' ends, each from the side it belongs to (the middle from the left)
+        let half = PIECES / 2;
+        let node = |k: usize| -> f64 {
+            let u = k as f64 * PIECE_U;
+            if k <= half {
+                px[0] + left.x.value(u)
+            } else {
+                px[5] - right.x.value(1.0 - u)
+            }
+        };
+        let pieces: [Piece; PIECES] = std::array::from_fn(|k| {
+            let (u0, u1) = (k as f64 * PIECE_U, (k + 1) as f64 * PIECE_U);
+            if k < half {
+                Piece::new(&sides[0], node(k), node(k + 1), u0, u1)
+            } else {
+                Piece::new(&sides[1], node(k), node(k + 1), 1.0 - u0, 1.0 - u1)
+            }
+        });
+        let x_split: [f64; PIECES - 1] = std::array::from_fn(|k| pieces[k + 1].x0);
 
         Segment {
+            pieces,
+            x_split,
+            sides,
             x_lo: px[0],
             x_hi: px[5],
-            cx,
-            cy,
-            ci,
-            guess,
-            x_mid,
+            integral,
             cum_integral: 0.0,
         }
     }
 
-    /// ∫_0^u y(s) x'(s) ds.
-    #[inline]
-    fn integral_to(&self, u: f64) -> f64 {
-        let mut p = self.ci[10];
-        for k in (0..10).rev() {
-            p = p * u + self.ci[k];
+    /// Solves x(t) = x on the side of piece `k` (in the piece; x absolute) from the piece's
+    /// estimate (error ≲ 2e-5 on these segments) by one step of [`Side::householder_step`]. The
+    /// step is accepted while it is no larger than the piece's `max_step`, below which its
+    /// error bound is under [`STEP_ERROR_TOL`]; a larger step or NaN (a poor estimate, a
+    /// vanishing X') hands over to [`Side::solve_slow`].
+    #[inline(always)]
+    fn solve_on(&self, k: usize, x: f64) -> (&Side, f64) {
+        let piece = &self.pieces[k];
+        let side = &self.sides[k / (PIECES / 2)];
+        let t0 = piece.estimate(x);
+        let local = side.local_x(x);
+        let step = side.householder_step(local, t0);
+        // (NaN fails the comparison and falls through)
+        if step.abs() <= piece.max_step {
+            (side, t0 + step)
+        } else {
+            (side, side.solve_slow(local, t0, step, piece.max_step))
         }
-        p
     }
 
-    /// Solves x(u) = x for u ∈ [0, 1] (x within this segment's knots): Halley's method
-    /// (Newton's with the second derivative, cubically convergent) inside a shrinking bracket,
-    /// bisecting whenever a step would leave it.
-    #[inline]
-    fn solve_u(&self, x: f64) -> f64 {
-        let x = x - self.x_lo;
-        let half = &self.guess[(x > self.x_mid) as usize];
-        let mut u = half.estimate(x);
+    /// The side serving absolute x (within this segment's knots) and x's parameter on it,
+    /// from the piece holding x (binary search of the splits). Written as branches rather than
+    /// as an index so that the piece's data need not wait for the comparisons.
+    #[inline(always)]
+    fn solve(&self, x: f64) -> (&Side, f64) {
+        let s = &self.x_split;
+        let at = |k: usize| self.solve_on(k, x);
+        if x <= s[3] {
+            if x <= s[1] {
+                if x <= s[0] {
+                    at(0)
+                } else {
+                    at(1)
+                }
+            } else if x <= s[2] {
+                at(2)
+            } else {
+                at(3)
+            }
+        } else if x <= s[5] {
+            if x <= s[4] {
+                at(4)
+            } else {
+                at(5)
+            }
+        } else if x <= s[6] {
+            at(6)
+        } else {
+            at(7)
+        }
+    }
+}
+
+impl Side {
+    /// One step of Householder's fourth-order method for X(t) = `x` from t: with g = x − X(t)
+    /// and the Taylor coefficients f_k = X⁽ᵏ⁾(t)/k!, the step g·D2/D3, D2 = f1² + g·f2,
+    /// D3 = f1³ + 2g·f1·f2 + g²·f3 (to the root of the Padé approximant of X(t + δ) − x). From
+    /// a t off by e it leaves an error of order e⁴ (see [`Piece::new`]).
+    #[inline(always)]
+    fn householder_step(&self, x: f64, t: f64) -> f64 {
+        let g = self.x.residual(x, t);
+        let f1 = self.x.slope(t);
+        let f2 = self.x.half_curvature(t);
+        let f3 = self.x.third_taylor(t);
+        let gf2 = g * f2;
+        let d2 = f1 * f1 + gf2;
+        let d3 = f1 * (d2 + gf2) + (g * g) * f3;
+        g * d2 / d3
+    }
+
+    /// The solve when the first step from the estimate `t` was `step`, too large for the
+    /// piece's `max_step` (or NaN): a second step from there if the first was moderate, and
+    /// accepted on the same terms; otherwise the safeguarded iteration.
+    #[cold]
+    #[inline(never)]
+    fn solve_slow(&self, x: f64, t: f64, step: f64, max_step: f64) -> f64 {
+        if step.abs() <= MAX_STEP {
+            let t1 = t + step;
+            let step1 = self.householder_step(x, t1);
+            if step1.abs() <= max_step {
+                return t1 + step1;
+            }
+        }
+        self.solve_safeguarded(x, t)
+    }
+
+    /// Halley's method for X(t) = `x` inside a shrinking bracket, bisecting whenever a step
+    /// would leave it, from the estimate `t`.
+    #[inline(never)]
+    fn solve_safeguarded(&self, x: f64, t: f64) -> f64 {
+        let mut t = if t >= 0.0 && t <= 1.0 { t } else { 0.5 };
         let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
         for _ in 0..MAX_ITER {
-            let (xu, d1, d2) = poly5_d2(&self.cx, u);
-            let f = xu - x;
+            let f = self.x.value(t) - x;
+            let d1 = self.x.slope(t);
+            let d2 = self.x.curvature(t);
             if f == 0.0 {
-                return u;
+                return t;
             }
-            // x(u) increases with u, so the sign of f tells which side the root is on
+            // X(t) increases with t, so the sign of f tells which side the root is on
             if f < 0.0 {
-                lo = u;
+                lo = t;
             } else {
-                hi = u;
+                hi = t;
             }
-            // Halley: du = −f·x' / (x'² − ½·f·x''), Newton's −f/x' if that denominator fails
+            // Halley: dt = −f·X' / (X'² − ½·f·X''), Newton's −f/X' if that denominator fails
             let den = d1 * d1 - 0.5 * f * d2;
             let next = if den > 0.0 {
-                u - f * d1 / den
+                t - f * d1 / den
             } else if d1 > 0.0 {
-                u - f / d1
+                t - f / d1
             } else {
                 f64::NAN
             };
             // (a converged step may round onto the bracket end it started from)
             if next >= lo && next <= hi {
-                let step = next - u;
-                u = next;
+                let step = next - t;
+                t = next;
                 if step.abs() <= STEP_TOL {
                     break;
                 }
             } else {
-                u = 0.5 * (lo + hi);
+                t = 0.5 * (lo + hi);
                 if hi - lo <= BRACKET_TOL {
                     break;
                 }
             }
         }
-        u
+        t
     }
 }
 
@@ -316,7 +562,7 @@ impl QuinticBezierCurve {
         let mut cum = 0.0;
         for s in segments.iter_mut() {
             s.cum_integral = cum;
-            cum += s.integral_to(1.0);
+            cum += s.integral;
         }
         QuinticBezierCurve {
             x_left: ctrl_x[0][0],
@@ -346,16 +592,15 @@ impl QuinticBezierCurve {
         Self::from_segments(&cx, &cy, points[0].2, points[n].2)
     }
 
-    /// Returns the segment holding `x` (in the domain) and its parameter u.
-    #[inline]
-    fn locate(&self, x: f64) -> (&Segment, f64) {
-        let last = self.segments.len() - 1;
-        let mut i = 0;
-        while i < last && x > self.segments[i].x_hi {
-            i += 1;
-        }
-        let s = &self.segments[i];
-        (s, s.solve_u(x))
+    /// The segment holding `x` (in the domain), the side of it serving x and x's parameter
+    /// on that side.
+    #[inline(always)]
+    fn locate(&self, x: f64) -> (&Segment, &Side, f64) {
+        // (x is in the domain: the last segment takes whatever lies beyond the others)
+        let (last, rest) = self.segments.split_last().expect("at least one segment");
+        let s = rest.iter().find(|s| x <= s.x_hi).unwrap_or(last);
+        let (side, t) = s.solve(x);
+        (s, side, t)
     }
 
     #[inline]
@@ -364,10 +609,11 @@ impl QuinticBezierCurve {
     }
 
     /// The curve's value at `x`.
+    #[inline]
     pub fn value(&self, x: f64) -> f64 {
         if self.in_domain(x) {
-            let (s, u) = self.locate(x);
-            poly5(&s.cy, u)
+            let (_, side, t) = self.locate(x);
+            side.y.value(t)
         } else if x < self.x_left {
             self.y_left + self.slope_left * (x - self.x_left)
         } else {
@@ -376,18 +622,21 @@ impl QuinticBezierCurve {
     }
 
     /// dy/dx at `x`.
+    #[inline]
     pub fn derivative(&self, x: f64) -> f64 {
         self.value_and_derivative(x).1
     }
 
     /// `(y, dy/dx)` at `x` from one solve for u.
+    #[inline]
     pub fn value_and_derivative(&self, x: f64) -> (f64, f64) {
         if self.in_domain(x) {
-            let (s, u) = self.locate(x);
-            let (_, dxdu) = poly5_d1(&s.cx, u);
-            let (y, dydu) = poly5_d1(&s.cy, u);
-            // x'(u) > 0 on increasing segments; a degenerate zero gives a flat slope
-            let dydx = if dxdu != 0.0 { dydu / dxdu } else { 0.0 };
+            let (_, side, t) = self.locate(x);
+            let dxdt = side.x.slope(t);
+            let y = side.y.value(t);
+            let dydt = side.dir * side.y.slope(t);
+            // X'(t) > 0 on increasing segments; a degenerate zero gives a flat slope
+            let dydx = if dxdt != 0.0 { dydt / dxdt } else { 0.0 };
             (y, dydx)
         } else if x < self.x_left {
             (
@@ -410,13 +659,18 @@ impl QuinticBezierCurve {
     /// `(y, dy/dx, d²y/dx²)` at `x` from one solve for u.
     pub fn value_and_derivatives(&self, x: f64) -> (f64, f64, f64) {
         if self.in_domain(x) {
-            let (s, u) = self.locate(x);
-            let (_, dx, ddx) = poly5_d2(&s.cx, u);
-            let (y, dy, ddy) = poly5_d2(&s.cy, u);
+            let (_, side, t) = self.locate(x);
+            let (dx, ddx) = (side.x.slope(t), side.x.curvature(t));
+            let (y, dy, ddy) = (side.y.value(t), side.y.slope(t), side.y.curvature(t));
             if dx != 0.0 {
                 let inv = 1.0 / dx;
-                // d²y/dx² = (y'' x' − y' x'') / x'³
-                (y, dy * inv, (ddy * dx - dy * ddx) * inv * inv * inv)
+                // dy/dx = dir·y'/X' and d²y/dx² = (y'' X' − y' X'') / X'³ (with ' = d/dt;
+                // x = x_end + dir·X, dir = ±1)
+                (
+                    y,
+                    (side.dir * dy) * inv,
+                    (ddy * dx - dy * ddx) * inv * inv * inv,
+                )
             } else {
                 (y, 0.0, 0.0)
             }
@@ -431,8 +685,8 @@ impl QuinticBezierCurve {
     /// domain it is the integral of the linear extrapolation.
     pub fn integral(&self, x: f64) -> f64 {
         if self.in_domain(x) {
-            let (s, u) = self.locate(x);
-            s.cum_integral + s.integral_to(u)
+            let (s, side, t) = self.locate(x);
+            s.cum_integral + (side.integral_base + side.dir * side.integral_to(t))
         } else if x < self.x_left {
             let d = x - self.x_left;
             d * (self.y_left + 0.5 * self.slope_left * d)
