@@ -9,13 +9,17 @@
 //! its end slope (again C2, since the curvature at the end is zero).
 //!
 //! Evaluation at `x` finds the segment from its x knots and solves `x(u) = x` for `u`, then
-//! evaluates `y(u)` and its derivatives. The solve starts from an estimate of the exact inverse
-//! `u(x)`: on each eighth of `u`, the quintic Hermite interpolant of `u(x)` between the piece's
-//! ends (value, slope `1/x'` and second derivative `−x''/x'³` there; nothing fitted). One step
-//! of Householder's fourth-order method (Halley's with a third-derivative term) from there is
-//! exact to ~1e-17 in `u`. A step larger than the piece's error bound allows, or a NaN, falls
-//! back to Halley's method safeguarded by bisection. The polynomials are evaluated in power
-//! form by Estrin's scheme. Nothing is allocated at evaluation.
+//! evaluates `y(u)` and its derivatives. Each half of a segment is handled in the parameter
+//! measured from its own end (`u` from the left knot, `1 − u` from the right one), in power
+//! form about that end, where the power form is well conditioned; the coefficients come from
+//! the control points by exact algebra. The solve starts from an estimate of the exact inverse:
+//! on each eighth of `u`, the quintic Hermite interpolant of the parameter as a function of x
+//! between the piece's ends (value, slope `1/x'` and second derivative `−x''/x'³` there;
+//! nothing fitted). One step of Householder's fourth-order method (Halley's with a
+//! third-derivative term) from there is exact to ~1e-17 in the parameter. A step larger than
+//! the piece's error bound allows, or a NaN, gets a second step or falls back to Halley's
+//! method safeguarded by bisection. The polynomials are evaluated by Estrin's scheme. Nothing
+//! is allocated at evaluation.
 
 /// Maps OpenSim's user curviness in `[0, 1]` to the control-point fraction `0.1 + 0.8·curviness`
 /// (`SmoothSegmentedFunctionFactory::scaleCurviness`).
@@ -154,8 +158,8 @@ impl Quintic {
     }
 }
 
-/// Pieces (equal intervals of u) of each segment's initial estimate of u(x); the first half
-/// are solved on the segment's left side, the second half on its right side.
+/// Pieces (equal intervals of u) of each segment's initial estimate of its parameter; the
+/// first half are solved on the segment's left side, the second half on its right side.
 const PIECES: usize = 8;
 /// Their width in u.
 const PIECE_U: f64 = 1.0 / PIECES as f64;
@@ -251,30 +255,49 @@ struct Piece {
     max_step: f64,
 }
 
+/// X's Taylor coefficients f_k = X⁽ᵏ⁾(t)/k! (k = 1…4) at one parameter value.
+#[derive(Clone, Copy, Debug)]
+struct Taylor {
+    f: [f64; 4],
+}
+
+impl Taylor {
+    fn at(x: &Quintic, t: f64) -> Self {
+        Taylor {
+            f: [
+                x.slope(t),
+                x.half_curvature(t),
+                x.third_taylor(t),
+                x.fourth_taylor(t),
+            ],
+        }
+    }
+}
+
 impl Piece {
-    /// The piece of `side` from absolute `x0` (at parameter `t0`) to `x1` (at `t1`).
-    fn new(side: &Side, x0: f64, x1: f64, t0: f64, t1: f64) -> Self {
-        let x = &side.x;
+    /// The piece of `side` from absolute `x0` (at parameter `t0`) to `x1` (at `t1`), with X's
+    /// Taylor coefficients at t0, at the middle ½(t0 + t1) and at t1.
+    fn new(side: &Side, x0: f64, x1: f64, t0: f64, t1: f64, at: [&Taylor; 3]) -> Self {
         let width = x1 - x0;
         let span = (t1 - t0).abs();
         // the normalized inverse s(τ) = (t − t0)/(t1 − t0), τ = (x − x0)/width, at an end:
         // with dt/dx = dir/X' and d²t/dx² = −X''/X'³, ds/dτ = width/(span·X') and
         // d²s/dτ² = −dir·width²·X''/(span·X'³); an end where X' (nearly) vanishes (a
         // degenerate segment) gets the secant's slope and no curvature
-        let ends = |t: f64| -> (f64, f64) {
-            let dxdt = x.slope(t);
+        let ends = |n: &Taylor| -> (f64, f64) {
+            let dxdt = n.f[0];
             if width > 0.0 && dxdt > 1e-3 * width / span {
                 let m = width / (span * dxdt);
                 (
                     m,
-                    -side.dir * m * m * m * span * span * x.curvature(t) / width,
+                    -side.dir * m * m * m * span * span * (2.0 * n.f[1]) / width,
                 )
             } else {
                 (1.0, 0.0)
             }
         };
-        let (m0, q0) = ends(t0);
-        let (m1, q1) = ends(t1);
+        let (m0, q0) = ends(at[0]);
+        let (m1, q1) = ends(at[2]);
         // s(τ) with s(0) = 0, s(1) = 1, s'(0, 1) = m0, m1, s''(0, 1) = q0, q1
         let s = [
             0.0,
@@ -302,16 +325,15 @@ impl Piece {
         let mut k4: f64 = 0.0;
         let mut k5: f64 = 0.0;
         let mut positive = true;
-        for t in [t0, 0.5 * (t0 + t1), t1] {
-            let f1 = x.slope(t);
+        for n in at {
+            let [f1, f2, f3, f4] = n.f;
             if !(f1 > 1e-3 * width / span) {
                 positive = false;
                 break;
             }
-            let c2 = (x.half_curvature(t) / f1).abs();
-            let c3 = (x.third_taylor(t) / f1).abs();
-            let c4 = (x.fourth_taylor(t) / f1).abs();
-            let c5 = (x.p[5] / f1).abs();
+            let r = 1.0 / f1;
+            let (c2, c3) = ((f2 * r).abs(), (f3 * r).abs());
+            let (c4, c5) = ((f4 * r).abs(), (side.x.p[5] * r).abs());
             k4 = k4.max(c4 + 2.0 * c2 * c3 + c2 * c2 * c2);
             k5 = k5
                 .max(4.0 * (c5 + 2.0 * c2 * c4 + c3 * c3 + 3.0 * c2 * c2 * c3 + c2 * c2 * c2 * c2));
@@ -373,13 +395,30 @@ impl Segment {
                 px[5] - right.x.value(1.0 - u)
             }
         };
-        let pieces: [Piece; PIECES] = std::array::from_fn(|k| {
-            let (u0, u1) = (k as f64 * PIECE_U, (k + 1) as f64 * PIECE_U);
+        // each piece's parameter range on its side, and X's Taylor coefficients at the
+        // pieces' ends (shared by neighbours on the same side) and middles
+        let side_of = |k: usize| &sides[k / half];
+        let param = |k: usize, j: usize| {
+            let u = j as f64 * PIECE_U;
             if k < half {
-                Piece::new(&sides[0], node(k), node(k + 1), u0, u1)
+                u
             } else {
-                Piece::new(&sides[1], node(k), node(k + 1), 1.0 - u0, 1.0 - u1)
+                1.0 - u
             }
+        };
+        let ends: [Taylor; PIECES + 2] = std::array::from_fn(|j| {
+            // left side at nodes 0..=half, right side at nodes half..=PIECES
+            let k = if j <= half { 0 } else { PIECES - 1 };
+            let node = if j <= half { j } else { j - 1 };
+            Taylor::at(&side_of(k).x, param(k, node))
+        });
+        let end_at = |k: usize, node: usize| &ends[if k < half { node } else { node + 1 }];
+        let pieces: [Piece; PIECES] = std::array::from_fn(|k| {
+            let (t0, t1) = (param(k, k), param(k, k + 1));
+            let side = side_of(k);
+            let middle = Taylor::at(&side.x, 0.5 * (t0 + t1));
+            let at = [end_at(k, k), &middle, end_at(k, k + 1)];
+            Piece::new(side, node(k), node(k + 1), t0, t1, at)
         });
         let x_split: [f64; PIECES - 1] = std::array::from_fn(|k| pieces[k + 1].x0);
 
