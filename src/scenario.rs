@@ -371,7 +371,7 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Resu
     for (i, part) in parts.iter().enumerate() {
         let Value::Object(map) = node else {
             // e.g. model.tau.x: model.tau is a number, it has no fields
-            return Err(format!("{} is {}, not an object with fields", parts[..i].join("."), json_type(node)));
+            return Err(format!("{} is {}, not an object with fields", parts[..i].join("."), crate::schema::type_name(node)));
         };
         if i + 1 == parts.len() {
             map.insert(part.to_string(), new_value);
@@ -382,16 +382,6 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Resu
     Ok(())
 }
 
-fn json_type(value: &Value) -> &'static str {
-    match value {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
-}
 
 // ---- readers ---------------------------------------------------------------------------------
 

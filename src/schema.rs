@@ -77,7 +77,8 @@ fn is_non_finite_word(s: &str) -> bool {
     matches!(s, "NaN" | "Infinity" | "-Infinity" | "+Infinity" | "nan" | "NAN" | "inf" | "-inf" | "+inf" | "infinity" | "-infinity")
 }
 
-fn type_name(value: &Value) -> &'static str {
+/// "a number", "a string", ... for messages.
+pub fn type_name(value: &Value) -> &'static str {
     match value {
         Value::Null => "null",
         Value::Bool(_) => "a boolean",
