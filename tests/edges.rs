@@ -233,13 +233,10 @@ fn stiff_tendon_under_rk4_is_stopped_as_unstable() {
     assert!(has_warning(&run, &["RK4", "use dt ≤"]), "{:?}", run.summary.warnings);
 }
 
-#[test]
-fn stiff_millard_tendon_under_explicit_steps_is_caught() {
-    // a 0.1 % strain tendon: the fiber-tendon time scale is tens of µs
-    let stiff = ["model.tendon_strain_at_one_norm_force=0.001", "integrator={\"method\":\"euler\",\"dt\":0.0005}", "output_dt=null"];
-    let run = run("millard-isometric", &stiff);
+/// The run must say it is a numerical artefact: stopped as unstable, or an energy-balance warning.
+fn assert_flagged_as_numerical(run: &Run) {
     assert!(
-        run.summary.stop_reason == StopReason::Unstable || has_warning(&run, &["energy balance"]),
+        run.summary.stop_reason == StopReason::Unstable || has_warning(run, &["energy balance"]),
         "{:?} {:?}",
         run.summary.stop_reason,
         run.summary.warnings
@@ -247,16 +244,19 @@ fn stiff_millard_tendon_under_explicit_steps_is_caught() {
 }
 
 #[test]
+fn stiff_millard_tendon_under_explicit_steps_is_caught() {
+    // a 0.1 % strain tendon: the fiber-tendon time scale is tens of µs
+    let stiff = ["model.tendon_strain_at_one_norm_force=0.001", "integrator={\"method\":\"euler\",\"dt\":0.0005}", "output_dt=null"];
+    let run = run("millard-isometric", &stiff);
+    assert_flagged_as_numerical(&run);
+}
+
+#[test]
 fn tiny_mass_on_a_stiff_tendon_is_flagged_not_shown_as_physics() {
     // a 4 g mass on the course muscle: the mass–tendon frequency is far above 1/dt; Euler
     // bounces it off the tendon every few steps (energy from nowhere)
     let run = run("assignment-part2", &["mass=0.004", "k_se=13000"]);
-    assert!(
-        run.summary.stop_reason == StopReason::Unstable || has_warning(&run, &["energy balance"]),
-        "{:?} {:?}",
-        run.summary.stop_reason,
-        run.summary.warnings
-    );
+    assert_flagged_as_numerical(&run);
 }
 
 #[test]
