@@ -11,7 +11,8 @@ pub fn course_activation(time: f64, tau: f64) -> f64 {
     if time <= 0.0 {
         return 0.0;
     }
-    1.0 - (-time / tau).exp()
+    // crate::math::exp: the same bits natively and in wasm, and fast in wasm
+    1.0 - crate::math::exp(-time / tau)
 }
 
 /// OpenSim 4.6's `MuscleFirstOrderActivationDynamicModel`.

@@ -31,7 +31,7 @@ pub struct StepStats {
 }
 
 impl StepStats {
-    fn record(&mut self, h: f64) {
+    pub(crate) fn record(&mut self, h: f64) {
         if self.accepted_steps == 0 {
             self.min_step = h;
             self.max_step = h;

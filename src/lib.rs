@@ -43,6 +43,7 @@
 //! - [`activation`]: analytic and first-order activation, excitation patterns
 //! - [`musculotendon`]: Millard parameters, pennation, fiber-velocity solve, equilibrium
 //! - [`systems`]: isometric, horizontal mass, suspended mass, and the run driver
+//! - [`math`]: `exp` with the same bits natively and in wasm
 //! - [`integrate`]: Euler, RK4, adaptive Dormand–Prince 5(4) with dense output
 //! - [`scenario`]: the JSON schema, presets, validation and `--set` overrides
 //! - [`output`]: columns, units and the run summary
@@ -53,6 +54,7 @@ pub mod activation;
 pub mod curves;
 pub mod error;
 pub mod integrate;
+pub mod math;
 pub mod musculotendon;
 pub mod output;
 pub mod scenario;

@@ -21,6 +21,8 @@ macro_rules! columns {
         pub const COLUMNS: &[ColumnInfo] = &[$(ColumnInfo { name: $name, unit: $unit, description: $doc }),*];
         impl Column {
             pub const ALL: &'static [Column] = &[$(Column::$id),*];
+            /// How many columns there are.
+            pub const COUNT: usize = Self::ALL.len();
             pub fn info(self) -> &'static ColumnInfo { &COLUMNS[self as usize] }
         }
     };
@@ -145,8 +147,10 @@ pub struct Summary {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
     pub columns: Vec<Column>,
-    /// Column-major data: `data[c]` holds column `columns[c]`.
-    pub data: Vec<Vec<f64>>,
+    /// Column-major, one buffer: column `c` is `data[c * rows .. (c + 1) * rows]`. The wasm
+    /// binding hands this buffer to JS in one copy.
+    pub data: Vec<f64>,
+    pub rows: usize,
     pub summary: Summary,
 }
 
@@ -156,25 +160,35 @@ impl Run {
     }
 
     pub fn rows(&self) -> usize {
-        self.data.first().map_or(0, Vec::len)
+        self.rows
+    }
+
+    /// The values of the `index`-th column.
+    pub fn column_data(&self, index: usize) -> &[f64] {
+        &self.data[index * self.rows..(index + 1) * self.rows]
+    }
+
+    /// Each column with its values, in output order.
+    pub fn column_slices(&self) -> impl Iterator<Item = (Column, &[f64])> + '_ {
+        self.columns.iter().enumerate().map(|(i, &c)| (c, self.column_data(i)))
     }
 
     /// A column by name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.columns.iter().position(|c| c.info().name == name).map(|i| self.data[i].as_slice())
+        self.columns.iter().position(|c| c.info().name == name).map(|i| self.column_data(i))
     }
 
     /// CSV with a header row of column names.
     pub fn to_csv(&self) -> String {
-        let mut out = String::with_capacity(self.rows() * self.columns.len() * 20);
+        let mut out = String::with_capacity(self.rows * self.columns.len() * 20);
         out.push_str(&self.names().join(","));
         out.push('\n');
-        for row in 0..self.rows() {
-            for (i, column) in self.data.iter().enumerate() {
+        for row in 0..self.rows {
+            for i in 0..self.columns.len() {
                 if i > 0 {
                     out.push(',');
                 }
-                push_number(&mut out, column[row]);
+                push_number(&mut out, self.data[i * self.rows + row]);
             }
             out.push('\n');
         }
@@ -185,7 +199,7 @@ impl Run {
     pub fn to_json_value(&self) -> serde_json::Value {
         let mut columns = serde_json::Map::new();
         let mut units = serde_json::Map::new();
-        for (column, data) in self.columns.iter().zip(&self.data) {
+        for (column, data) in self.column_slices() {
             columns.insert(column.info().name.into(), serde_json::json!(data));
             units.insert(column.info().name.into(), column.info().unit.into());
         }

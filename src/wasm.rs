@@ -13,7 +13,10 @@ fn js_error(error: impl std::fmt::Display) -> JsError {
 }
 
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
-    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(js_error)
+    // one JSON text and one JSON.parse: far fewer boundary crossings than building the object
+    // field by field (serde's JSON keeps every f64 exact; the values here are all finite)
+    let text = serde_json::to_string(value).map_err(js_error)?;
+    js_sys::JSON::parse(&text).map_err(|_| js_error("could not build the result"))
 }
 
 /// Turn a JS scenario (object or JSON text) into JSON, keeping NaN and ±Infinity as the
@@ -81,32 +84,39 @@ pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsError> {
     let scenario = Scenario::from_value(&value).map_err(js_error)?;
     let run = crate::simulate(&scenario).map_err(js_error)?;
 
-    let rows = run.rows();
-    let mut packed = Vec::with_capacity(rows * run.columns.len());
-    for column in &run.data {
-        packed.extend_from_slice(column);
+    // everything but the columns as one JSON text, parsed on the JS side in one call; the
+    // placeholders keep the keys in the documented order
+    #[derive(Serialize)]
+    struct Head<'a> {
+        names: Vec<&'static str>,
+        units: serde_json::Map<String, Value>,
+        columns: (),
+        data: (),
+        rows: usize,
+        summary: &'a crate::Summary,
+        scenario: &'a Scenario,
     }
-    let data = Float64Array::from(packed.as_slice());
+    let head = Head {
+        names: run.names(),
+        units: run.columns.iter().map(|c| (c.info().name.to_string(), Value::from(c.info().unit))).collect(),
+        columns: (),
+        data: (),
+        rows: run.rows(),
+        summary: &run.summary,
+        scenario: &scenario,
+    };
+    let result = to_js(&head)?;
+    // the columns: one copy of the whole buffer, then a view per column
+    let rows = run.rows() as u32;
+    let data = Float64Array::from(run.data.as_slice());
+    let names = Array::from(&Reflect::get(&result, &"names".into()).map_err(|_| js_error("could not build the result"))?);
     let columns = Object::new();
-    let names = Array::new();
-    let units = Object::new();
-    for (i, column) in run.columns.iter().enumerate() {
-        let info = column.info();
-        let view = data.subarray((i * rows) as u32, ((i + 1) * rows) as u32);
-        Reflect::set(&columns, &info.name.into(), &view).map_err(|_| js_error("could not build the result"))?;
-        Reflect::set(&units, &info.name.into(), &info.unit.into()).map_err(|_| js_error("could not build the result"))?;
-        names.push(&info.name.into());
+    for i in 0..run.columns.len() as u32 {
+        Reflect::set(&columns, &names.get(i), &data.subarray(i * rows, (i + 1) * rows)).map_err(|_| js_error("could not build the result"))?;
     }
-    let result = Object::new();
-    let set = |key: &str, value: &JsValue| Reflect::set(&result, &key.into(), value).map_err(|_| js_error("could not build the result"));
-    set("names", &names)?;
-    set("units", &units)?;
-    set("columns", &columns)?;
-    set("data", &data)?;
-    set("rows", &JsValue::from(rows as u32))?;
-    set("summary", &to_js(&run.summary)?)?;
-    set("scenario", &to_js(&scenario)?)?;
-    Ok(result.into())
+    Reflect::set(&result, &"columns".into(), &columns).map_err(|_| js_error("could not build the result"))?;
+    Reflect::set(&result, &"data".into(), &data).map_err(|_| js_error("could not build the result"))?;
+    Ok(result)
 }
 
 /// Validate a scenario and return its complete form (defaults filled in), or throw.

@@ -127,7 +127,7 @@ fn cli_prints_the_library_numbers_bit_for_bit() {
         for (row, line) in lines.enumerate() {
             for (c, cell) in line.split(',').enumerate() {
                 let value: f64 = cell.parse().unwrap();
-                assert_eq!(value.to_bits(), library.data[c][row].to_bits(), "{preset} {sets:?} row {row} column {c}");
+                assert_eq!(value.to_bits(), library.column_data(c)[row].to_bits(), "{preset} {sets:?} row {row} column {c}");
             }
             rows += 1;
         }

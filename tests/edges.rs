@@ -25,7 +25,7 @@ fn col<'a>(run: &'a Run, name: &str) -> &'a [f64] {
 
 fn assert_all_finite(run: &Run, what: &str) {
     assert!(run.rows() > 0, "{what}: no rows");
-    for (column, data) in run.columns.iter().zip(&run.data) {
+    for (column, data) in run.column_slices() {
         assert!(data.iter().all(|v| v.is_finite()), "{what}: column {} has a non-finite value", column.info().name);
     }
     let s = &run.summary;

@@ -224,7 +224,7 @@ fn check_run(scenario: &Scenario, run: &Run) -> Result<(), String> {
     if rows == 0 || s.rows != rows {
         return Err(format!("rows {rows} vs summary {}", s.rows));
     }
-    for (column, data) in run.columns.iter().zip(&run.data) {
+    for (column, data) in run.column_slices() {
         if data.len() != rows {
             return Err(format!("column {} has {} rows, not {rows}", column.info().name, data.len()));
         }

@@ -12,7 +12,8 @@
 pub mod muscle;
 
 use crate::error::{Error, Result};
-use crate::integrate::{euler_step, rk4_step, Dopri45, Ode, State, StepStats, MAX_DIM};
+use std::collections::VecDeque;
+use crate::integrate::{rk4_step, Dopri45, Ode, State, StepStats, MAX_DIM};
 use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
@@ -66,6 +67,14 @@ impl Simulation {
                 return *cached;
             }
         }
+        let sample = self.evaluate(t, y);
+        self.last_sample = Some((t, *y, sample));
+        sample
+    }
+
+    /// Evaluate the muscle at (t, y), without the cache.
+    #[inline]
+    fn evaluate(&mut self, t: f64, y: &State) -> MuscleSample {
         let (l_mt, v_mt) = self.path(y);
         let sample = self.muscle.sample(t, &y[..self.load_index], l_mt, v_mt, self.velocity_guess);
         if let MuscleModel::Millard { muscle, .. } = &self.muscle {
@@ -73,7 +82,6 @@ impl Simulation {
         }
         self.solver_iterations += sample.iterations as u64;
         self.solver_max_iterations = self.solver_max_iterations.max(sample.iterations);
-        self.last_sample = Some((t, *y, sample));
         sample
     }
 
@@ -289,162 +297,180 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
             recorder.warn(note);
         }
     }
-    let stop_length = scenario.stop_norm_muscle_length.map(|x| x * scenario.optimal_length());
-    let t_end = scenario.t_end;
-    let mut stats = StepStats::default();
-    let mut stop = StopReason::TimeLimit;
-
-    let mut y = y0;
-    let mut t = 0.0;
-    let first = sim.sample(t, &y);
-    if !recorder.push(&sim, t, &y, &first) {
+    let first = sim.sample(0.0, &y0);
+    if !recorder.push(&sim, 0.0, &y0, &first) {
         return Err(Error::Numerical { message: "the initial state gives non-finite outputs; check the lengths and masses".into() });
     }
-    let below_stop = |sample: &MuscleSample| stop_length.is_some_and(|limit| sample.muscle_length <= limit);
-    let name;
-
-    if below_stop(&first) {
-        stop = StopReason::MinMuscleLength;
-        name = "none";
+    let (stop, name, stats) = if below_stop_length(scenario, &first) {
+        (StopReason::MinMuscleLength, "none", StepStats::default())
     } else {
         match scenario.integrator {
-            Integrator::Euler { dt } | Integrator::Rk4 { dt } => {
-                let euler = matches!(scenario.integrator, Integrator::Euler { .. });
-                name = if euler { "euler" } else { "rk4" };
-                let stride = scenario.output_dt.map_or(1, |o| ((o / dt).round() as u64).max(1));
-                let total = (t_end / dt - 1e-9).ceil().max(1.0) as u64;
-                let mut watch = StabilityWatch::new(recorder.max_isometric_force, dt, euler, &y0, first.tendon_force);
-                for n in 1..=total {
-                    if n > scenario.max_steps {
-                        stop = StopReason::StepCap;
-                        break;
-                    }
-                    // the last step is shortened to land on t_end
-                    let h = if n == total { t_end - dt * (n - 1) as f64 } else { dt };
-                    y = if euler { euler_step(&mut sim, t, &y, h, &mut stats) } else { rk4_step(&mut sim, t, &y, h, &mut stats) };
-                    t = if n == total { t_end } else { dt * n as f64 };
-                    if !y[..sim.dim()].iter().all(|v| v.is_finite()) {
-                        stop = StopReason::Unstable;
-                        recorder.warn(watch.non_finite_note(&sim, t));
-                        break;
-                    }
-                    if sim.rigid_path_overrun(&y) {
-                        stop = StopReason::MinMuscleLength;
-                        recorder.warn(sim.rigid_overrun_note(t));
-                        break;
-                    }
-                    let sample = sim.sample(t, &y);
-                    // step-to-step zig-zag or geometric growth: the explicit step is unstable here
-                    if let Some((note, trusted)) = watch.observe(&sim, t, &y, sample.tendon_force) {
-                        // the zig-zag of the last steps is numerical garbage: do not show it
-                        stop = StopReason::Unstable;
-                        recorder.truncate_after(trusted);
-                        recorder.warn(note);
-                        break;
-                    }
-                    let finished = n == total || below_stop(&sample);
-                    if (n % stride == 0 || finished) && !recorder.push(&sim, t, &y, &sample) {
-                        stop = StopReason::Unstable;
-                        recorder.warn(watch.non_finite_note(&sim, t));
-                        break;
-                    }
-                    if below_stop(&sample) {
-                        stop = StopReason::MinMuscleLength;
-                        break;
-                    }
-                }
+            Integrator::Euler { dt } => {
+                let (stop, stats) = run_fixed_step(&mut sim, &mut recorder, scenario, y0, &first, dt, true);
+                (stop, "euler", stats)
+            }
+            Integrator::Rk4 { dt } => {
+                let (stop, stats) = run_fixed_step(&mut sim, &mut recorder, scenario, y0, &first, dt, false);
+                (stop, "rk4", stats)
             }
             Integrator::Dopri45 { tolerance, max_step } => {
-                name = "dopri45";
-                let mut integrator = Dopri45::new(tolerance, max_step.unwrap_or(f64::INFINITY));
-                let output_dt = scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT);
-                let mut breakpoints = match &sim.muscle {
-                    MuscleModel::Millard { excitation, .. } => excitation.breakpoints(t_end),
-                    MuscleModel::Course(_) => Vec::new(),
-                };
-                breakpoints.push(t_end);
-                let mut next_break = 0;
-                let mut next_output = 1u64;
-                'outer: while t < t_end {
-                    if stats_steps(&integrator.stats) >= scenario.max_steps {
-                        stop = StopReason::StepCap;
-                        break;
-                    }
-                    while breakpoints[next_break] <= t {
-                        next_break += 1;
-                    }
-                    let limit = breakpoints[next_break];
-                    let Some(step) = integrator.step(&mut sim, t, &y, limit) else {
-                        stop = StopReason::StepTooSmall;
-                        recorder.warn(format!("the adaptive step fell below its minimum at t = {t} s"));
-                        break;
-                    };
-                    if step.t0 + step.h >= limit {
-                        // the right-hand side may jump here: do not reuse the stored derivative
-                        integrator.reset();
-                    }
-                    let t_new = if step.t0 + step.h >= limit { limit } else { step.t0 + step.h };
-                    if t_new <= t {
-                        // a step below the spacing of floating-point times makes no progress
-                        stop = StopReason::StepTooSmall;
-                        recorder.warn(format!("the adaptive step fell below the resolution of the time at t = {t} s"));
-                        break;
-                    }
-                    // dense output on the uniform grid inside this step
-                    loop {
-                        let t_out = next_output as f64 * output_dt;
-                        if t_out > t_new * (1.0 + 1e-14) || t_out > t_end * (1.0 + 1e-12) {
-                            break;
-                        }
-                        let t_out = t_out.min(t_end);
-                        let y_out = step.interpolate(t_out);
-                        if sim.rigid_path_overrun(&y_out) {
-                            stop = StopReason::MinMuscleLength;
-                            recorder.warn(sim.rigid_overrun_note(t_out));
-                            break 'outer;
-                        }
-                        let sample = sim.sample(t_out, &y_out);
-                        if !recorder.push(&sim, t_out, &y_out, &sample) {
-                            stop = StopReason::Unstable;
-                            recorder.warn(format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t_out, 6))));
-                            break 'outer;
-                        }
-                        next_output += 1;
-                        if below_stop(&sample) {
-                            stop = StopReason::MinMuscleLength;
-                            break 'outer;
-                        }
-                    }
-                    t = t_new;
-                    y = step.y1;
-                    if sim.rigid_path_overrun(&y) {
-                        stop = StopReason::MinMuscleLength;
-                        recorder.warn(sim.rigid_overrun_note(t));
-                        break;
-                    }
-                    let sample = sim.sample(t, &y);
-                    if below_stop(&sample) {
-                        stop = StopReason::MinMuscleLength;
-                        if !recorder.push(&sim, t, &y, &sample) {
-                            stop = StopReason::Unstable;
-                            recorder.warn(format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6))));
-                        }
-                        break;
-                    }
-                }
-                // close on t_end if the grid did not land there
-                if stop == StopReason::TimeLimit && recorder.last_time() < t_end * (1.0 - 1e-12) {
-                    let sample = sim.sample(t, &y);
-                    if !recorder.push(&sim, t, &y, &sample) {
-                        stop = StopReason::Unstable;
-                        recorder.warn(format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6))));
-                    }
-                }
-                stats = integrator.stats;
+                let (stop, stats) = run_adaptive(&mut sim, &mut recorder, scenario, y0, tolerance, max_step.unwrap_or(f64::INFINITY));
+                (stop, "dopri45", stats)
             }
         }
-    }
+    };
     Ok(recorder.finish(&sim, scenario, stop, name, stats, init))
+}
+
+/// Whether the muscle has shortened to the scenario's stop length.
+#[inline]
+fn below_stop_length(scenario: &Scenario, sample: &MuscleSample) -> bool {
+    scenario.stop_norm_muscle_length.is_some_and(|x| sample.muscle_length <= x * scenario.optimal_length())
+}
+
+/// Forward Euler (`euler`) or RK4 with step `dt` from `y0` to t_end, an output row every
+/// `output_dt / dt` steps. Watches for the signatures of an unstable explicit step.
+fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenario, y0: State, first: &MuscleSample, dt: f64, euler: bool) -> (StopReason, StepStats) {
+    let t_end = scenario.t_end;
+    let stride = scenario.output_dt.map_or(1, |o| ((o / dt).round() as u64).max(1));
+    let total = (t_end / dt - 1e-9).ceil().max(1.0) as u64;
+    let mut stats = StepStats::default();
+    let mut watch = StabilityWatch::new(recorder.max_isometric_force, dt, euler, &y0, first.tendon_force);
+    let (mut t, mut y, mut sample) = (0.0, y0, *first);
+    for n in 1..=total {
+        if n > scenario.max_steps {
+            return (StopReason::StepCap, stats);
+        }
+        // the last step is shortened to land on t_end
+        let h = if n == total { t_end - dt * (n - 1) as f64 } else { dt };
+        y = if euler {
+            // y + h·f(t, y), with f from the sample already taken for the last row
+            let mut slope = [0.0; MAX_DIM];
+            sim.derivatives_from(t, &y, &sample, &mut slope);
+            stats.rhs_evaluations += 1;
+            stats.record(h);
+            let mut next = y;
+            for (x, dx) in next.iter_mut().zip(&slope).take(sim.dim()) {
+                *x += h * dx;
+            }
+            next
+        } else {
+            rk4_step(sim, t, &y, h, &mut stats)
+        };
+        t = if n == total { t_end } else { dt * n as f64 };
+        if !y[..sim.dim()].iter().all(|v| v.is_finite()) {
+            recorder.warn(watch.non_finite_note(sim, t));
+            return (StopReason::Unstable, stats);
+        }
+        if sim.rigid_path_overrun(&y) {
+            recorder.warn(sim.rigid_overrun_note(t));
+            return (StopReason::MinMuscleLength, stats);
+        }
+        // (RK4's first stage asks for this point again: the cache answers it)
+        sample = if euler { sim.evaluate(t, &y) } else { sim.sample(t, &y) };
+        // step-to-step zig-zag or geometric growth: the explicit step is unstable here
+        if let Some((note, trusted)) = watch.observe(sim, t, &y, sample.tendon_force) {
+            // the zig-zag of the last steps is numerical garbage: do not show it
+            recorder.truncate_after(trusted);
+            recorder.warn(note);
+            return (StopReason::Unstable, stats);
+        }
+        let below = below_stop_length(scenario, &sample);
+        if (n % stride == 0 || n == total || below) && !recorder.push(sim, t, &y, &sample) {
+            recorder.warn(watch.non_finite_note(sim, t));
+            return (StopReason::Unstable, stats);
+        }
+        if below {
+            return (StopReason::MinMuscleLength, stats);
+        }
+    }
+    (StopReason::TimeLimit, stats)
+}
+
+/// Adaptive Dormand–Prince 5(4) from `y0` to t_end, never stepping over an excitation
+/// breakpoint, with rows on the uniform `output_dt` grid from the dense output.
+fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenario, y0: State, tolerance: f64, max_step: f64) -> (StopReason, StepStats) {
+    let t_end = scenario.t_end;
+    let non_finite = |t: f64| format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6)));
+    let mut integrator = Dopri45::new(tolerance, max_step);
+    let output_dt = scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT);
+    let mut breakpoints = match &sim.muscle {
+        MuscleModel::Millard { excitation, .. } => excitation.breakpoints(t_end),
+        MuscleModel::Course(_) => Vec::new(),
+    };
+    breakpoints.push(t_end);
+    let (mut next_break, mut next_output) = (0, 1u64);
+    let (mut t, mut y) = (0.0, y0);
+    while t < t_end {
+        if stats_steps(&integrator.stats) >= scenario.max_steps {
+            return (StopReason::StepCap, integrator.stats);
+        }
+        while breakpoints[next_break] <= t {
+            next_break += 1;
+        }
+        let limit = breakpoints[next_break];
+        let Some(step) = integrator.step(sim, t, &y, limit) else {
+            recorder.warn(format!("the adaptive step fell below its minimum at t = {t} s"));
+            return (StopReason::StepTooSmall, integrator.stats);
+        };
+        let t_new = if step.t0 + step.h >= limit {
+            // the right-hand side may jump here: do not reuse the stored derivative
+            integrator.reset();
+            limit
+        } else {
+            step.t0 + step.h
+        };
+        if t_new <= t {
+            // a step below the spacing of floating-point times makes no progress
+            recorder.warn(format!("the adaptive step fell below the resolution of the time at t = {t} s"));
+            return (StopReason::StepTooSmall, integrator.stats);
+        }
+        // dense output on the uniform grid inside this step
+        loop {
+            let t_out = next_output as f64 * output_dt;
+            if t_out > t_new * (1.0 + 1e-14) || t_out > t_end * (1.0 + 1e-12) {
+                break;
+            }
+            let t_out = t_out.min(t_end);
+            let y_out = step.interpolate(t_out);
+            if sim.rigid_path_overrun(&y_out) {
+                recorder.warn(sim.rigid_overrun_note(t_out));
+                return (StopReason::MinMuscleLength, integrator.stats);
+            }
+            let sample = sim.sample(t_out, &y_out);
+            if !recorder.push(sim, t_out, &y_out, &sample) {
+                recorder.warn(non_finite(t_out));
+                return (StopReason::Unstable, integrator.stats);
+            }
+            next_output += 1;
+            if below_stop_length(scenario, &sample) {
+                return (StopReason::MinMuscleLength, integrator.stats);
+            }
+        }
+        t = t_new;
+        y = step.y1;
+        if sim.rigid_path_overrun(&y) {
+            recorder.warn(sim.rigid_overrun_note(t));
+            return (StopReason::MinMuscleLength, integrator.stats);
+        }
+        let sample = sim.sample(t, &y);
+        if below_stop_length(scenario, &sample) {
+            if !recorder.push(sim, t, &y, &sample) {
+                recorder.warn(non_finite(t));
+                return (StopReason::Unstable, integrator.stats);
+            }
+            return (StopReason::MinMuscleLength, integrator.stats);
+        }
+    }
+    // close on t_end if the grid did not land there
+    if recorder.last_time() < t_end * (1.0 - 1e-12) {
+        let sample = sim.sample(t, &y);
+        if !recorder.push(sim, t, &y, &sample) {
+            recorder.warn(non_finite(t));
+            return (StopReason::Unstable, integrator.stats);
+        }
+    }
+    (StopReason::TimeLimit, integrator.stats)
 }
 
 fn stats_steps(stats: &StepStats) -> u64 {
@@ -454,7 +480,11 @@ fn stats_steps(stats: &StepStats) -> u64 {
 /// Collects output rows and builds the summary.
 struct Recorder {
     columns: Vec<Column>,
-    data: Vec<Vec<f64>>,
+    /// Column-major rows: column k is `data[k * capacity..][..rows]`. One buffer, written in
+    /// place, becomes the run's data (and the one copy handed to JS).
+    data: Vec<f64>,
+    capacity: usize,
+    rows: usize,
     optimal_length: f64,
     max_isometric_force: f64,
     initial_tendon_energy: f64,
@@ -463,8 +493,6 @@ struct Recorder {
     residuals: Vec<f64>,
     clamps: Vec<bool>,
     warnings: Vec<String>,
-    /// Scratch buffer for one row.
-    row: Vec<f64>,
 }
 
 impl Recorder {
@@ -483,20 +511,27 @@ impl Recorder {
                 (millard || !millard_only) && (has_mass || !mass_only)
             })
             .collect();
-        // the expected row count, capped: the vectors grow if a run needs more
+        // the expected row count (+ the first row and a stop between grid points), capped: the
+        // buffer grows if a run needs more
         let rows = match scenario.integrator {
-            Integrator::Euler { dt } | Integrator::Rk4 { dt } => scenario.t_end / dt / scenario.output_dt.map_or(1.0, |o| (o / dt).round().max(1.0)),
-            Integrator::Dopri45 { .. } => scenario.t_end / scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT),
+            // the first row, one every `stride` steps and the last: exact for a full run, so
+            // the buffer needs no compaction
+            Integrator::Euler { dt } | Integrator::Rk4 { dt } => {
+                let total = (scenario.t_end / dt - 1e-9).ceil().max(1.0);
+                1.0 + (total / scenario.output_dt.map_or(1.0, |o| (o / dt).round().max(1.0))).ceil()
+            }
+            Integrator::Dopri45 { .. } => scenario.t_end / scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT) + 2.0,
         };
-        let capacity = rows.min(1e5) as usize + 2;
-        let data = columns.iter().map(|_| Vec::with_capacity(capacity)).collect();
+        let capacity = rows.min(1e5) as usize;
         let l_mt0 = match sim.load {
             Load::Fixed { length } => length,
             Load::Mass { .. } => y0[sim.load_index],
         };
         Recorder {
+            data: vec![0.0; columns.len() * capacity],
             columns,
-            data,
+            capacity,
+            rows: 0,
             optimal_length: sim.muscle.optimal_length(),
             max_isometric_force: sim.muscle.max_isometric_force(),
             initial_tendon_energy: f64::NAN,
@@ -504,7 +539,6 @@ impl Recorder {
             residuals: Vec::with_capacity(capacity),
             clamps: Vec::with_capacity(capacity),
             warnings: Vec::new(),
-            row: Vec::new(),
         }
     }
 
@@ -514,18 +548,22 @@ impl Recorder {
         }
     }
 
+    /// The recorded values of `column`, if the run has it.
+    fn column(&self, column: Column) -> Option<&[f64]> {
+        let k = self.columns.iter().position(|&c| c == column)?;
+        Some(&self.data[k * self.capacity..][..self.rows])
+    }
+
     /// Drop the rows after time `t` (an unstable stretch of a fixed-step run); keeps row 0.
     fn truncate_after(&mut self, t: f64) {
-        let keep = self.data[0].iter().position(|&time| time > t).unwrap_or(self.data[0].len()).max(1);
-        for column in &mut self.data {
-            column.truncate(keep);
-        }
-        self.residuals.truncate(keep);
-        self.clamps.truncate(keep);
+        let time = &self.data[..self.rows];
+        self.rows = time.iter().position(|&time| time > t).unwrap_or(self.rows).max(1);
+        self.residuals.truncate(self.rows);
+        self.clamps.truncate(self.rows);
     }
 
     fn last_time(&self) -> f64 {
-        self.data[0].last().copied().unwrap_or(0.0)
+        if self.rows > 0 { self.data[self.rows - 1] } else { 0.0 }
     }
 
     fn tendon_energy(sim: &Simulation, s: &MuscleSample) -> f64 {
@@ -536,70 +574,105 @@ impl Recorder {
         }
     }
 
-    /// Append one output row. A row with any non-finite value is not recorded: returns false.
-    fn push(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) -> bool {
+    /// Every column's value at one instant, indexed by `Column as usize`.
+    #[inline]
+    fn full_row(&self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample, tendon_energy: f64) -> [f64; Column::COUNT] {
         let (l_mt, v_mt) = sim.path(y);
         let (mass, gravity) = match sim.load {
             Load::Mass { mass, gravity } => (mass, gravity),
             Load::Fixed { .. } => (0.0, 0.0),
         };
         let mass_velocity = -v_mt;
-        let tendon_energy = Self::tendon_energy(sim, s);
         // tendon lengthening rate = path lengthening + fiber shortening along the tendon
         let tendon_lengthening = v_mt + s.muscle_velocity_along_tendon;
-        let lo = self.optimal_length;
-        let f0 = self.max_isometric_force;
-        let mut row = std::mem::take(&mut self.row);
-        row.clear();
-        for column in &self.columns {
-            let value = match column {
-                Column::Time => t,
-                Column::Excitation => s.excitation,
-                Column::Activation => s.activation,
-                Column::MuscleForce => s.muscle_force,
-                Column::TendonForce => s.tendon_force,
-                Column::MuscleLength => s.muscle_length,
-                Column::TendonLength => s.tendon_length,
-                Column::MusculotendonLength => l_mt,
-                Column::MuscleVelocity => s.muscle_velocity,
-                Column::MusclePower => s.muscle_force * s.muscle_velocity,
-                Column::TendonPower => -s.tendon_force * tendon_lengthening,
-                Column::MuscleWork => y[sim.work_index],
-                Column::ContractileWork => y[sim.work_index + 1],
-                Column::TendonEnergy => tendon_energy,
-                Column::NormMuscleLength => s.muscle_length / lo,
-                Column::NormMuscleForce => s.muscle_force / f0,
-                Column::NormMuscleVelocity => s.muscle_velocity / lo,
-                Column::NormMusclePower => s.muscle_force * s.muscle_velocity / (f0 * lo),
-                Column::ActiveForceLength => s.active_force_length_multiplier,
-                Column::ForceVelocity => s.force_velocity_multiplier,
-                Column::PassiveForce => s.passive_force_multiplier,
-                Column::PennationAngle => s.pennation_angle,
-                Column::MassPosition => self.initial_length - l_mt,
-                Column::MassVelocity => mass_velocity,
-                Column::MassAcceleration => s.tendon_force / mass.max(f64::MIN_POSITIVE) - gravity,
-                Column::MassPower => s.tendon_force * mass_velocity,
-                Column::KineticEnergy => 0.5 * mass * mass_velocity * mass_velocity,
-                Column::PotentialEnergy => mass * gravity * (self.initial_length - l_mt),
-            };
-            row.push(value);
+        let (lo, f0) = (self.optimal_length, self.max_isometric_force);
+        let mut row = [0.0; Column::COUNT];
+        let mut set = |c: Column, value: f64| row[c as usize] = value;
+        set(Column::Time, t);
+        set(Column::Excitation, s.excitation);
+        set(Column::Activation, s.activation);
+        set(Column::MuscleForce, s.muscle_force);
+        set(Column::TendonForce, s.tendon_force);
+        set(Column::MuscleLength, s.muscle_length);
+        set(Column::TendonLength, s.tendon_length);
+        set(Column::MusculotendonLength, l_mt);
+        set(Column::MuscleVelocity, s.muscle_velocity);
+        set(Column::MusclePower, s.muscle_force * s.muscle_velocity);
+        set(Column::TendonPower, -s.tendon_force * tendon_lengthening);
+        set(Column::MuscleWork, y[sim.work_index]);
+        set(Column::ContractileWork, y[sim.work_index + 1]);
+        set(Column::TendonEnergy, tendon_energy);
+        set(Column::NormMuscleLength, s.muscle_length / lo);
+        set(Column::NormMuscleForce, s.muscle_force / f0);
+        set(Column::NormMuscleVelocity, s.muscle_velocity / lo);
+        set(Column::NormMusclePower, s.muscle_force * s.muscle_velocity / (f0 * lo));
+        set(Column::ActiveForceLength, s.active_force_length_multiplier);
+        set(Column::ForceVelocity, s.force_velocity_multiplier);
+        set(Column::PassiveForce, s.passive_force_multiplier);
+        set(Column::PennationAngle, s.pennation_angle);
+        set(Column::MassPosition, self.initial_length - l_mt);
+        set(Column::MassVelocity, mass_velocity);
+        set(Column::MassAcceleration, s.tendon_force / mass.max(f64::MIN_POSITIVE) - gravity);
+        set(Column::MassPower, s.tendon_force * mass_velocity);
+        set(Column::KineticEnergy, 0.5 * mass * mass_velocity * mass_velocity);
+        set(Column::PotentialEnergy, mass * gravity * (self.initial_length - l_mt));
+        row
+    }
+
+    /// Append one output row. A row with any non-finite value is not recorded: returns false.
+    #[inline]
+    fn push(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) -> bool {
+        let tendon_energy = Self::tendon_energy(sim, s);
+        let row = self.full_row(sim, t, y, s, tendon_energy);
+        if self.rows == self.capacity {
+            self.grow();
         }
-        let finite = row.iter().all(|v| v.is_finite()) && s.residual.is_finite();
-        if finite {
-            for (data, &value) in self.data.iter_mut().zip(&row) {
-                data.push(value);
-            }
-            if self.initial_tendon_energy.is_nan() {
-                self.initial_tendon_energy = tendon_energy;
-            }
-            self.residuals.push(s.residual.abs());
-            self.clamps.push(s.clamped);
+        // write the row in place; it only counts if every value is finite (x·0 is 0 for
+        // finite x and NaN otherwise)
+        let (at, capacity) = (self.rows, self.capacity);
+        let mut check = s.residual * 0.0;
+        for (k, &c) in self.columns.iter().enumerate() {
+            let value = row[c as usize];
+            self.data[k * capacity + at] = value;
+            check += value * 0.0;
         }
-        self.row = row;
-        finite
+        if check != 0.0 {
+            return false;
+        }
+        self.rows += 1;
+        if self.initial_tendon_energy.is_nan() {
+            self.initial_tendon_energy = tendon_energy;
+        }
+        self.residuals.push(s.residual.abs());
+        self.clamps.push(s.clamped);
+        true
+    }
+
+    /// Double the rows per column (a run longer than expected).
+    #[cold]
+    fn grow(&mut self) {
+        let capacity = (2 * self.capacity).max(16);
+        let mut data = vec![0.0; self.columns.len() * capacity];
+        for k in 0..self.columns.len() {
+            data[k * capacity..][..self.rows].copy_from_slice(&self.data[k * self.capacity..][..self.rows]);
+        }
+        self.data = data;
+        self.capacity = capacity;
+    }
+
+    /// Close the gaps between the columns: `rows` per column, one after the other.
+    fn compact(&mut self) {
+        if self.capacity != self.rows {
+            for k in 1..self.columns.len() {
+                self.data.copy_within(k * self.capacity..k * self.capacity + self.rows, k * self.rows);
+            }
+            self.data.truncate(self.columns.len() * self.rows);
+            self.capacity = self.rows;
+        }
     }
 
     fn finish(mut self, sim: &Simulation, scenario: &Scenario, stop: StopReason, integrator: &'static str, stats: StepStats, init: Initialization) -> Run {
+        self.compact();
         // the energy balance tells an inaccurate (too coarse) solution from a good one
         if stop != StopReason::Unstable {
             if let Some(note) = self.energy_balance_note(scenario) {
@@ -607,9 +680,9 @@ impl Recorder {
             }
         }
         // borrow the columns the summary needs (taken out so warnings can still be added)
-        let data = std::mem::take(&mut self.data);
+        let (data, rows) = (std::mem::take(&mut self.data), self.rows);
         let columns = self.columns.clone();
-        let get = |c: Column| columns.iter().position(|&x| x == c).map(|i| data[i].as_slice());
+        let get = |c: Column| columns.iter().position(|&x| x == c).map(|i| &data[i * rows..(i + 1) * rows]);
         let time = get(Column::Time).unwrap_or_default();
         let tendon_force = get(Column::TendonForce).unwrap_or_default();
         let muscle_force = get(Column::MuscleForce).unwrap_or_default();
@@ -684,7 +757,7 @@ impl Recorder {
             initialization: init,
             warnings: self.warnings,
         };
-        Run { columns, data, summary }
+        Run { columns, data, rows, summary }
     }
 }
 
@@ -728,10 +801,13 @@ struct StabilityWatch {
     dt: f64,
     euler: bool,
     previous: Option<f64>,
-    /// The last step-to-step changes of the tendon force, oldest first.
-    changes: Vec<f64>,
+    /// The last step-to-step changes of the tendon force, each stored twice (at i and
+    /// i + WINDOW) so that the window, oldest first, is always one contiguous slice.
+    changes: [f64; 2 * Self::WINDOW],
+    /// How many changes have been seen, and where the next one goes.
+    seen: usize,
     /// The last states, for the stiffness estimate in the note.
-    states: Vec<(f64, State)>,
+    states: VecDeque<(f64, State)>,
     /// The state at t = 0 (the slack start of the course model is its stiffest point).
     initial: State,
 }
@@ -746,14 +822,15 @@ impl StabilityWatch {
 
     /// Start from the initial state `y0` and its tendon force.
     fn new(max_isometric_force: f64, dt: f64, euler: bool, y0: &State, force0: f64) -> Self {
-        let mut states = Vec::with_capacity(Self::WINDOW + 2);
-        states.push((0.0, *y0));
+        let mut states = VecDeque::with_capacity(Self::WINDOW + 2);
+        states.push_back((0.0, *y0));
         StabilityWatch {
             threshold: 0.05 * max_isometric_force,
             dt,
             euler,
             previous: Some(force0),
-            changes: Vec::with_capacity(Self::WINDOW + 1),
+            changes: [0.0; 2 * Self::WINDOW],
+            seen: 0,
             states,
             initial: *y0,
         }
@@ -762,38 +839,39 @@ impl StabilityWatch {
     /// The time of the last state before the watched changes: what came after is suspect.
     fn trusted_time(&self) -> f64 {
         // changes[k] is the change from states[k] to states[k + 1]
-        self.states.first().map_or(0.0, |(t, _)| *t)
+        self.states.front().map_or(0.0, |(t, _)| *t)
     }
 
     /// Record the tendon force after a step to (t, y). When the solution is unstable: the note
     /// and the time after which the recorded rows are not to be trusted.
     fn observe(&mut self, sim: &Simulation, t: f64, y: &State, force: f64) -> Option<(String, f64)> {
         // the states around the window's changes: one more than there are changes
-        self.states.push((t, *y));
+        self.states.push_back((t, *y));
         if self.states.len() > Self::WINDOW + 1 {
-            self.states.remove(0);
+            self.states.pop_front();
         }
         let previous = self.previous.replace(force)?;
-        self.changes.push(force - previous);
-        if self.changes.len() > Self::WINDOW {
-            self.changes.remove(0);
-        }
-        let n = self.changes.len();
-        let first: f64 = self.changes.iter().map(|d| d.abs()).sum();
-        let second: f64 = self.changes.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+        let slot = self.seen % Self::WINDOW;
+        self.changes[slot] = force - previous;
+        self.changes[slot + Self::WINDOW] = force - previous;
+        self.seen += 1;
+        let n = self.seen.min(Self::WINDOW);
+        let changes = &self.changes[(self.seen - n) % Self::WINDOW..][..n];
+        let first: f64 = changes.iter().map(|d| d.abs()).sum();
+        let second = || changes.windows(2).map(|w| (w[1] - w[0]).abs()).sum::<f64>();
         // (from 6 changes on: a zig-zag scores 2·(n − 1)/n ≥ 1.67 already)
-        if n >= 6 && first > self.threshold * n as f64 && second >= Self::ROUGHNESS * first {
+        if n >= 6 && first > self.threshold * n as f64 && second() >= Self::ROUGHNESS * first {
+            let second = second();
             let what = format!("the tendon force jumps back and forth from step to step (second differences {:.1} × the first over {n} steps)", second / first);
             return Some((self.note(sim, t, &what), self.trusted_time()));
         }
-        let growing = self
-            .changes
+        let growing = changes
             .windows(2)
             .rev()
             .take_while(|w| w[0] * w[1] > 0.0 && w[1].abs() > self.threshold && w[1].abs() >= 1.5 * w[0].abs())
             .count();
         if growing >= Self::GROWTH {
-            let ratio = (self.changes[n - 1] / self.changes[n - 1 - growing]).abs().powf(1.0 / growing as f64);
+            let ratio = (changes[n - 1] / changes[n - 1 - growing]).abs().powf(1.0 / growing as f64);
             let what = format!("the tendon force grows geometrically (×{ratio:.2} per step for {growing} steps)");
             return Some((self.note(sim, t, &what), self.trusted_time()));
         }
@@ -894,7 +972,7 @@ impl Recorder {
     /// tolerance) is too coarse for this system. Forward Euler at the course's dt = 1 ms stays
     /// below 1 % on the presets.
     fn energy_balance_note(&self, scenario: &Scenario) -> Option<String> {
-        let column = |c: Column| self.columns.iter().position(|&x| x == c).map(|i| self.data[i].as_slice());
+        let column = |c: Column| self.column(c);
         let (time, work, tendon, power) = (column(Column::Time)?, column(Column::MuscleWork)?, column(Column::TendonEnergy)?, column(Column::MusclePower)?);
         let rows = time.len();
         if rows < 2 {
