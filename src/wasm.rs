@@ -52,15 +52,16 @@ fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsErro
         return Ok(Value::String(s));
     }
     let child = |key: &str| if path.is_empty() { key.to_string() } else { format!("{path}.{key}") };
+    // (unchecked casts: `Array::from` would copy each array on the JS side)
     if Array::is_array(value) {
-        let array = Array::from(value);
+        let array: &Array = value.unchecked_ref();
         return array.iter().enumerate().map(|(i, v)| js_to_json(&v, &child(&i.to_string()), depth + 1)).collect::<Result<Vec<_>, _>>().map(Value::Array);
     }
     if value.is_object() && !value.is_function() {
         let mut map = serde_json::Map::new();
-        let entries = Object::entries(&Object::from(value.clone()));
+        let entries = Object::entries(value.unchecked_ref());
         for entry in entries.iter() {
-            let pair = Array::from(&entry);
+            let pair: Array = entry.unchecked_into();
             let key = pair.get(0).as_string().unwrap_or_default();
             let converted = js_to_json(&pair.get(1), &child(&key), depth + 1)?;
             map.insert(key, converted);
@@ -88,35 +89,54 @@ pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsError> {
     // placeholders keep the keys in the documented order
     #[derive(Serialize)]
     struct Head<'a> {
-        names: Vec<&'static str>,
-        units: serde_json::Map<String, Value>,
+        names: (),
+        units: (),
         columns: (),
         data: (),
         rows: usize,
         summary: &'a crate::Summary,
         scenario: &'a Scenario,
     }
-    let head = Head {
-        names: run.names(),
-        units: run.columns.iter().map(|c| (c.info().name.to_string(), Value::from(c.info().unit))).collect(),
-        columns: (),
-        data: (),
-        rows: run.rows(),
-        summary: &run.summary,
-        scenario: &scenario,
-    };
+    let head = Head { names: (), units: (), columns: (), data: (), rows: run.rows(), summary: &run.summary, scenario: &scenario };
     let result = to_js(&head)?;
+    let (names, units) = column_labels(&run.columns);
     // the columns: one copy of the whole buffer, then a view per column
     let rows = run.rows() as u32;
     let data = Float64Array::from(run.data.as_slice());
-    let names = Array::from(&Reflect::get(&result, &"names".into()).map_err(|_| js_error("could not build the result"))?);
     let columns = Object::new();
     for i in 0..run.columns.len() as u32 {
         Reflect::set(&columns, &names.get(i), &data.subarray(i * rows, (i + 1) * rows)).map_err(|_| js_error("could not build the result"))?;
     }
-    Reflect::set(&result, &"columns".into(), &columns).map_err(|_| js_error("could not build the result"))?;
-    Reflect::set(&result, &"data".into(), &data).map_err(|_| js_error("could not build the result"))?;
+    for (key, value) in [("names", names.as_ref()), ("units", units.as_ref()), ("columns", columns.as_ref()), ("data", data.as_ref())] {
+        Reflect::set(&result, &key.into(), value).map_err(|_| js_error("could not build the result"))?;
+    }
     Ok(result)
+}
+
+thread_local! {
+    /// The `names` array and `units` object of each column layout seen so far (a run has one
+    /// of four: course or Millard, with or without a mass). Frozen, so every result can share them.
+    static COLUMN_LABELS: std::cell::RefCell<Vec<(Vec<crate::output::Column>, Array, Object)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The frozen `names` and `units` of a column layout, made once.
+fn column_labels(columns: &[crate::output::Column]) -> (Array, Object) {
+    COLUMN_LABELS.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        if let Some((_, names, units)) = cache.iter().find(|(layout, _, _)| layout == columns) {
+            return (names.clone(), units.clone());
+        }
+        let (names, units) = (Array::new(), Object::new());
+        for column in columns {
+            let info = column.info();
+            names.push(&info.name.into());
+            let _ = Reflect::set(&units, &info.name.into(), &info.unit.into());
+        }
+        Object::freeze(&names);
+        Object::freeze(&units);
+        cache.push((columns.to_vec(), names.clone(), units.clone()));
+        (names, units)
+    })
 }
 
 /// Validate a scenario and return its complete form (defaults filled in), or throw.

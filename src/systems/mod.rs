@@ -627,16 +627,15 @@ impl Recorder {
         if self.rows == self.capacity {
             self.grow();
         }
-        // write the row in place; it only counts if every value is finite (x·0 is 0 for
-        // finite x and NaN otherwise)
+        // write the row in place; it only counts if every value is finite
         let (at, capacity) = (self.rows, self.capacity);
-        let mut check = s.residual * 0.0;
+        let mut finite = s.residual.is_finite();
         for (k, &c) in self.columns.iter().enumerate() {
             let value = row[c as usize];
             self.data[k * capacity + at] = value;
-            check += value * 0.0;
+            finite &= value.is_finite();
         }
-        if check != 0.0 {
+        if !finite {
             return false;
         }
         self.rows += 1;
