@@ -63,7 +63,8 @@ function sections(buf) {
 // The shipped wasm has no function names. Re-run the last two steps of the release build on the
 // wasm rustc left in target/ (wasm-bindgen --keep-debug, then wasm-opt with Cargo.toml's flags
 // plus -g to keep names): the same code as the artifact, with names, for twiggy.
-const raw = path.join(root, 'target/wasm32-unknown-unknown/release/hillsim.wasm');
+// the cdylib (`make build`); release/hillsim.wasm may be the CLI binary, which a wasm test build also puts there
+const raw = path.join(root, 'target/wasm32-unknown-unknown/release/deps/hillsim.wasm');
 const have = (cmd) => { try { execFileSync(cmd, ['--version'], { stdio: 'ignore' }); return true; } catch { return false; } };
 const twiggy = [process.env.TWIGGY, path.join(process.env.HOME || '', '.cargo/bin/twiggy'), 'twiggy'].find((t) => t && have(t));
 const wasmOpt = [path.join(root, 'node_modules/.bin/wasm-opt'), 'wasm-opt'].find(have);
