@@ -37,12 +37,7 @@ fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsErro
     if depth > 16 {
         return Err(js_error(format!("{field} is nested too deeply (more than 16 levels)")));
     }
-    if value.is_null() || value.is_undefined() {
-        return Ok(Value::Null);
-    }
-    if let Some(b) = value.as_bool() {
-        return Ok(Value::Bool(b));
-    }
+    // most fields are numbers: ask that first (each question is a call into JS)
     if let Some(x) = value.as_f64() {
         return Ok(serde_json::Number::from_f64(x).map(Value::Number).unwrap_or_else(|| {
             Value::String(if x.is_nan() { "NaN" } else if x > 0.0 { "Infinity" } else { "-Infinity" }.into())
@@ -50,6 +45,12 @@ fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsErro
     }
     if let Some(s) = value.as_string() {
         return Ok(Value::String(s));
+    }
+    if let Some(b) = value.as_bool() {
+        return Ok(Value::Bool(b));
+    }
+    if value.is_null() || value.is_undefined() {
+        return Ok(Value::Null);
     }
     let child = |key: &str| if path.is_empty() { key.to_string() } else { format!("{path}.{key}") };
     // (unchecked casts: `Array::from` would copy each array on the JS side)
