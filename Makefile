@@ -68,7 +68,7 @@ test-wasm-chrome: tools
 	! grep -qi "skipping" target/wasm-chrome.log
 
 # size budget and a smoke run of the release artifact (not timings)
-test-artifact: build
+test-artifact: dist
 	node tools/check-artifact.mjs
 
 test-e2e: build
