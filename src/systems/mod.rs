@@ -477,9 +477,32 @@ fn stats_steps(stats: &StepStats) -> u64 {
     stats.accepted_steps + stats.rejected_steps
 }
 
+/// The columns a run records, in output order, and how many: Millard adds excitation,
+/// passive force and pennation; a mass adds its motion and energies.
+const fn layout(millard: bool, mass: bool) -> ([Column; Column::COUNT], usize) {
+    let (mut columns, mut count, mut i) = ([Column::Time; Column::COUNT], 0, 0);
+    while i < Column::COUNT {
+        let column = Column::ALL[i];
+        let millard_only = matches!(column, Column::Excitation | Column::PassiveForce | Column::PennationAngle);
+        let mass_only = matches!(
+            column,
+            Column::MassPosition | Column::MassVelocity | Column::MassAcceleration | Column::MassPower | Column::KineticEnergy | Column::PotentialEnergy
+        );
+        if (millard || !millard_only) && (mass || !mass_only) {
+            columns[count] = column;
+            count += 1;
+        }
+        i += 1;
+    }
+    (columns, count)
+}
+
 /// Collects output rows and builds the summary.
 struct Recorder {
+    /// The columns recorded: `layout(millard, has_mass)`.
     columns: Vec<Column>,
+    millard: bool,
+    has_mass: bool,
     /// Column-major rows: column k is `data[k * capacity..][..rows]`. One buffer, written in
     /// place, becomes the run's data (and the one copy handed to JS).
     data: Vec<f64>,
@@ -499,18 +522,8 @@ impl Recorder {
     fn new(sim: &Simulation, scenario: &Scenario, y0: &State) -> Recorder {
         let millard = matches!(sim.muscle, MuscleModel::Millard { .. });
         let has_mass = matches!(sim.load, Load::Mass { .. });
-        let columns: Vec<Column> = Column::ALL
-            .iter()
-            .copied()
-            .filter(|c| {
-                let millard_only = matches!(c, Column::Excitation | Column::PassiveForce | Column::PennationAngle);
-                let mass_only = matches!(
-                    c,
-                    Column::MassPosition | Column::MassVelocity | Column::MassAcceleration | Column::MassPower | Column::KineticEnergy | Column::PotentialEnergy
-                );
-                (millard || !millard_only) && (has_mass || !mass_only)
-            })
-            .collect();
+        let (all, count) = layout(millard, has_mass);
+        let columns = all[..count].to_vec();
         // the expected row count (+ the first row and a stop between grid points), capped: the
         // buffer grows if a run needs more
         let rows = match scenario.integrator {
@@ -529,6 +542,8 @@ impl Recorder {
         };
         Recorder {
             data: vec![0.0; columns.len() * capacity],
+            millard,
+            has_mass,
             columns,
             capacity,
             rows: 0,
@@ -574,9 +589,23 @@ impl Recorder {
         }
     }
 
-    /// Every column's value at one instant, indexed by `Column as usize`.
+    /// Append one output row. A row with any non-finite value is not recorded: returns false.
     #[inline]
-    fn full_row(&self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample, tendon_energy: f64) -> [f64; Column::COUNT] {
+    fn push(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) -> bool {
+        // one row writer per layout: its columns are known at compile time, so each value is
+        // computed only if recorded and stored straight to its column
+        match (self.millard, self.has_mass) {
+            (false, false) => self.push_in::<false, false>(sim, t, y, s),
+            (false, true) => self.push_in::<false, true>(sim, t, y, s),
+            (true, false) => self.push_in::<true, false>(sim, t, y, s),
+            (true, true) => self.push_in::<true, true>(sim, t, y, s),
+        }
+    }
+
+    #[inline(always)]
+    fn push_in<const MILLARD: bool, const MASS: bool>(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) -> bool {
+        let (layout, count) = const { layout(MILLARD, MASS) };
+        let tendon_energy = Self::tendon_energy(sim, s);
         let (l_mt, v_mt) = sim.path(y);
         let (mass, gravity) = match sim.load {
             Load::Mass { mass, gravity } => (mass, gravity),
@@ -585,56 +614,55 @@ impl Recorder {
         let mass_velocity = -v_mt;
         // tendon lengthening rate = path lengthening + fiber shortening along the tendon
         let tendon_lengthening = v_mt + s.muscle_velocity_along_tendon;
-        let (lo, f0) = (self.optimal_length, self.max_isometric_force);
-        let mut row = [0.0; Column::COUNT];
-        let mut set = |c: Column, value: f64| row[c as usize] = value;
-        set(Column::Time, t);
-        set(Column::Excitation, s.excitation);
-        set(Column::Activation, s.activation);
-        set(Column::MuscleForce, s.muscle_force);
-        set(Column::TendonForce, s.tendon_force);
-        set(Column::MuscleLength, s.muscle_length);
-        set(Column::TendonLength, s.tendon_length);
-        set(Column::MusculotendonLength, l_mt);
-        set(Column::MuscleVelocity, s.muscle_velocity);
-        set(Column::MusclePower, s.muscle_force * s.muscle_velocity);
-        set(Column::TendonPower, -s.tendon_force * tendon_lengthening);
-        set(Column::MuscleWork, y[sim.work_index]);
-        set(Column::ContractileWork, y[sim.work_index + 1]);
-        set(Column::TendonEnergy, tendon_energy);
-        set(Column::NormMuscleLength, s.muscle_length / lo);
-        set(Column::NormMuscleForce, s.muscle_force / f0);
-        set(Column::NormMuscleVelocity, s.muscle_velocity / lo);
-        set(Column::NormMusclePower, s.muscle_force * s.muscle_velocity / (f0 * lo));
-        set(Column::ActiveForceLength, s.active_force_length_multiplier);
-        set(Column::ForceVelocity, s.force_velocity_multiplier);
-        set(Column::PassiveForce, s.passive_force_multiplier);
-        set(Column::PennationAngle, s.pennation_angle);
-        set(Column::MassPosition, self.initial_length - l_mt);
-        set(Column::MassVelocity, mass_velocity);
-        set(Column::MassAcceleration, s.tendon_force / mass.max(f64::MIN_POSITIVE) - gravity);
-        set(Column::MassPower, s.tendon_force * mass_velocity);
-        set(Column::KineticEnergy, 0.5 * mass * mass_velocity * mass_velocity);
-        set(Column::PotentialEnergy, mass * gravity * (self.initial_length - l_mt));
-        row
-    }
-
-    /// Append one output row. A row with any non-finite value is not recorded: returns false.
-    #[inline]
-    fn push(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) -> bool {
-        let tendon_energy = Self::tendon_energy(sim, s);
-        let row = self.full_row(sim, t, y, s, tendon_energy);
+        let (lo, f0, initial_length) = (self.optimal_length, self.max_isometric_force, self.initial_length);
         if self.rows == self.capacity {
             self.grow();
         }
-        // write the row in place; it only counts if every value is finite
         let (at, capacity) = (self.rows, self.capacity);
-        let mut finite = s.residual.is_finite();
-        for (k, &c) in self.columns.iter().enumerate() {
-            let value = row[c as usize];
-            self.data[k * capacity + at] = value;
+        let data = &mut self.data[..];
+        let (mut k, mut finite) = (0, s.residual.is_finite());
+        let mut put = |column: Column, value: f64| {
+            // the calls below follow the layout (once unrolled, this is a constant comparison)
+            assert!(layout[k] as u8 == column as u8, "recorder: {:?} is not column {k} of the layout", column);
+            data[k * capacity + at] = value;
             finite &= value.is_finite();
+            k += 1;
+        };
+        put(Column::Time, t);
+        if MILLARD {
+            put(Column::Excitation, s.excitation);
         }
+        put(Column::Activation, s.activation);
+        put(Column::MuscleForce, s.muscle_force);
+        put(Column::TendonForce, s.tendon_force);
+        put(Column::MuscleLength, s.muscle_length);
+        put(Column::TendonLength, s.tendon_length);
+        put(Column::MusculotendonLength, l_mt);
+        put(Column::MuscleVelocity, s.muscle_velocity);
+        put(Column::MusclePower, s.muscle_force * s.muscle_velocity);
+        put(Column::TendonPower, -s.tendon_force * tendon_lengthening);
+        put(Column::MuscleWork, y[sim.work_index]);
+        put(Column::ContractileWork, y[sim.work_index + 1]);
+        put(Column::TendonEnergy, tendon_energy);
+        put(Column::NormMuscleLength, s.muscle_length / lo);
+        put(Column::NormMuscleForce, s.muscle_force / f0);
+        put(Column::NormMuscleVelocity, s.muscle_velocity / lo);
+        put(Column::NormMusclePower, s.muscle_force * s.muscle_velocity / (f0 * lo));
+        put(Column::ActiveForceLength, s.active_force_length_multiplier);
+        put(Column::ForceVelocity, s.force_velocity_multiplier);
+        if MILLARD {
+            put(Column::PassiveForce, s.passive_force_multiplier);
+            put(Column::PennationAngle, s.pennation_angle);
+        }
+        if MASS {
+            put(Column::MassPosition, initial_length - l_mt);
+            put(Column::MassVelocity, mass_velocity);
+            put(Column::MassAcceleration, s.tendon_force / mass.max(f64::MIN_POSITIVE) - gravity);
+            put(Column::MassPower, s.tendon_force * mass_velocity);
+            put(Column::KineticEnergy, 0.5 * mass * mass_velocity * mass_velocity);
+            put(Column::PotentialEnergy, mass * gravity * (initial_length - l_mt));
+        }
+        debug_assert_eq!(k, count, "recorder: the row writer misses columns of the layout");
         if !finite {
             return false;
         }
