@@ -316,17 +316,33 @@ impl Scenario {
                     allowed: "must have the form key=value with a key such as k_se or model.k_se, e.g. k_se=10000".into(),
                 });
             };
-            let path = resolve_alias(key.trim(), &value);
             let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
-            set_path(&mut value, &path, parsed).map_err(|reason| Error::InvalidField {
-                field: "--set".into(),
-                value: format!("\"{assignment}\""),
-                unit: "",
-                allowed: format!("cannot set {path}: {reason}"),
-            })?;
+            set_override(&mut value, key.trim(), parsed, || assignment.to_string())?;
         }
         Scenario::from_value(&value)
     }
+
+    /// The scenario with the field `key` (as in [`Scenario::with_overrides`]) set to `number`:
+    /// what a sweep does at each point, without writing and re-reading `key=value` text.
+    pub fn with_number(&self, key: &str, number: f64) -> Result<Scenario> {
+        let mut value = self.to_value();
+        // a non-finite number stays text, as `--set k_se=NaN` would, so the validator names it
+        let json = serde_json::Number::from_f64(number).map_or_else(|| Value::String(number.to_string()), Value::Number);
+        set_override(&mut value, key.trim(), json, || format!("{key}={number:?}"))?;
+        Scenario::from_value(&value)
+    }
+}
+
+/// Set the field `key` (an alias or a dotted path) of a scenario's JSON; `assignment` gives
+/// the `key=value` text for the message if it cannot be set.
+fn set_override(value: &mut Value, key: &str, new: Value, assignment: impl Fn() -> String) -> Result<()> {
+    let path = resolve_alias(key, value);
+    set_path(value, &path, new).map_err(|reason| Error::InvalidField {
+        field: "--set".into(),
+        value: format!("\"{}\"", assignment()),
+        unit: "",
+        allowed: format!("cannot set {path}: {reason}"),
+    })
 }
 
 /// Short `--set` keys and the field each one sets.

@@ -34,8 +34,7 @@ pub fn sweep(scenario: &Scenario, key: &str, values: &[f64]) -> Result<Sweep> {
     }
     let mut out = Sweep { key: key.to_string(), ..Sweep::default() };
     for &value in values {
-        let text = if value.is_finite() { format!("{key}={value:?}") } else { format!("{key}={value}") };
-        let run = crate::simulate(&scenario.with_overrides(&[text])?)?;
+        let run = crate::simulate(&scenario.with_number(key, value)?)?;
         let s = &run.summary;
         out.values.push(value);
         out.peak_muscle_power.push(s.peak_muscle_power);
