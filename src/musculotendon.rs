@@ -9,6 +9,7 @@ use crate::curves::bezier::QuinticBezierCurve;
 use crate::curves::millard::{CurveMode, MillardCurves};
 use crate::activation::FirstOrderActivation;
 use serde::Serialize;
+use std::sync::Arc;
 
 /// OpenSim's default maximum pennation angle, acos(0.1) [rad].
 pub const MAXIMUM_PENNATION_ANGLE: f64 = 1.4706289056333368;
@@ -142,7 +143,8 @@ pub struct Equilibrium {
 #[derive(Clone, Debug)]
 pub struct Millard {
     pub params: MillardParams,
-    pub curves: MillardCurves,
+    /// Shared between muscles with the same curve parameters (see [`MillardCurves::shared`]).
+    pub curves: Arc<MillardCurves>,
     pub activation: FirstOrderActivation,
     pub mode: CurveMode,
     /// Parallelogram height h [m].
@@ -157,7 +159,7 @@ impl Millard {
     pub fn new(params: MillardParams) -> Millard {
         let mode = params.curve_mode();
         Millard {
-            curves: MillardCurves::for_muscle(mode, params.tendon_strain_at_one_norm_force, params.max_eccentric_force_multiplier),
+            curves: MillardCurves::shared(mode, params.tendon_strain_at_one_norm_force, params.max_eccentric_force_multiplier),
             activation: FirstOrderActivation { tau_act: params.tau_act, tau_deact: params.tau_deact, minimum_activation: params.minimum_activation },
             mode,
             height: params.pennation_height(),

@@ -13,6 +13,7 @@
 //! (the scenario layer does); within them the curves are finite and monotone where OpenSim's are.
 
 use super::bezier::{corner_control_points, scale_curviness, QuinticBezierCurve};
+use std::sync::{Arc, Mutex};
 
 /// Smallest magnitude a parameter-derived denominator may have (OpenSim's `SimTK::SqrtEps`).
 const MIN_DENOMINATOR: f64 = 1.490_116_119_384_765_6e-8;
@@ -450,6 +451,14 @@ pub enum CurveMode {
     UndampedElastic,
 }
 
+/// How many curve sets [`MillardCurves::shared`] keeps (the oldest goes first).
+pub const SHARED_CAPACITY: usize = 16;
+
+/// The sets [`MillardCurves::shared`] has built, oldest first, keyed by (mode, bits of the
+/// tendon strain, bits of the eccentric force multiplier).
+#[allow(clippy::type_complexity)]
+static SHARED: Mutex<Vec<((CurveMode, u64, u64), Arc<MillardCurves>)>> = Mutex::new(Vec::new());
+
 /// The five curves of a Millard muscle.
 #[derive(Clone, Debug)]
 pub struct MillardCurves {
@@ -537,6 +546,39 @@ impl MillardCurves {
             force_velocity_inverse: force_velocity_inverse_curve(&fv_inv),
             tendon_force_length: tendon_force_length_curve(&tendon),
         }
+    }
+
+    /// The curves of [`MillardCurves::for_muscle`], built once per parameter set and shared.
+    ///
+    /// Building the five curves takes about as long as a whole short simulation (~9 µs), and
+    /// nearly every run (each point of a sweep, each repeat of a benchmark) asks for one of a
+    /// few sets, so the last [`SHARED_CAPACITY`] sets are kept. The key is the exact bits of
+    /// the parameters: a shared set is the very set `for_muscle` would build.
+    pub fn shared(
+        mode: CurveMode,
+        tendon_strain_at_one_norm_force: f64,
+        max_eccentric_velocity_force_multiplier: f64,
+    ) -> Arc<MillardCurves> {
+        let key = (
+            mode,
+            tendon_strain_at_one_norm_force.to_bits(),
+            max_eccentric_velocity_force_multiplier.to_bits(),
+        );
+        // (a panic elsewhere cannot leave the list inconsistent: keep using it)
+        let mut shared = SHARED.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some((_, curves)) = shared.iter().find(|(k, _)| *k == key) {
+            return Arc::clone(curves);
+        }
+        let curves = Arc::new(Self::for_muscle(
+            mode,
+            tendon_strain_at_one_norm_force,
+            max_eccentric_velocity_force_multiplier,
+        ));
+        if shared.len() >= SHARED_CAPACITY {
+            shared.remove(0);
+        }
+        shared.push((key, Arc::clone(&curves)));
+        curves
     }
 
     /// Look up by CLI name: active_force_length, fiber_force_length, force_velocity, force_velocity_inverse, tendon_force_length.
