@@ -268,8 +268,8 @@ impl Millard {
         } else {
             let ft = self.curves.tendon_force_length.value(tendon_length / p.tendon_slack_length);
             if beta > 0.0 {
-                let (norm_v, iterations) = self.solve_damped_velocity(a * fl, fpe, ft, beta, cos_phi, guess);
-                (norm_v, self.curves.force_velocity.value(norm_v), ft, iterations)
+                let (norm_v, fv, iterations) = self.solve_damped_velocity(a * fl, fpe, ft, beta, cos_phi, guess);
+                (norm_v, fv, ft, iterations)
             } else {
                 // undamped: invert force-velocity; a ≥ a_min and fL ≥ 0.1 keep this finite
                 let afl = (a * fl).max(1e-12);
@@ -307,39 +307,15 @@ impl Millard {
         }
     }
 
-    /// Solve (a·fL·fV(ṽ) + fPE + β·ṽ)·cos φ = fT for ṽ by Newton's method inside a bracket.
+    /// Solve (a·fL·fV(ṽ) + fPE + β·ṽ)·cos φ = fT for ṽ. Returns (ṽ, fV(ṽ), iterations).
     ///
-    /// The left side rises monotonically in ṽ (fV' ≥ 0, β > 0), and 0 ≤ a·fL·fV ≤ a·fL·fV_max
-    /// gives the bracket directly, so the solve always converges. Returns (ṽ, iterations).
-    fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, guess: f64) -> (f64, u32) {
+    /// The left side rises strictly with ṽ (fV' ≥ 0, β > 0), so the root is unique. The
+    /// force-velocity curve solves a·fL·fV(ṽ) + β·ṽ = fT/cos φ − fPE in its own Bézier parameter
+    /// (bracketed Newton, one polynomial evaluation per iteration; no inner solve for the
+    /// parameter of each trial velocity), warm-started from `guess`.
+    fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, guess: f64) -> (f64, f64, u32) {
         let target = ft / cos_phi - fpe;
-        let fv_max = self.params.max_eccentric_force_multiplier;
-        // bracket from the bounds of the force-velocity term
-        let mut low = (target - afl * fv_max) / beta - 1e-12;
-        let mut high = target / beta + 1e-12;
-        let mut v = if guess > low && guess < high { guess } else { 0.5 * (low + high) };
-        let tolerance = 1e-13;
-        for iteration in 1..=60 {
-            let (fv, dfv) = self.curves.force_velocity.value_and_derivative(v);
-            let residual = afl * fv + beta * v - target;
-            if residual.abs() <= tolerance {
-                return (v, iteration);
-            }
-            // shrink the bracket around the root
-            if residual > 0.0 {
-                high = v;
-            } else {
-                low = v;
-            }
-            let slope = afl * dfv + beta;
-            let newton = v - residual / slope;
-            // take the Newton step when it stays inside the bracket, else bisect
-            v = if newton > low && newton < high { newton } else { 0.5 * (low + high) };
-            if high - low < 1e-15 * (1.0 + v.abs()) {
-                return (v, iteration);
-            }
-        }
-        (v, 60)
+        self.curves.force_velocity.solve_affine(afl, beta, target, guess, 1e-13)
     }
 
     /// Static fiber equilibrium at activation `activation` and musculotendon length `l_mt`,

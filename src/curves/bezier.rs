@@ -433,6 +433,24 @@ impl Segment {
         }
     }
 
+    /// y at u = 1.
+    #[inline(always)]
+    fn y_hi(&self) -> f64 {
+        self.sides[1].y.p[0]
+    }
+
+    /// The pieces' estimate of the parameter u of absolute x (within the knots), without the
+    /// correcting step of [`Segment::solve_on`].
+    fn estimate_u(&self, x: f64) -> f64 {
+        let k = self.x_split.iter().take_while(|&&split| x > split).count();
+        let t = self.pieces[k].estimate(x);
+        if k < PIECES / 2 {
+            t
+        } else {
+            1.0 - t
+        }
+    }
+
     /// Solves x(t) = x on the side of piece `k` (in the piece; x absolute) from the piece's
     /// estimate (error ≲ 2e-5 on these segments) by one step of [`Side::householder_step`]. The
     /// step is accepted while it is no larger than the piece's `max_step`, below which its
@@ -733,6 +751,93 @@ impl QuinticBezierCurve {
             let d = x - self.x_right;
             self.total_integral + d * (self.y_right + 0.5 * self.slope_right * d)
         }
+    }
+
+    /// Solves `a·y(x) + b·x = c` for x, where `a ≥ 0`, `b > 0` and y does not fall with x, so
+    /// that the left side rises strictly with x and the root is unique. Returns
+    /// `(x, y(x), iterations)`, the first iterate with `|a·y + b·x − c| ≤ tolerance` (or the
+    /// root to a bracket on the parameter as narrow as rounding allows).
+    ///
+    /// Newton's method on x would need a solve of x(u) = x for the Bézier parameter u at every
+    /// iterate; instead the equation is solved in u itself. The segment holding the root follows
+    /// from the sign of the residual at the knots; on it, Newton's method on
+    /// `g(u) = a·y(u) + b·x(u) − c` inside a shrinking bracket of u (bisecting whenever a step
+    /// would leave it), each iterate one evaluation of the segment's polynomials (from the end of
+    /// the half u lies in, as everywhere here). Beyond the domain the curve is a line and the root
+    /// follows directly. `guess` (an x) starts the iteration when it lies on the root's segment.
+    pub fn solve_affine(&self, a: f64, b: f64, c: f64, guess: f64, tolerance: f64) -> (f64, f64, u32) {
+        // the line beyond either end, when the root lies there
+        let residual_left = a * self.y_left + b * self.x_left - c;
+        if residual_left > 0.0 {
+            let x = self.x_left - residual_left / (a * self.slope_left + b);
+            return (x, self.y_left + self.slope_left * (x - self.x_left), 1);
+        }
+        let residual_right = a * self.y_right + b * self.x_right - c;
+        if residual_right < 0.0 {
+            let x = self.x_right - residual_right / (a * self.slope_right + b);
+            return (x, self.y_right + self.slope_right * (x - self.x_right), 1);
+        }
+        // the first segment whose right knot has a residual ≥ 0 holds the root
+        let mut g_lo = residual_left;
+        let (last, rest) = self.segments.split_last().expect("at least one segment");
+        let mut segment = last;
+        for s in rest {
+            let g_hi = a * s.y_hi() + b * s.x_hi - c;
+            if g_hi >= 0.0 {
+                segment = s;
+                break;
+            }
+            g_lo = g_hi;
+        }
+        let s = segment;
+        let g_hi = a * s.y_hi() + b * s.x_hi - c;
+        // a root on a knot is exact there (e.g. ṽ = 0 when nothing pulls); keep it exact
+        if g_lo == 0.0 {
+            return (s.x_lo, s.sides[0].y.p[0], 1);
+        }
+        if g_hi == 0.0 {
+            return (s.x_hi, s.y_hi(), 1);
+        }
+        let start = if guess >= s.x_lo && guess <= s.x_hi {
+            s.estimate_u(guess)
+        } else {
+            // the secant between the knots
+            -g_lo / (g_hi - g_lo)
+        };
+        // x, y and their derivatives in u at u, from the side of the half u lies in
+        let at = |u: f64| -> (f64, f64, f64, f64) {
+            let (side, t, dtdu) = if u <= 0.5 { (&s.sides[0], u, 1.0) } else { (&s.sides[1], 1.0 - u, -1.0) };
+            let x = side.x_end + side.dir * side.x.value(t);
+            let dxdu = side.dir * side.x.slope(t) * dtdu;
+            (x, side.y.value(t), dxdu, side.y.slope(t) * dtdu)
+        };
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        let mut u = if start >= 0.0 && start <= 1.0 { start } else { 0.5 };
+        for iteration in 1..=MAX_ITER as u32 {
+            let (x, y, dxdu, dydu) = at(u);
+            let g = a * y + b * x - c;
+            let slope = a * dydu + b * dxdu;
+            // (the iterate itself, not a last correction of it: a guess on a knot that already
+            // meets the tolerance comes back exactly, so e.g. a fiber at rest, ṽ = 0, stays at 0)
+            if g.abs() <= tolerance {
+                return (x, y, iteration);
+            }
+            // g rises with u: its sign tells which side of u the root is on
+            if g > 0.0 {
+                hi = u;
+            } else {
+                lo = u;
+            }
+            let newton = u - g / slope;
+            // (NaN fails the comparison and bisects)
+            u = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if hi - lo <= BRACKET_TOL {
+                let (x, y, _, _) = at(u);
+                return (x, y, iteration);
+            }
+        }
+        let (x, y, _, _) = at(u);
+        (x, y, MAX_ITER as u32)
     }
 
     /// `(left, right)` ends of the Bézier part; outside it the curve is linear.
