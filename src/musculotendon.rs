@@ -241,6 +241,7 @@ impl Millard {
     /// Evaluate the muscle at activation state `activation`, fiber length `fiber_length`
     /// (ignored for a rigid tendon), musculotendon length `l_mt` and its lengthening speed
     /// `v_mt` [m/s]. `guess` is a starting normalized velocity for the damped solve.
+    #[inline(always)]
     pub fn evaluate(&self, activation: f64, fiber_length: f64, l_mt: f64, v_mt: f64, guess: f64) -> MillardOutputs {
         let p = &self.params;
         let f0 = p.max_isometric_force;
@@ -291,7 +292,8 @@ impl Millard {
             activation: a,
             fiber_length: lf,
             tendon_length,
-            pennation_angle: cos_phi.clamp(-1.0, 1.0).acos(),
+            // (no libm call for an unpennated muscle: acos(1) = 0 exactly)
+            pennation_angle: if self.height <= 0.0 { 0.0 } else { cos_phi.clamp(-1.0, 1.0).acos() },
             fiber_shortening_velocity: -norm_v * self.velocity_scale,
             tendon_force,
             fiber_force,

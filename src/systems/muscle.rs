@@ -96,9 +96,9 @@ impl MuscleModel {
         }
     }
 
-    /// Derivatives of the muscle states, from a sample at time `t`.
+    /// Derivatives of the muscle states, from a sample at time `_t` (which holds what depends on it).
     #[inline]
-    pub fn derivatives(&self, t: f64, y: &[f64], sample: &MuscleSample, v_mt: f64, dy: &mut [f64]) {
+    pub fn derivatives(&self, _t: f64, y: &[f64], sample: &MuscleSample, v_mt: f64, dy: &mut [f64]) {
         match self {
             MuscleModel::Course(p) => {
                 if p.force_state {
@@ -110,8 +110,9 @@ impl MuscleModel {
                     dy[0] = -sample.muscle_velocity;
                 }
             }
-            MuscleModel::Millard { muscle, excitation } => {
-                dy[0] = muscle.activation.derivative(y[0], excitation.at(t));
+            MuscleModel::Millard { muscle, .. } => {
+                // (the sample holds the excitation at t already)
+                dy[0] = muscle.activation.derivative(y[0], sample.excitation);
                 if !muscle.is_rigid() {
                     dy[1] = -sample.muscle_velocity;
                 }
