@@ -102,8 +102,10 @@ const P: [[f64; 4]; 7] = [
 
 /// The step-size factor 0.9·error^(−1/5), limited to [0.2, 5].
 ///
-/// The fifth root is found with sqrt and Newton steps rather than `powf`, whose last bit differs
-/// between the native libm and wasm's, so native and wasm runs take identical steps.
+/// The fifth root is found with IEEE-exact operations only (no `powf`, whose last bit differs
+/// between the native libm and wasm's), so native and wasm runs take identical steps: a first
+/// estimate from the binary exponent and a polynomial in the mantissa, then two Newton steps.
+/// (Once per step attempt, so it is kept short: each Newton step costs a division.)
 fn step_factor(error: f64) -> f64 {
     // outside this range the limits apply: (0.9/5)^5 and (0.9/0.2)^5
     if error <= 1.889568e-4 {
@@ -112,9 +114,19 @@ fn step_factor(error: f64) -> f64 {
     if error >= 1845.28125 {
         return 0.2;
     }
-    // Newton on y^5 = error from error^(1/4), which lies on the convex side: monotone convergence
-    let mut root = error.sqrt().sqrt();
-    for _ in 0..8 {
+    // error = 2^e·m, m in [1, 2), e = 5q + r: error^(1/5) = 2^q · 2^(r/5) · m^(1/5)
+    let bits = error.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    let (q, r) = (e.div_euclid(5), e.rem_euclid(5) as usize);
+    let two_to_q = f64::from_bits(((q + 1023) as u64) << 52);
+    // m^(1/5) to 1.1e-5: the degree-4 Chebyshev interpolant on [1, 2], in power form
+    const M: [f64; 5] = [0.6850471376669169, 0.4785560306312651, -0.21953238857317428, 0.06379713899935584, -0.007857161925787611];
+    const TWO_TO_FIFTHS: [f64; 5] = [1.0, 1.148698354997035, 1.3195079107728942, 1.515716566510398, 1.7411011265922482];
+    let mantissa_root = M[0] + m * (M[1] + m * (M[2] + m * (M[3] + m * M[4])));
+    let mut root = two_to_q * TWO_TO_FIFTHS[r] * mantissa_root;
+    // Newton on root^5 = error: relative error 1.1e-5 → 2.4e-10 → 1e-19 (below rounding)
+    for _ in 0..2 {
         root = 0.8 * root + 0.2 * error / (root * root * root * root);
     }
     (0.9 / root).clamp(0.2, 5.0)
@@ -293,6 +305,13 @@ mod tests {
         for error in [2e-4, 1e-3, 0.1, 0.5, 1.0, 3.0, 100.0, 1800.0] {
             let exact = 0.9 * f64::powf(error, -0.2);
             assert!((step_factor(error) - exact).abs() < 1e-14 * exact, "{error}");
+        }
+        // densely over the whole range, across every binary exponent and mantissa
+        let mut error = 1.9e-4;
+        while error < 1845.0 {
+            let exact = 0.9 * f64::powf(error, -0.2);
+            assert!((step_factor(error) - exact).abs() < 1e-14 * exact, "{error}");
+            error *= 1.0 + 1e-4 * std::f64::consts::PI;
         }
         assert_eq!(step_factor(0.0), 5.0);
         assert_eq!(step_factor(1e12), 0.2);
