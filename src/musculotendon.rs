@@ -9,6 +9,7 @@ use crate::curves::bezier::QuinticBezierCurve;
 use crate::curves::millard::{CurveMode, MillardCurves};
 use crate::activation::FirstOrderActivation;
 use serde::Serialize;
+use std::cell::Cell;
 use std::sync::Arc;
 
 /// OpenSim's default maximum pennation angle, acos(0.1) [rad].
@@ -153,6 +154,25 @@ pub struct Millard {
     pub min_fiber_length: f64,
     /// Velocity scale l_opt·v_max [m/s].
     velocity_scale: f64,
+    /// The rigid-tendon fiber last evaluated (see [`Millard::rigid_fiber`]).
+    last_rigid_fiber: Cell<Option<RigidFiber>>,
+}
+
+/// A rigid tendon's fiber on a path: length, pennation, normalized velocity and the curves at
+/// them (OpenSim's signs: ṽ positive when lengthening).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RigidFiber {
+    /// the path length [m] and its lengthening speed [m/s] it is for
+    l_mt: f64,
+    v_mt: f64,
+    /// fiber length the path asks for, and that length held at the clamp [m]
+    unclamped_length: f64,
+    length: f64,
+    cos_phi: f64,
+    fl: f64,
+    fpe: f64,
+    norm_v: f64,
+    fv: f64,
 }
 
 impl Millard {
@@ -165,6 +185,7 @@ impl Millard {
             height: params.pennation_height(),
             min_fiber_length: minimum_fiber_length(&params),
             velocity_scale: params.optimal_fiber_length * params.max_contraction_velocity,
+            last_rigid_fiber: Cell::new(None),
             params,
         }
     }
@@ -249,21 +270,21 @@ impl Millard {
         let beta = if self.damped() { p.fiber_damping } else { 0.0 };
 
         // fiber geometry: from the state (elastic) or from the path (rigid), never below the clamp
-        let unclamped_lf = if self.is_rigid() { self.rigid_path_fiber_length(l_mt) } else { fiber_length };
-        let lf = unclamped_lf.max(self.min_fiber_length);
-        let cos_phi = self.cos_pennation(lf);
-        let norm_lf = lf / p.optimal_fiber_length;
-        let fl = self.curves.active_force_length.value(norm_lf);
-        let fpe = self.curves.fiber_force_length.value(norm_lf);
+        let (unclamped_lf, lf, cos_phi, fl, fpe, rigid_velocity) = if self.is_rigid() {
+            let fiber = self.rigid_fiber(l_mt, v_mt);
+            (fiber.unclamped_length, fiber.length, fiber.cos_phi, fiber.fl, fiber.fpe, Some((fiber.norm_v, fiber.fv)))
+        } else {
+            let lf = fiber_length.max(self.min_fiber_length);
+            let norm_lf = lf / p.optimal_fiber_length;
+            let (fl, fpe) = (self.curves.active_force_length.value(norm_lf), self.curves.fiber_force_length.value(norm_lf));
+            (fiber_length, lf, self.cos_pennation(lf), fl, fpe, None)
+        };
 
         // tendon
         let tendon_length = if self.is_rigid() { p.tendon_slack_length } else { l_mt - lf * cos_phi };
 
         // normalized fiber velocity (lengthening positive, OpenSim's sign) and tendon force
-        let (norm_v, fv, ft, iterations) = if self.is_rigid() {
-            // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model
-            let norm_v = v_mt * cos_phi / self.velocity_scale;
-            let fv = self.curves.force_velocity.value(norm_v);
+        let (norm_v, fv, ft, iterations) = if let Some((norm_v, fv)) = rigid_velocity {
             let ft = (a * fl * fv + fpe + beta * norm_v) * cos_phi;
             (norm_v, fv, ft, 0)
         } else {
@@ -307,6 +328,39 @@ impl Millard {
             iterations,
             clamped,
         }
+    }
+
+    /// The fiber of a rigid tendon on the path at length `l_mt`, lengthening at `v_mt`: all of it
+    /// but the activation's part. It depends on the path alone, so the last one is kept and
+    /// reused while the path stands still (an isometric run: every evaluation after the first).
+    #[inline]
+    fn rigid_fiber(&self, l_mt: f64, v_mt: f64) -> RigidFiber {
+        // (bits, not ==: −0.0 and 0.0 would give zeros of different signs)
+        if let Some(fiber) = self.last_rigid_fiber.get() {
+            if fiber.l_mt.to_bits() == l_mt.to_bits() && fiber.v_mt.to_bits() == v_mt.to_bits() {
+                return fiber;
+            }
+        }
+        let p = &self.params;
+        let unclamped_length = self.rigid_path_fiber_length(l_mt);
+        let length = unclamped_length.max(self.min_fiber_length);
+        let cos_phi = self.cos_pennation(length);
+        let norm_lf = length / p.optimal_fiber_length;
+        // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model
+        let norm_v = v_mt * cos_phi / self.velocity_scale;
+        let fiber = RigidFiber {
+            l_mt,
+            v_mt,
+            unclamped_length,
+            length,
+            cos_phi,
+            fl: self.curves.active_force_length.value(norm_lf),
+            fpe: self.curves.fiber_force_length.value(norm_lf),
+            norm_v,
+            fv: self.curves.force_velocity.value(norm_v),
+        };
+        self.last_rigid_fiber.set(Some(fiber));
+        fiber
     }
 
     /// Solve (a·fL·fV(ṽ) + fPE + β·ṽ)·cos φ = fT for ṽ. Returns (ṽ, fV(ṽ), iterations).
