@@ -375,7 +375,7 @@ impl Millard {
     }
 
     /// Static fiber equilibrium at activation `activation` and musculotendon length `l_mt`,
-    /// with zero velocity: (a·fL + fPE)·cos φ = fT. Bisection-safeguarded secant on the fiber length.
+    /// with zero velocity: (a·fL + fPE)·cos φ = fT. Bracketed regula falsi (Illinois) on the fiber length.
     pub fn static_equilibrium(&self, activation: f64, l_mt: f64) -> Equilibrium {
         let a = self.activation.clamp(activation);
         let p = &self.params;
@@ -400,7 +400,7 @@ impl Millard {
         let mut low = self.min_fiber_length;
         let along = (l_mt - p.tendon_slack_length).max(0.0);
         let mut high = (self.height * self.height + along * along).sqrt().max(low);
-        let (mut r_low, r_high) = (residual(low), residual(high));
+        let (r_low, r_high) = (residual(low), residual(high));
         // round-off in the curves is ~1e-16; a residual this small at the clamp is zero
         if r_low >= -1e-12 {
             let status = EquilibriumStatus::AtFiberLengthBound;
@@ -409,22 +409,34 @@ impl Millard {
         if r_high < 0.0 {
             return Equilibrium { status: EquilibriumStatus::Failed, fiber_length: high, musculotendon_length: l_mt, residual: r_high * p.max_isometric_force, iterations: 0 };
         }
-        let mut r_high = r_high;
+        // regula falsi, Illinois variant: an end kept twice in a row has its residual halved in
+        // the secant, so the iteration does not creep up on the root from one side (plain regula
+        // falsi converges only linearly on these convex residuals); bisection if it ever leaves
+        // the bracket
+        let (mut weight_low, mut weight_high) = (r_low, r_high);
+        let (mut kept_low, mut kept_high) = (false, false);
         let mut lf = 0.5 * (low + high);
         for iteration in 1..=200 {
-            // regula falsi (Illinois-free) step, bisection if it stalls
-            let secant = low - r_low * (high - low) / (r_high - r_low);
-            lf = if secant > low && secant < high && iteration % 4 != 0 { secant } else { 0.5 * (low + high) };
+            let secant = low - weight_low * (high - low) / (weight_high - weight_low);
+            lf = if secant > low && secant < high { secant } else { 0.5 * (low + high) };
             let r = residual(lf);
             if r.abs() < 1e-13 || high - low < 1e-15 {
                 return Equilibrium { status: EquilibriumStatus::Converged, fiber_length: lf, musculotendon_length: l_mt, residual: r * p.max_isometric_force, iterations: iteration };
             }
             if r < 0.0 {
                 low = lf;
-                r_low = r;
+                weight_low = r;
+                if kept_high {
+                    weight_high *= 0.5;
+                }
+                (kept_low, kept_high) = (false, true);
             } else {
                 high = lf;
-                r_high = r;
+                weight_high = r;
+                if kept_low {
+                    weight_low *= 0.5;
+                }
+                (kept_low, kept_high) = (true, false);
             }
         }
         let r = residual(lf);
