@@ -760,10 +760,10 @@ impl QuinticBezierCurve {
     ///
     /// Newton's method on x would need a solve of x(u) = x for the Bézier parameter u at every
     /// iterate; instead the equation is solved in u itself. The segment holding the root follows
-    /// from the sign of the residual at the knots; on it, Newton's method on
-    /// `g(u) = a·y(u) + b·x(u) − c` inside a shrinking bracket of u (bisecting whenever a step
-    /// would leave it), each iterate one evaluation of the segment's polynomials (from the end of
-    /// the half u lies in, as everywhere here). Beyond the domain the curve is a line and the root
+    /// from the sign of the residual at the knots; on it, Householder's fourth-order method on
+    /// the quintic `g(u) = a·y(u) + b·x(u) − c` inside a shrinking bracket of u (bisecting
+    /// whenever a step would leave it), each iterate one evaluation of the segment's polynomials
+    /// (from the end of the half u lies in, as everywhere here). Beyond the domain the curve is a line and the root
     /// follows directly. `guess` (an x) starts the iteration when it lies on the root's segment.
     pub fn solve_affine(&self, a: f64, b: f64, c: f64, guess: f64, tolerance: f64) -> (f64, f64, u32) {
         // the line beyond either end, when the root lies there
@@ -804,19 +804,24 @@ impl QuinticBezierCurve {
             // the secant between the knots
             -g_lo / (g_hi - g_lo)
         };
-        // x, y and their derivatives in u at u, from the side of the half u lies in
-        let at = |u: f64| -> (f64, f64, f64, f64) {
-            let (side, t, dtdu) = if u <= 0.5 { (&s.sides[0], u, 1.0) } else { (&s.sides[1], 1.0 - u, -1.0) };
+        // x and y at u, and the Taylor coefficients g⁽ᵏ⁾(u)/k! (k = 1…3) of g there, from the side
+        // of the half u lies in: with t = t_end + s·u (s = ±1), d^k/du^k = s^k d^k/dt^k
+        let at = |u: f64| -> (f64, f64, [f64; 3]) {
+            let (side, t, s) = if u <= 0.5 { (&s.sides[0], u, 1.0) } else { (&s.sides[1], 1.0 - u, -1.0) };
             let x = side.x_end + side.dir * side.x.value(t);
-            let dxdu = side.dir * side.x.slope(t) * dtdu;
-            (x, side.y.value(t), dxdu, side.y.slope(t) * dtdu)
+            let (bx, ay) = (b * side.dir, a);
+            let taylor = [
+                s * (bx * side.x.slope(t) + ay * side.y.slope(t)),
+                bx * side.x.half_curvature(t) + ay * side.y.half_curvature(t),
+                s * (bx * side.x.third_taylor(t) + ay * side.y.third_taylor(t)),
+            ];
+            (x, side.y.value(t), taylor)
         };
         let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
         let mut u = if start >= 0.0 && start <= 1.0 { start } else { 0.5 };
         for iteration in 1..=MAX_ITER as u32 {
-            let (x, y, dxdu, dydu) = at(u);
+            let (x, y, [f1, f2, f3]) = at(u);
             let g = a * y + b * x - c;
-            let slope = a * dydu + b * dxdu;
             // (the iterate itself, not a last correction of it: a guess on a knot that already
             // meets the tolerance comes back exactly, so e.g. a fiber at rest, ṽ = 0, stays at 0)
             if g.abs() <= tolerance {
@@ -828,15 +833,22 @@ impl QuinticBezierCurve {
             } else {
                 lo = u;
             }
-            let newton = u - g / slope;
+            // Householder's fourth-order step (as in `Side::householder_step`, for −g): from an
+            // estimate off by e it leaves an error of order e⁴, so one step from the pieces'
+            // estimate of the guess usually meets the tolerance
+            let r = -g;
+            let rf2 = r * f2;
+            let d2 = f1 * f1 + rf2;
+            let d3 = f1 * (d2 + rf2) + (r * r) * f3;
+            let next = u + r * d2 / d3;
             // (NaN fails the comparison and bisects)
-            u = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            u = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
             if hi - lo <= BRACKET_TOL {
-                let (x, y, _, _) = at(u);
+                let (x, y, _) = at(u);
                 return (x, y, iteration);
             }
         }
-        let (x, y, _, _) = at(u);
+        let (x, y, _) = at(u);
         (x, y, MAX_ITER as u32)
     }
 
