@@ -220,6 +220,10 @@ impl Millard {
     fn rigid_path_fiber_length(&self, l_mt: f64) -> f64 {
         // a path shorter than the slack tendon asks for a fiber of "negative" length: keep the sign
         let along_tendon = l_mt - self.params.tendon_slack_length;
+        if self.height <= 0.0 {
+            // unpennated: the fiber lies along the tendon (√(x²) = |x| exactly, so no square root)
+            return along_tendon;
+        }
         (self.height * self.height + along_tendon * along_tendon).sqrt().copysign(along_tendon)
     }
 
