@@ -49,3 +49,12 @@ fn a_root_on_a_knot_is_exact() {
         assert_eq!(curves.force_velocity.solve_affine(a, 0.1, a, 0.5, 1e-13).0, 0.0);
     }
 }
+
+#[test]
+fn a_nan_in_the_equation_gives_nan() {
+    let curves = MillardCurves::for_muscle(CurveMode::Damped, 0.049, 1.4);
+    for (a, b, c) in [(f64::NAN, 0.1, 0.5), (0.5, f64::NAN, 0.5), (0.5, 0.1, f64::NAN)] {
+        let (x, y, _) = curves.force_velocity.solve_affine(a, b, c, 0.0, 1e-13);
+        assert!(x.is_nan() && y.is_nan(), "a {a} b {b} c {c}: {x} {y}");
+    }
+}

@@ -773,6 +773,10 @@ impl QuinticBezierCurve {
             return (x, self.y_left + self.slope_left * (x - self.x_left), 1);
         }
         let residual_right = a * self.y_right + b * self.x_right - c;
+        // a NaN in the equation has no root: pass it on rather than bisect to a finite guess
+        if residual_left.is_nan() || residual_right.is_nan() {
+            return (f64::NAN, f64::NAN, 1);
+        }
         if residual_right < 0.0 {
             let x = self.x_right - residual_right / (a * self.slope_right + b);
             return (x, self.y_right + self.slope_right * (x - self.x_right), 1);
