@@ -9,6 +9,8 @@ use crate::curves::bezier::QuinticBezierCurve;
 use crate::curves::millard::{CurveMode, MillardCurves};
 use crate::activation::FirstOrderActivation;
 use serde::Serialize;
+use std::cell::Cell;
+use std::sync::Arc;
 
 /// OpenSim's default maximum pennation angle, acos(0.1) [rad].
 pub const MAXIMUM_PENNATION_ANGLE: f64 = 1.4706289056333368;
@@ -142,7 +144,8 @@ pub struct Equilibrium {
 #[derive(Clone, Debug)]
 pub struct Millard {
     pub params: MillardParams,
-    pub curves: MillardCurves,
+    /// Shared between muscles with the same curve parameters (see [`MillardCurves::shared`]).
+    pub curves: Arc<MillardCurves>,
     pub activation: FirstOrderActivation,
     pub mode: CurveMode,
     /// Parallelogram height h [m].
@@ -151,18 +154,38 @@ pub struct Millard {
     pub min_fiber_length: f64,
     /// Velocity scale l_opt·v_max [m/s].
     velocity_scale: f64,
+    /// The rigid-tendon fiber last evaluated (see [`Millard::rigid_fiber`]).
+    last_rigid_fiber: Cell<Option<RigidFiber>>,
+}
+
+/// A rigid tendon's fiber on a path: length, pennation, normalized velocity and the curves at
+/// them (OpenSim's signs: ṽ positive when lengthening).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RigidFiber {
+    /// the path length [m] and its lengthening speed [m/s] it is for
+    l_mt: f64,
+    v_mt: f64,
+    /// fiber length the path asks for, and that length held at the clamp [m]
+    unclamped_length: f64,
+    length: f64,
+    cos_phi: f64,
+    fl: f64,
+    fpe: f64,
+    norm_v: f64,
+    fv: f64,
 }
 
 impl Millard {
     pub fn new(params: MillardParams) -> Millard {
         let mode = params.curve_mode();
         Millard {
-            curves: MillardCurves::for_muscle(mode, params.tendon_strain_at_one_norm_force, params.max_eccentric_force_multiplier),
+            curves: MillardCurves::shared(mode, params.tendon_strain_at_one_norm_force, params.max_eccentric_force_multiplier),
             activation: FirstOrderActivation { tau_act: params.tau_act, tau_deact: params.tau_deact, minimum_activation: params.minimum_activation },
             mode,
             height: params.pennation_height(),
             min_fiber_length: minimum_fiber_length(&params),
             velocity_scale: params.optimal_fiber_length * params.max_contraction_velocity,
+            last_rigid_fiber: Cell::new(None),
             params,
         }
     }
@@ -197,6 +220,10 @@ impl Millard {
     fn rigid_path_fiber_length(&self, l_mt: f64) -> f64 {
         // a path shorter than the slack tendon asks for a fiber of "negative" length: keep the sign
         let along_tendon = l_mt - self.params.tendon_slack_length;
+        if self.height <= 0.0 {
+            // unpennated: the fiber lies along the tendon (√(x²) = |x| exactly, so no square root)
+            return along_tendon;
+        }
         (self.height * self.height + along_tendon * along_tendon).sqrt().copysign(along_tendon)
     }
 
@@ -239,6 +266,7 @@ impl Millard {
     /// Evaluate the muscle at activation state `activation`, fiber length `fiber_length`
     /// (ignored for a rigid tendon), musculotendon length `l_mt` and its lengthening speed
     /// `v_mt` [m/s]. `guess` is a starting normalized velocity for the damped solve.
+    #[inline(always)]
     pub fn evaluate(&self, activation: f64, fiber_length: f64, l_mt: f64, v_mt: f64, guess: f64) -> MillardOutputs {
         let p = &self.params;
         let f0 = p.max_isometric_force;
@@ -246,28 +274,28 @@ impl Millard {
         let beta = if self.damped() { p.fiber_damping } else { 0.0 };
 
         // fiber geometry: from the state (elastic) or from the path (rigid), never below the clamp
-        let unclamped_lf = if self.is_rigid() { self.rigid_path_fiber_length(l_mt) } else { fiber_length };
-        let lf = unclamped_lf.max(self.min_fiber_length);
-        let cos_phi = self.cos_pennation(lf);
-        let norm_lf = lf / p.optimal_fiber_length;
-        let fl = self.curves.active_force_length.value(norm_lf);
-        let fpe = self.curves.fiber_force_length.value(norm_lf);
+        let (unclamped_lf, lf, cos_phi, fl, fpe, rigid_velocity) = if self.is_rigid() {
+            let fiber = self.rigid_fiber(l_mt, v_mt);
+            (fiber.unclamped_length, fiber.length, fiber.cos_phi, fiber.fl, fiber.fpe, Some((fiber.norm_v, fiber.fv)))
+        } else {
+            let lf = fiber_length.max(self.min_fiber_length);
+            let norm_lf = lf / p.optimal_fiber_length;
+            let (fl, fpe) = (self.curves.active_force_length.value(norm_lf), self.curves.fiber_force_length.value(norm_lf));
+            (fiber_length, lf, self.cos_pennation(lf), fl, fpe, None)
+        };
 
         // tendon
         let tendon_length = if self.is_rigid() { p.tendon_slack_length } else { l_mt - lf * cos_phi };
 
         // normalized fiber velocity (lengthening positive, OpenSim's sign) and tendon force
-        let (norm_v, fv, ft, iterations) = if self.is_rigid() {
-            // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model
-            let norm_v = v_mt * cos_phi / self.velocity_scale;
-            let fv = self.curves.force_velocity.value(norm_v);
+        let (norm_v, fv, ft, iterations) = if let Some((norm_v, fv)) = rigid_velocity {
             let ft = (a * fl * fv + fpe + beta * norm_v) * cos_phi;
             (norm_v, fv, ft, 0)
         } else {
             let ft = self.curves.tendon_force_length.value(tendon_length / p.tendon_slack_length);
             if beta > 0.0 {
-                let (norm_v, iterations) = self.solve_damped_velocity(a * fl, fpe, ft, beta, cos_phi, guess);
-                (norm_v, self.curves.force_velocity.value(norm_v), ft, iterations)
+                let (norm_v, fv, iterations) = self.solve_damped_velocity(a * fl, fpe, ft, beta, cos_phi, guess);
+                (norm_v, fv, ft, iterations)
             } else {
                 // undamped: invert force-velocity; a ≥ a_min and fL ≥ 0.1 keep this finite
                 let afl = (a * fl).max(1e-12);
@@ -289,7 +317,8 @@ impl Millard {
             activation: a,
             fiber_length: lf,
             tendon_length,
-            pennation_angle: cos_phi.clamp(-1.0, 1.0).acos(),
+            // (no libm call for an unpennated muscle: acos(1) = 0 exactly)
+            pennation_angle: if self.height <= 0.0 { 0.0 } else { cos_phi.clamp(-1.0, 1.0).acos() },
             fiber_shortening_velocity: -norm_v * self.velocity_scale,
             tendon_force,
             fiber_force,
@@ -305,43 +334,52 @@ impl Millard {
         }
     }
 
-    /// Solve (a·fL·fV(ṽ) + fPE + β·ṽ)·cos φ = fT for ṽ by Newton's method inside a bracket.
-    ///
-    /// The left side rises monotonically in ṽ (fV' ≥ 0, β > 0), and 0 ≤ a·fL·fV ≤ a·fL·fV_max
-    /// gives the bracket directly, so the solve always converges. Returns (ṽ, iterations).
-    fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, guess: f64) -> (f64, u32) {
-        let target = ft / cos_phi - fpe;
-        let fv_max = self.params.max_eccentric_force_multiplier;
-        // bracket from the bounds of the force-velocity term
-        let mut low = (target - afl * fv_max) / beta - 1e-12;
-        let mut high = target / beta + 1e-12;
-        let mut v = if guess > low && guess < high { guess } else { 0.5 * (low + high) };
-        let tolerance = 1e-13;
-        for iteration in 1..=60 {
-            let (fv, dfv) = self.curves.force_velocity.value_and_derivative(v);
-            let residual = afl * fv + beta * v - target;
-            if residual.abs() <= tolerance {
-                return (v, iteration);
-            }
-            // shrink the bracket around the root
-            if residual > 0.0 {
-                high = v;
-            } else {
-                low = v;
-            }
-            let slope = afl * dfv + beta;
-            let newton = v - residual / slope;
-            // take the Newton step when it stays inside the bracket, else bisect
-            v = if newton > low && newton < high { newton } else { 0.5 * (low + high) };
-            if high - low < 1e-15 * (1.0 + v.abs()) {
-                return (v, iteration);
+    /// The fiber of a rigid tendon on the path at length `l_mt`, lengthening at `v_mt`: all of it
+    /// but the activation's part. It depends on the path alone, so the last one is kept and
+    /// reused while the path stands still (an isometric run: every evaluation after the first).
+    #[inline]
+    fn rigid_fiber(&self, l_mt: f64, v_mt: f64) -> RigidFiber {
+        // (bits, not ==: −0.0 and 0.0 would give zeros of different signs)
+        if let Some(fiber) = self.last_rigid_fiber.get() {
+            if fiber.l_mt.to_bits() == l_mt.to_bits() && fiber.v_mt.to_bits() == v_mt.to_bits() {
+                return fiber;
             }
         }
-        (v, 60)
+        let p = &self.params;
+        let unclamped_length = self.rigid_path_fiber_length(l_mt);
+        let length = unclamped_length.max(self.min_fiber_length);
+        let cos_phi = self.cos_pennation(length);
+        let norm_lf = length / p.optimal_fiber_length;
+        // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model
+        let norm_v = v_mt * cos_phi / self.velocity_scale;
+        let fiber = RigidFiber {
+            l_mt,
+            v_mt,
+            unclamped_length,
+            length,
+            cos_phi,
+            fl: self.curves.active_force_length.value(norm_lf),
+            fpe: self.curves.fiber_force_length.value(norm_lf),
+            norm_v,
+            fv: self.curves.force_velocity.value(norm_v),
+        };
+        self.last_rigid_fiber.set(Some(fiber));
+        fiber
+    }
+
+    /// Solve (a·fL·fV(ṽ) + fPE + β·ṽ)·cos φ = fT for ṽ. Returns (ṽ, fV(ṽ), iterations).
+    ///
+    /// The left side rises strictly with ṽ (fV' ≥ 0, β > 0), so the root is unique. The
+    /// force-velocity curve solves a·fL·fV(ṽ) + β·ṽ = fT/cos φ − fPE in its own Bézier parameter
+    /// (bracketed Newton, one polynomial evaluation per iteration; no inner solve for the
+    /// parameter of each trial velocity), warm-started from `guess`.
+    fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, guess: f64) -> (f64, f64, u32) {
+        let target = ft / cos_phi - fpe;
+        self.curves.force_velocity.solve_affine(afl, beta, target, guess, 1e-13)
     }
 
     /// Static fiber equilibrium at activation `activation` and musculotendon length `l_mt`,
-    /// with zero velocity: (a·fL + fPE)·cos φ = fT. Bisection-safeguarded secant on the fiber length.
+    /// with zero velocity: (a·fL + fPE)·cos φ = fT. Bracketed regula falsi (Illinois) on the fiber length.
     pub fn static_equilibrium(&self, activation: f64, l_mt: f64) -> Equilibrium {
         let a = self.activation.clamp(activation);
         let p = &self.params;
@@ -366,7 +404,7 @@ impl Millard {
         let mut low = self.min_fiber_length;
         let along = (l_mt - p.tendon_slack_length).max(0.0);
         let mut high = (self.height * self.height + along * along).sqrt().max(low);
-        let (mut r_low, r_high) = (residual(low), residual(high));
+        let (r_low, r_high) = (residual(low), residual(high));
         // round-off in the curves is ~1e-16; a residual this small at the clamp is zero
         if r_low >= -1e-12 {
             let status = EquilibriumStatus::AtFiberLengthBound;
@@ -375,22 +413,34 @@ impl Millard {
         if r_high < 0.0 {
             return Equilibrium { status: EquilibriumStatus::Failed, fiber_length: high, musculotendon_length: l_mt, residual: r_high * p.max_isometric_force, iterations: 0 };
         }
-        let mut r_high = r_high;
+        // regula falsi, Illinois variant: an end kept twice in a row has its residual halved in
+        // the secant, so the iteration does not creep up on the root from one side (plain regula
+        // falsi converges only linearly on these convex residuals); bisection if it ever leaves
+        // the bracket
+        let (mut weight_low, mut weight_high) = (r_low, r_high);
+        let (mut kept_low, mut kept_high) = (false, false);
         let mut lf = 0.5 * (low + high);
         for iteration in 1..=200 {
-            // regula falsi (Illinois-free) step, bisection if it stalls
-            let secant = low - r_low * (high - low) / (r_high - r_low);
-            lf = if secant > low && secant < high && iteration % 4 != 0 { secant } else { 0.5 * (low + high) };
+            let secant = low - weight_low * (high - low) / (weight_high - weight_low);
+            lf = if secant > low && secant < high { secant } else { 0.5 * (low + high) };
             let r = residual(lf);
             if r.abs() < 1e-13 || high - low < 1e-15 {
                 return Equilibrium { status: EquilibriumStatus::Converged, fiber_length: lf, musculotendon_length: l_mt, residual: r * p.max_isometric_force, iterations: iteration };
             }
             if r < 0.0 {
                 low = lf;
-                r_low = r;
+                weight_low = r;
+                if kept_high {
+                    weight_high *= 0.5;
+                }
+                (kept_low, kept_high) = (false, true);
             } else {
                 high = lf;
-                r_high = r;
+                weight_high = r;
+                if kept_low {
+                    weight_low *= 0.5;
+                }
+                (kept_low, kept_high) = (true, false);
             }
         }
         let r = residual(lf);

@@ -433,6 +433,24 @@ impl Segment {
         }
     }
 
+    /// y at u = 1.
+    #[inline(always)]
+    fn y_hi(&self) -> f64 {
+        self.sides[1].y.p[0]
+    }
+
+    /// The pieces' estimate of the parameter u of absolute x (within the knots), without the
+    /// correcting step of [`Segment::solve_on`].
+    fn estimate_u(&self, x: f64) -> f64 {
+        let k = self.x_split.iter().take_while(|&&split| x > split).count();
+        let t = self.pieces[k].estimate(x);
+        if k < PIECES / 2 {
+            t
+        } else {
+            1.0 - t
+        }
+    }
+
     /// Solves x(t) = x on the side of piece `k` (in the piece; x absolute) from the piece's
     /// estimate (error ≲ 2e-5 on these segments) by one step of [`Side::householder_step`]. The
     /// step is accepted while it is no larger than the piece's `max_step`, below which its
@@ -733,6 +751,109 @@ impl QuinticBezierCurve {
             let d = x - self.x_right;
             self.total_integral + d * (self.y_right + 0.5 * self.slope_right * d)
         }
+    }
+
+    /// Solves `a·y(x) + b·x = c` for x, where `a ≥ 0`, `b > 0` and y does not fall with x, so
+    /// that the left side rises strictly with x and the root is unique. Returns
+    /// `(x, y(x), iterations)`, the first iterate with `|a·y + b·x − c| ≤ tolerance` (or the
+    /// root to a bracket on the parameter as narrow as rounding allows).
+    ///
+    /// Newton's method on x would need a solve of x(u) = x for the Bézier parameter u at every
+    /// iterate; instead the equation is solved in u itself. The segment holding the root follows
+    /// from the sign of the residual at the knots; on it, Householder's fourth-order method on
+    /// the quintic `g(u) = a·y(u) + b·x(u) − c` inside a shrinking bracket of u (bisecting
+    /// whenever a step would leave it), each iterate one evaluation of the segment's polynomials
+    /// (from the end of the half u lies in, as everywhere here). Beyond the domain the curve is a line and the root
+    /// follows directly. `guess` (an x) starts the iteration when it lies on the root's segment.
+    pub fn solve_affine(&self, a: f64, b: f64, c: f64, guess: f64, tolerance: f64) -> (f64, f64, u32) {
+        // the line beyond either end, when the root lies there
+        let residual_left = a * self.y_left + b * self.x_left - c;
+        if residual_left > 0.0 {
+            let x = self.x_left - residual_left / (a * self.slope_left + b);
+            return (x, self.y_left + self.slope_left * (x - self.x_left), 1);
+        }
+        let residual_right = a * self.y_right + b * self.x_right - c;
+        // a NaN in the equation has no root: pass it on rather than bisect to a finite guess
+        if residual_left.is_nan() || residual_right.is_nan() {
+            return (f64::NAN, f64::NAN, 1);
+        }
+        if residual_right < 0.0 {
+            let x = self.x_right - residual_right / (a * self.slope_right + b);
+            return (x, self.y_right + self.slope_right * (x - self.x_right), 1);
+        }
+        // the first segment whose right knot has a residual ≥ 0 holds the root
+        let mut g_lo = residual_left;
+        let (last, rest) = self.segments.split_last().expect("at least one segment");
+        let mut segment = last;
+        for s in rest {
+            let g_hi = a * s.y_hi() + b * s.x_hi - c;
+            if g_hi >= 0.0 {
+                segment = s;
+                break;
+            }
+            g_lo = g_hi;
+        }
+        let s = segment;
+        let g_hi = a * s.y_hi() + b * s.x_hi - c;
+        // a root on a knot is exact there (e.g. ṽ = 0 when nothing pulls); keep it exact
+        if g_lo == 0.0 {
+            return (s.x_lo, s.sides[0].y.p[0], 1);
+        }
+        if g_hi == 0.0 {
+            return (s.x_hi, s.y_hi(), 1);
+        }
+        let start = if guess >= s.x_lo && guess <= s.x_hi {
+            s.estimate_u(guess)
+        } else {
+            // the secant between the knots
+            -g_lo / (g_hi - g_lo)
+        };
+        // x and y at u, and the Taylor coefficients g⁽ᵏ⁾(u)/k! (k = 1…3) of g there, from the side
+        // of the half u lies in: with t = t_end + s·u (s = ±1), d^k/du^k = s^k d^k/dt^k
+        let at = |u: f64| -> (f64, f64, [f64; 3]) {
+            let (side, t, s) = if u <= 0.5 { (&s.sides[0], u, 1.0) } else { (&s.sides[1], 1.0 - u, -1.0) };
+            let x = side.x_end + side.dir * side.x.value(t);
+            let (bx, ay) = (b * side.dir, a);
+            let taylor = [
+                s * (bx * side.x.slope(t) + ay * side.y.slope(t)),
+                bx * side.x.half_curvature(t) + ay * side.y.half_curvature(t),
+                s * (bx * side.x.third_taylor(t) + ay * side.y.third_taylor(t)),
+            ];
+            (x, side.y.value(t), taylor)
+        };
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        let mut u = if start >= 0.0 && start <= 1.0 { start } else { 0.5 };
+        for iteration in 1..=MAX_ITER as u32 {
+            let (x, y, [f1, f2, f3]) = at(u);
+            let g = a * y + b * x - c;
+            // (the iterate itself, not a last correction of it: a guess on a knot that already
+            // meets the tolerance comes back exactly, so e.g. a fiber at rest, ṽ = 0, stays at 0)
+            if g.abs() <= tolerance {
+                return (x, y, iteration);
+            }
+            // g rises with u: its sign tells which side of u the root is on
+            if g > 0.0 {
+                hi = u;
+            } else {
+                lo = u;
+            }
+            // Householder's fourth-order step (as in `Side::householder_step`, for −g): from an
+            // estimate off by e it leaves an error of order e⁴, so one step from the pieces'
+            // estimate of the guess usually meets the tolerance
+            let r = -g;
+            let rf2 = r * f2;
+            let d2 = f1 * f1 + rf2;
+            let d3 = f1 * (d2 + rf2) + (r * r) * f3;
+            let next = u + r * d2 / d3;
+            // (NaN fails the comparison and bisects)
+            u = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
+            if hi - lo <= BRACKET_TOL {
+                let (x, y, _) = at(u);
+                return (x, y, iteration);
+            }
+        }
+        let (x, y, _) = at(u);
+        (x, y, MAX_ITER as u32)
     }
 
     /// `(left, right)` ends of the Bézier part; outside it the curve is linear.
