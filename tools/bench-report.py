@@ -409,7 +409,7 @@ and npm binaryen's wasm-opt with the flags shown (LTO fat and `codegen-units = 1
 
 | `opt-level` (LLVM) | wasm-opt | raw KiB | gzip KiB | wasm core, part1 | part2 | millard-isometric | millard-suspended |
 |---|---|---|---|---|---|---|---|
-| 3 (current) | -O3 | 266.2 | 116.1 | 1.00 | 1.00 | 1.00 | 1.00 |
+| 3 | -O3 | 266.2 | 116.1 | 1.00 | 1.00 | 1.00 | 1.00 |
 | 3 | -Oz | 262.6 | 116.0 | – | – | – | – |
 | 3, dependencies "s" | -O3 | 248.7 | 105.8 | – | – | – | – |
 | 3, hillsim "s" | -O3 | 245.9 | 109.8 | – | – | – | – |
@@ -418,42 +418,55 @@ and npm binaryen's wasm-opt with the flags shown (LTO fat and `codegen-units = 1
 | "z" | -O3 | 213.4 | 93.7 | – | – | – | – |
 | "z" | -Oz | 210.9 | 93.3 | 1.95 | 2.00 | 1.32 | 1.22 |
 
-(wasm core = `benchRepeat` time per run relative to the current build, best of 5 interleaved rounds; "–" not timed.)
-No profile setting comes near the budget: the smallest build ("z" + -Oz) is still 211 KiB / 93 KiB gzipped and runs
-the course model 2× slower. The profile is therefore left at opt-level 3 (speed); the budget needs source changes.
+(wasm core = `benchRepeat` time per run relative to the opt-level 3 build, best of 5 interleaved rounds; "–" not
+timed.) No profile setting comes near the budget: the smallest build ("z" + -Oz) is still 211 KiB / 93 KiB gzipped
+and runs the course model 2× slower. Applied: the dependencies (serde, serde_json, wasm-bindgen's glue: boundary code
+only) are built with opt-level "s" and our crate with 3, which took the current build from 360 to 334 KiB with no
+measurable change in speed; the remaining budget needs source changes.
 
-Where the bytes are (the breakdown above): the core's own code (`hillsim`, ~40 %: `systems::simulate` alone is
-~30 KiB, being inlined with three integrators and both models, and again into the `sweep` export), Rust's formatting
-machinery (`core::fmt`, float printing `flt2dec` dragon/grisu + tables, ~25 KiB with data: used by the error messages'
-numbers and by `sweep`, which re-parses a `key=value` text per point), `serde_json` (~23 KiB: `Value` parsing and
-the `BTreeMap` it builds) and ~40 KiB of data (error/validation strings, column descriptions, float tables)."""
+Where the bytes are (the breakdown above): the core's own code (`hillsim`, ~40 %: the adaptive driver with both
+models and three integrators inlined, and again into the `sweep` export), Rust's formatting machinery (`core::fmt`,
+float printing for the error messages' numbers), `serde_json` (`Value` parsing for JSON text, the `Map` it builds,
+float parsing) and ~45 KiB of data (error/validation strings, column descriptions, float tables)."""
 
-PROFILES = """## Profiles of the missed targets (by hand, 2026-12-12, snapshot 2ab77db)
+PROFILES = """## Profiles of the missed targets, and what was changed (by hand, 2026-12-12)
 
 Measured with `perf record` on the bench binary's timing mode (native) and `node --cpu-prof` on a wasm build with
-names kept (wasm); prototypes were built in a scratch copy of the sources, never in `src/`, and compared interleaved
-with the unchanged snapshot (best of 3–5 rounds; checksums equal unless noted).
+names kept (wasm). *Before/after* figures come from one Node process that loads both wasm packages (the start of
+the session, f276a1b, and the current sources) and times them interleaved, 11 rounds of 30 ms each: median (min).
 
-**Course model (wasm vs plain JS, 3× target).** Native `assignment-part1` (1000 Euler steps): `Simulation::sample`
-29 %, `Recorder::push` 21 %, the driver loop 16 %, page faults + malloc ~8 %. The driver evaluates the muscle twice per
-Euler step with identical inputs (inside `euler_step` and again for the output row), and `Recorder::finish` clones 10
-columns to compute the summary. Reusing the post-step sample as the next step's derivative and borrowing the columns:
-native part1 99 → 65 µs, part2 55 → 40 µs (bit-identical results); wasm part1 core only 114 → 111 µs. In wasm the
-core is bound elsewhere: `exp` (compiler_builtins' libm) costs ≈ 27 ns a call (swapping in a 6-multiply approximation,
-timing only: 108 → 81 µs; importing JS `Math.exp` instead: no gain). The boundary is ~40–60 % of a part1 `simulate()`:
-V8 allocating + copying the 152 KB result `Float64Array` (15–45 µs alone, same cost in plain JS), reading the scenario
-object key by key, and converting the summary and the complete scenario to JS objects; writing the columns straight
-into the JS array (no packed copy in wasm memory) saves only ~3 %. A tidy plain-JS loop does the whole run in
-~50–90 µs, so ≥ 3× would need the wasm `simulate()` at ≤ 20–30 µs: not reachable with a per-call result of this size.
+**Course model (wasm vs plain JS, 3× target).** Profile at the start: the per-row recorder (a `match` per cell, a
+row `Vec`, one `Vec` push per column), the driver loop (a 12-state stability window shifted with `Vec::remove(0)`),
+a second muscle evaluation per Euler step, libm `exp` (≈ 39 ns a call in wasm) and, at the boundary, the result
+built field by field across it. Changed: the driver is split into a fixed-step and an adaptive loop; forward Euler
+takes its slope from the sample already taken for the last row; the recorder writes each row in place into one
+column-major buffer with one row writer per column layout (const generics: a value is computed only if recorded),
+which becomes the run's data and the single copy handed to JS; finiteness is a bit test (a chained `x·0` sum cost
+25 ns a row natively); the stability window is a ring; `exp` is fdlibm's algorithm written out (`src/math.rs`: the same
+bits natively, in wasm and in V8's `Math.exp`); the summary and scenario cross as one JSON text and one `JSON.parse`,
+`names`/`units` are frozen and shared; scenario objects are read without copying each entry.
+Before → after: part1 `simulate()` 418 (273) → 266 (192) µs, wasm core 217 (200) → 109 (107) µs; part2 `simulate()`
+221 (150) → 114 (98) µs, core 110 (70) → 44 (44) µs; native part1 ~110 → ~88 µs (timing mode, min).
+What is left: the same arithmetic as `tools/course-plain.js` written as one bare Rust loop runs part1 in 31–35 µs in
+wasm; the driver's extras cost the rest (by removal, timing only: the recorder and summary ~45 µs, the row values
+~18 µs, the stability watch ~5 µs; a division-free polynomial `exp` would save ~14 µs), and the boundary adds
+~60 µs per call (scenario object read ~15–25 µs, parse + validation ~8 µs, the result `Float64Array` allocated and
+copied ~10 µs, the JSON head ~10 µs). The tidy plain-JS loop does the whole run in 55–100 µs (part1), so ≥ 3× needs
+`simulate()` ≤ 20–35 µs: below what the boundary alone costs here. Against the naive JS variant the target is met.
 
-**Millard vs OpenSim (100× / 50× targets).** Native isometric damped, integration only, tolerance 1e-8:
-`QuinticBezierCurve::locate` (the Halley solve of x(u) = x for every curve evaluation) 67 %, `Millard::evaluate` 16 %,
-`value_and_derivative` 9 %. One right-hand side ≈ 450 ns ≈ 6–8 Bézier evaluations (fL, fPE, fT, and the damped
-velocity Newton, each of whose iterations solves for u again). At matched accuracy we take about as many steps as
-OpenSim (61 vs 47 isometric, 123 vs 95 suspended: our error norm needs tolerance ~2e-8 on the fiber length for
-1e-4 N in tendon force), so the gap is the cost per step. Prototype: 8 cubic-Hermite starting pieces per Bézier
-segment instead of 2: −18 % (isometric 508 → 414 µs, suspended 875 → 726 µs with the 0.5 ms grid; results equal to
-1e-13). 100× needs ~5× more: ≤ 80 ns per right-hand side."""
+**Millard vs OpenSim (100× / 50× targets).** Profile at the start: the Bézier parameter solve x(u) = x inside every
+curve evaluation, and inside each iteration of the damped velocity Newton solve (a solve within a solve); building
+five curve sets for every run (9 µs); the equilibrium solve (41 residuals); the dopri45 step factor (8 Newton steps for
+the fifth root). Changed: the damped velocity is solved directly in the force-velocity curve's parameter u
+(`QuinticBezierCurve::solve_affine`, bracketed, iterations reported); curve sets are built once per parameter set and
+shared; a rigid tendon reuses its fiber state while the path is unchanged; equilibrium by Illinois regula falsi
+(9 residuals); the step factor from an exponent/mantissa estimate and 2 Newton steps (still pow-free and IEEE-exact,
+so native and wasm take the same steps); fourth-order Householder steps in the u solve. Same steps, rejections and
+right-hand-side counts at the same matched tolerances; integration only, before → after (medians, same session):
+isometric damped 68.7 → 37.6 µs, undamped 46.6 → 34.0 µs, rigid 56.7 → 28.3 µs; suspended damped 183.7 → 106.3 µs,
+undamped 107.4 → 89.7 µs, rigid 69.7 → 52.9 µs. OpenSim agreement unchanged (≤ 6.3e-8 N, ≤ 2.8e-11 m). What is left:
+curve evaluation is ~45 % of the undamped and rigid runs at 20–35 ns a curve; in 5 of 8 cases the largest error
+against the reference is at the first output sample, so the tolerance is set by the start of the run."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm
