@@ -445,8 +445,8 @@ which becomes the run's data and the single copy handed to JS; finiteness is a b
 25 ns a row natively); the stability window is a ring; `exp` is fdlibm's algorithm written out (`src/math.rs`: the same
 bits natively, in wasm and in V8's `Math.exp`); the summary and scenario cross as one JSON text and one `JSON.parse`,
 `names`/`units` are frozen and shared; scenario objects are read without copying each entry.
-Before → after: part1 `simulate()` 418 (273) → 266 (192) µs, wasm core 217 (200) → 109 (107) µs; part2 `simulate()`
-221 (150) → 114 (98) µs, core 110 (70) → 44 (44) µs; native part1 ~110 → ~88 µs (timing mode, min).
+Before → after: part1 `simulate()` 488 (290) → 228 (197) µs, wasm core 205 (201) → 109 (108) µs; part2 `simulate()`
+165 (151) → 114 (98) µs, core 70 (69) → 44 (44) µs; native part1 111 → 82–92 µs (timing mode, min of 25 rounds).
 What is left: the same arithmetic as `tools/course-plain.js` written as one bare Rust loop runs part1 in 31–35 µs in
 wasm; the driver's extras cost the rest (by removal, timing only: the recorder and summary ~45 µs, the row values
 ~18 µs, the stability watch ~5 µs; a division-free polynomial `exp` would save ~14 µs), and the boundary adds
