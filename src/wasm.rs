@@ -28,14 +28,34 @@ fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
         }
         return serde_json::from_str(&text).map_err(|e| js_error(crate::Error::Json { message: e.to_string() }));
     }
-    js_to_json(input, "", 0)
+    js_to_json(input, FieldPath::Root, 0)
 }
 
-/// Convert a JS value to JSON; `path` is the dotted field name, for messages.
-fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsError> {
-    let field = if path.is_empty() { "scenario" } else { path };
+/// Where a value sits in the scenario (`model.k_se`, `excitation.times.2`); made into text only
+/// when a message needs it.
+#[derive(Clone, Copy)]
+enum FieldPath<'a> {
+    Root,
+    Key(&'a FieldPath<'a>, &'a str),
+    Index(&'a FieldPath<'a>, usize),
+}
+
+impl std::fmt::Display for FieldPath<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            FieldPath::Root => f.write_str("scenario"),
+            FieldPath::Key(FieldPath::Root, key) => f.write_str(key),
+            FieldPath::Index(FieldPath::Root, index) => write!(f, "{index}"),
+            FieldPath::Key(parent, key) => write!(f, "{parent}.{key}"),
+            FieldPath::Index(parent, index) => write!(f, "{parent}.{index}"),
+        }
+    }
+}
+
+/// Convert a JS value to JSON; `path` names the field, for messages.
+fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, JsError> {
     if depth > 16 {
-        return Err(js_error(format!("{field} is nested too deeply (more than 16 levels)")));
+        return Err(js_error(format!("{path} is nested too deeply (more than 16 levels)")));
     }
     // most fields are numbers: ask that first (each question is a call into JS)
     if let Some(x) = value.as_f64() {
@@ -52,11 +72,10 @@ fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsErro
     if value.is_null() || value.is_undefined() {
         return Ok(Value::Null);
     }
-    let child = |key: &str| if path.is_empty() { key.to_string() } else { format!("{path}.{key}") };
     // (unchecked casts: `Array::from` would copy each array on the JS side)
     if Array::is_array(value) {
         let array: &Array = value.unchecked_ref();
-        return array.iter().enumerate().map(|(i, v)| js_to_json(&v, &child(&i.to_string()), depth + 1)).collect::<Result<Vec<_>, _>>().map(Value::Array);
+        return array.iter().enumerate().map(|(i, v)| js_to_json(&v, FieldPath::Index(&path, i), depth + 1)).collect::<Result<Vec<_>, _>>().map(Value::Array);
     }
     if value.is_object() && !value.is_function() {
         let mut map = serde_json::Map::new();
@@ -64,7 +83,7 @@ fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsErro
         for entry in entries.iter() {
             let pair: Array = entry.unchecked_into();
             let key = pair.get(0).as_string().unwrap_or_default();
-            let converted = js_to_json(&pair.get(1), &child(&key), depth + 1)?;
+            let converted = js_to_json(&pair.get(1), FieldPath::Key(&path, &key), depth + 1)?;
             map.insert(key, converted);
         }
         return Ok(Value::Object(map));
@@ -72,7 +91,7 @@ fn js_to_json(value: &JsValue, path: &str, depth: usize) -> Result<Value, JsErro
     // BigInt, functions and symbols have no JSON form
     let kind = value.js_typeof().as_string().unwrap_or_default();
     let shown = if value.is_bigint() { format!("{}n", String::from(js_sys::BigInt::from(value.clone()).to_string(10).unwrap_or_default())) } else { format!("a {kind}") };
-    Err(js_error(format!("{field} = {shown} is not allowed: must be a number, string, boolean, null, array or object, not a {kind}")))
+    Err(js_error(format!("{path} = {shown} is not allowed: must be a number, string, boolean, null, array or object, not a {kind}")))
 }
 
 /// Run a scenario (a JS object or JSON text).
@@ -104,14 +123,25 @@ pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsError> {
     // the columns: one copy of the whole buffer, then a view per column
     let rows = run.rows() as u32;
     let data = Float64Array::from(run.data.as_slice());
-    let columns = Object::new();
+    let columns: PlainObject = Object::new().unchecked_into();
     for i in 0..run.columns.len() as u32 {
-        Reflect::set(&columns, &names.get(i), &data.subarray(i * rows, (i + 1) * rows)).map_err(|_| js_error("could not build the result"))?;
+        columns.set(&names.get(i), &data.subarray(i * rows, (i + 1) * rows));
     }
+    let result: PlainObject = result.unchecked_into();
     for (key, value) in [("names", names.as_ref()), ("units", units.as_ref()), ("columns", columns.as_ref()), ("data", data.as_ref())] {
-        Reflect::set(&result, &key.into(), value).map_err(|_| js_error("could not build the result"))?;
+        result.set(&JsValue::from_str(key), value);
     }
-    Ok(result)
+    Ok(result.into())
+}
+
+#[wasm_bindgen]
+extern "C" {
+    /// An object of our own making (from `Object::new` or `JSON.parse`).
+    #[wasm_bindgen(extends = Object)]
+    type PlainObject;
+    /// `object[key] = value`: unlike `Reflect::set`, not wrapped in a try/catch (nothing here can throw).
+    #[wasm_bindgen(method, structural, indexing_setter)]
+    fn set(this: &PlainObject, key: &JsValue, value: &JsValue);
 }
 
 thread_local! {
