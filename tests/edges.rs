@@ -468,3 +468,22 @@ fn fuzz_corpus_replays_cleanly() {
     }
     assert!(count >= 20, "only {count} corpus inputs");
 }
+
+/// The recorder's buffer is sized from the expected rows (at most 10^5 up front) and grows past
+/// that: a 150 s isometric run at Δt = 1 ms has 150 001 rows, each column in order, and its first
+/// second is bit for bit the 1 s run's (whose last, shortened step lands on t_end).
+#[test]
+fn a_run_longer_than_the_initial_buffer_grows_it_and_keeps_every_row() {
+    let long = run("assignment-part1", &["t_end=150"]);
+    let short = run("assignment-part1", &["t_end=1"]);
+    assert_eq!(long.rows(), 150_001);
+    assert_eq!(long.summary.stop_reason, StopReason::TimeLimit);
+    let time = col(&long, "time");
+    assert!(time.windows(2).all(|w| w[1] > w[0]), "time must increase row by row");
+    assert_eq!(time[150_000], 150.0);
+    let first_second = short.rows() - 1;
+    for (index, (column, data)) in long.column_slices().enumerate() {
+        let expected = &short.column_data(index)[..first_second];
+        assert!(data[..first_second].iter().zip(expected).all(|(a, b)| a.to_bits() == b.to_bits()), "column {} differs from the 1 s run", column.info().name);
+    }
+}
