@@ -31,7 +31,7 @@ pub struct StepStats {
 }
 
 impl StepStats {
-    pub(crate) fn record(&mut self, h: f64) {
+    fn record(&mut self, h: f64) {
         if self.accepted_steps == 0 {
             self.min_step = h;
             self.max_step = h;
@@ -58,11 +58,21 @@ fn axpy(n: usize, y: &State, h: f64, terms: &[(f64, &State)]) -> State {
 
 /// One forward-Euler step: y + h·f(t, y).
 pub fn euler_step(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
-    let mut k = [0.0; MAX_DIM];
-    ode.rhs(t, y, &mut k);
+    let mut slope = [0.0; MAX_DIM];
+    ode.rhs(t, y, &mut slope);
+    euler_update(ode.dim(), y, h, &slope, stats)
+}
+
+/// The forward-Euler update y + h·slope of the first `n` states, for a slope f(t, y) already at
+/// hand (the driver reuses the one it evaluated for the output row).
+pub fn euler_update(n: usize, y: &State, h: f64, slope: &State, stats: &mut StepStats) -> State {
     stats.rhs_evaluations += 1;
     stats.record(h);
-    axpy(ode.dim(), y, h, &[(1.0, &k)])
+    let mut next = *y;
+    for (x, dx) in next.iter_mut().zip(slope).take(n) {
+        *x += h * dx;
+    }
+    next
 }
 
 /// One classical Runge–Kutta 4 step.

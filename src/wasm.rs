@@ -14,7 +14,8 @@ fn js_error(error: impl std::fmt::Display) -> JsError {
 
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
     // one JSON text and one JSON.parse: far fewer boundary crossings than building the object
-    // field by field (serde's JSON keeps every f64 exact; the values here are all finite)
+    // field by field (serde's JSON keeps every finite f64 exact; a non-finite one would arrive
+    // as null)
     let text = serde_json::to_string(value).map_err(js_error)?;
     js_sys::JSON::parse(&text).map_err(|_| js_error("could not build the result"))
 }
@@ -161,7 +162,7 @@ fn column_labels(columns: &[crate::output::Column]) -> (Array, Object) {
         for column in columns {
             let info = column.info();
             names.push(&info.name.into());
-            let _ = Reflect::set(&units, &info.name.into(), &info.unit.into());
+            units.unchecked_ref::<PlainObject>().set(&info.name.into(), &info.unit.into());
         }
         Object::freeze(&names);
         Object::freeze(&units);

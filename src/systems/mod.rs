@@ -13,7 +13,7 @@ pub mod muscle;
 
 use crate::error::{Error, Result};
 use std::collections::VecDeque;
-use crate::integrate::{rk4_step, Dopri45, Ode, State, StepStats, MAX_DIM};
+use crate::integrate::{euler_update, rk4_step, Dopri45, Ode, State, StepStats, MAX_DIM};
 use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
@@ -60,8 +60,8 @@ impl Simulation {
     /// Evaluate the muscle at (t, y).
     #[inline]
     pub fn sample(&mut self, t: f64, y: &State) -> MuscleSample {
-        // a fixed-step driver asks twice for the same point: once for the output row, once for
-        // the next step's derivative
+        // asked twice for the same point: RK4's first stage after the output row, and the
+        // adaptive driver after a step whose last stage was evaluated there
         if let Some((ct, cy, cached)) = &self.last_sample {
             if *ct == t && cy == y {
                 return *cached;
@@ -344,16 +344,10 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         // the last step is shortened to land on t_end
         let h = if n == total { t_end - dt * (n - 1) as f64 } else { dt };
         y = if euler {
-            // y + h·f(t, y), with f from the sample already taken for the last row
+            // f(t, y) from the sample already taken for the last row
             let mut slope = [0.0; MAX_DIM];
             sim.derivatives_from(t, &y, &sample, &mut slope);
-            stats.rhs_evaluations += 1;
-            stats.record(h);
-            let mut next = y;
-            for (x, dx) in next.iter_mut().zip(&slope).take(sim.dim()) {
-                *x += h * dx;
-            }
-            next
+            euler_update(sim.dim(), &y, h, &slope, &mut stats)
         } else {
             rk4_step(sim, t, &y, h, &mut stats)
         };
