@@ -450,9 +450,11 @@ Before → after: part1 `simulate()` 488 (290) → 228 (197) µs, wasm core 205 
 What is left: the same arithmetic as `tools/course-plain.js` written as one bare Rust loop runs part1 in 31–35 µs in
 wasm; the driver's extras cost the rest (by removal, timing only: the recorder and summary ~45 µs, the row values
 ~18 µs, the stability watch ~5 µs; a division-free polynomial `exp` would save ~14 µs), and the boundary adds
-~60 µs per call (scenario object read ~15–25 µs, parse + validation ~8 µs, the result `Float64Array` allocated and
-copied ~10 µs, the JSON head ~10 µs). The tidy plain-JS loop does the whole run in 55–100 µs (part1), so ≥ 3× needs
-`simulate()` ≤ 20–35 µs: below what the boundary alone costs here. Against the naive JS variant the target is met.
+50–60 µs per call at best (more in the medians above). By differences between the entry points (best of 15 rounds):
+reading the scenario object 11–26 µs, parsing + validation + returning the summary 13–14 µs, the columns and the
+JSON head 24–38 µs; measured alone, `JSON.parse` of the head takes ~4 µs and copying a 60 KB result ~5 µs. The tidy
+plain-JS loop does the whole run in 55–100 µs (part1), so ≥ 3× needs `simulate()` ≤ 20–35 µs: below what the
+boundary alone costs here. Against the naive JS variant wasm is 1.3–1.5× faster.
 
 **Millard vs OpenSim (100× / 50× targets).** Profile at the start: the Bézier parameter solve x(u) = x inside every
 curve evaluation, and inside each iteration of the damped velocity Newton solve (a solve within a solve); building
