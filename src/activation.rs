@@ -36,6 +36,12 @@ impl Default for FirstOrderActivation {
 }
 
 impl FirstOrderActivation {
+    /// The time constant of activation settling at full activation, τ_act·(0.5 + 1.5) [s]: the
+    /// slowest decay rate an activating muscle ends on.
+    pub fn time_constant_at_full_activation(&self) -> f64 {
+        2.0 * self.tau_act
+    }
+
     /// Clamp to the valid interval [a_min, 1].
     #[inline]
     pub fn clamp(&self, value: f64) -> f64 {

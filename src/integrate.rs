@@ -1,5 +1,6 @@
 //! Time integrators on a small fixed-size state: forward Euler (the course), classical RK4,
-//! and adaptive Dormand–Prince 5(4) with its 4th-order dense output (Shampine's coefficients).
+//! and adaptive Dormand–Prince 5(4) with a 5th-order dense output (two extra stages on top of
+//! Shampine's 4th-order one).
 
 use serde::Serialize;
 
@@ -110,16 +111,21 @@ const P: [[f64; 4]; 7] = [
     [0.0, 40617522.0 / 29380423.0, -110615467.0 / 29380423.0, 69997945.0 / 29380423.0],
 ];
 
-/// The step-size factor 0.9·error^(−1/5), limited to [0.2, 5].
+/// The step-size factor 0.9·error^(−1/5), limited to [0.2, 3].
+///
+/// Growth is held to 3× per step (not the 5–10× of textbook codes): a Millard fiber at low
+/// activation is stiff, and there the embedded estimate of a step that grew 5× can be a third of
+/// its true error (measured: the start of an isometric run; the error then decays, but it is
+/// the run's largest).
 ///
 /// The fifth root is found with IEEE-exact operations only (no `powf`, whose last bit differs
 /// between the native libm and wasm's), so native and wasm runs take identical steps: a first
 /// estimate from the binary exponent and a polynomial in the mantissa, then two Newton steps.
 /// (Once per step attempt, so it is kept short: each Newton step costs a division.)
 fn step_factor(error: f64) -> f64 {
-    // outside this range the limits apply: (0.9/5)^5 and (0.9/0.2)^5
-    if error <= 1.889568e-4 {
-        return 5.0;
+    // outside this range the limits apply: (0.9/3)^5 and (0.9/0.2)^5
+    if error <= 2.43e-3 {
+        return MAX_GROWTH;
     }
     if error >= 1845.28125 {
         return 0.2;
@@ -139,8 +145,26 @@ fn step_factor(error: f64) -> f64 {
     for _ in 0..2 {
         root = 0.8 * root + 0.2 * error / (root * root * root * root);
     }
-    (0.9 / root).clamp(0.2, 5.0)
+    (0.9 / root).clamp(0.2, MAX_GROWTH)
 }
+
+/// Largest factor by which one step may grow over the last.
+const MAX_GROWTH: f64 = 3.0;
+
+/// Nodes of the two extra stages of the 5th-order continuous extension (fractions of the step).
+const EXTENSION_NODES: [f64; 2] = [1.0 / 3.0, 2.0 / 3.0];
+/// The 5th-order continuous extension y(t0 + θh) = y0 + Σ_m q_m θ^(m+1), q_m = Σ_k Q[m][k]·d_k,
+/// with the data d = (y1 − y0, h·f(0), h·f(1), h·f(⅓), h·f(⅔)): the quintic whose derivative is
+/// the quartic through the four slopes and whose integral over the step is y1 − y0. The slopes
+/// inside are f at Shampine's 4th-order values there, whose O(h⁵) error enters only times h, so
+/// the quintic is accurate to O(h⁶) (exact rationals from solving those five conditions).
+const Q: [[f64; 5]; 5] = [
+    [0.0, 1.0, 0.0, 0.0, 0.0],
+    [30.0, -13.0 / 2.0, -13.0 / 4.0, -27.0 / 4.0, -27.0 / 2.0],
+    [-110.0, 67.0 / 4.0, 49.0 / 4.0, 135.0 / 4.0, 189.0 / 4.0],
+    [135.0, -18.0, -63.0 / 4.0, -189.0 / 4.0, -54.0],
+    [-54.0, 27.0 / 4.0, 27.0 / 4.0, 81.0 / 4.0, 81.0 / 4.0],
+];
 
 /// An accepted Dormand–Prince step, kept for dense output on [t0, t0 + h].
 #[derive(Clone, Copy, Debug)]
@@ -151,12 +175,21 @@ pub struct DopriStep {
     pub y1: State,
     k: [State; 7],
     n: usize,
+    /// Coefficients q of the 5th-order extension, made on the first request inside the step.
+    quintic: Option<[State; 5]>,
 }
 
 impl DopriStep {
-    /// The 4th-order continuous extension at `t` in [t0, t0 + h].
-    pub fn interpolate(&self, t: f64) -> State {
-        let theta = if self.h > 0.0 { ((t - self.t0) / self.h).clamp(0.0, 1.0) } else { 1.0 };
+    fn theta(&self, t: f64) -> f64 {
+        if self.h > 0.0 {
+            ((t - self.t0) / self.h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// Shampine's 4th-order continuous extension at fraction `theta` of the step.
+    fn shampine(&self, theta: f64) -> State {
         let powers = [theta, theta * theta, theta * theta * theta, theta * theta * theta * theta];
         let mut out = self.y0;
         for (stage, k) in self.k.iter().enumerate() {
@@ -168,6 +201,62 @@ impl DopriStep {
             }
         }
         out
+    }
+
+    /// The 4th-order continuous extension at `t` in [t0, t0 + h] (no further evaluations).
+    pub fn interpolate_4th_order(&self, t: f64) -> State {
+        self.shampine(self.theta(t))
+    }
+
+    /// The solution at `t` in [t0, t0 + h] from the 5th-order continuous extension: the step's
+    /// own end values at its ends; inside, the first request costs two more evaluations of f
+    /// (counted in `stats`). Shampine's 4th-order extension alone is the larger error on a
+    /// uniform output grid: 10–40× the error at the step ends, in the Millard runs.
+    pub fn interpolate(&mut self, ode: &mut impl Ode, t: f64, stats: &mut StepStats) -> State {
+        let theta = self.theta(t);
+        if theta == 1.0 || t >= self.t0 + self.h {
+            return self.y1;
+        }
+        if theta == 0.0 {
+            return self.y0;
+        }
+        let q = match self.quintic {
+            Some(q) => q,
+            None => {
+                let q = self.extension(ode, stats);
+                self.quintic = Some(q);
+                q
+            }
+        };
+        let mut out = self.y0;
+        for i in 0..self.n {
+            let sum = q[0][i] + theta * (q[1][i] + theta * (q[2][i] + theta * (q[3][i] + theta * q[4][i])));
+            out[i] += theta * sum;
+        }
+        out
+    }
+
+    /// The coefficients q of the 5th-order extension (see [`Q`]).
+    fn extension(&self, ode: &mut impl Ode, stats: &mut StepStats) -> [State; 5] {
+        let mut inner = [[0.0; MAX_DIM]; 2];
+        for (node, slope) in EXTENSION_NODES.iter().zip(inner.iter_mut()) {
+            ode.rhs(self.t0 + node * self.h, &self.shampine(*node), slope);
+        }
+        stats.rhs_evaluations += 2;
+        let mut q = [[0.0; MAX_DIM]; 5];
+        for i in 0..self.n {
+            let data = [
+                self.y1[i] - self.y0[i],
+                self.h * self.k[0][i],
+                self.h * self.k[6][i],
+                self.h * inner[0][i],
+                self.h * inner[1][i],
+            ];
+            for (m, row) in Q.iter().enumerate() {
+                q[m][i] = (0..5).map(|k| row[k] * data[k]).sum();
+            }
+        }
+        q
     }
 }
 
@@ -250,7 +339,7 @@ impl Dopri45 {
                 self.stats.record(h);
                 self.next_step = if last && h < self.next_step { self.next_step } else { h * factor };
                 self.fsal = Some((t_new, k[6]));
-                return Some(DopriStep { t0: t, h, y0: *y, y1: y_new, k, n });
+                return Some(DopriStep { t0: t, h, y0: *y, y1: y_new, k, n, quintic: None });
             }
             self.stats.rejected_steps += 1;
             h *= factor.min(0.9);
@@ -312,18 +401,19 @@ mod tests {
 
     #[test]
     fn step_factor_is_the_fifth_root_law() {
-        for error in [2e-4, 1e-3, 0.1, 0.5, 1.0, 3.0, 100.0, 1800.0] {
+        for error in [2.5e-3, 1e-2, 0.1, 0.5, 1.0, 3.0, 100.0, 1800.0] {
             let exact = 0.9 * f64::powf(error, -0.2);
             assert!((step_factor(error) - exact).abs() < 1e-14 * exact, "{error}");
         }
         // densely over the whole range, across every binary exponent and mantissa
-        let mut error = 1.9e-4;
+        let mut error = 2.44e-3;
         while error < 1845.0 {
             let exact = 0.9 * f64::powf(error, -0.2);
             assert!((step_factor(error) - exact).abs() < 1e-14 * exact, "{error}");
             error *= 1.0 + 1e-4 * std::f64::consts::PI;
         }
-        assert_eq!(step_factor(0.0), 5.0);
+        assert_eq!(step_factor(0.0), MAX_GROWTH);
+        assert_eq!(step_factor(2.4e-3), MAX_GROWTH);
         assert_eq!(step_factor(1e12), 0.2);
     }
 
@@ -345,9 +435,10 @@ mod tests {
             while t < 1.0 {
                 let step = integrator.step(&mut Test, t, &y, 1.0).unwrap();
                 // the continuous extension ends exactly on the step's end and tracks the solution inside
-                let end = step.interpolate(step.t0 + step.h);
-                assert!((0..3).all(|i| (end[i] - step.y1[i]).abs() < 1e-15));
-                let mid = step.interpolate(step.t0 + 0.5 * step.h);
+                let mut step = step;
+                let end = step.interpolate(&mut Test, step.t0 + step.h, &mut integrator.stats);
+                assert!((0..3).all(|i| end[i] == step.y1[i]));
+                let mid = step.interpolate(&mut Test, step.t0 + 0.5 * step.h, &mut integrator.stats);
                 let tm = step.t0 + 0.5 * step.h;
                 worst_dense = worst_dense.max((mid[0] - (-tm).exp()).abs()).max((mid[1] - tm.cos()).abs());
                 t = step.t0 + step.h;
@@ -359,4 +450,33 @@ mod tests {
             assert!(integrator.stats.accepted_steps > 0 && integrator.stats.rhs_evaluations >= 6 * integrator.stats.accepted_steps);
         }
     }
+
+    /// Local error of the continuous extensions at θ = 0.3 of one step of size h from t = 0.
+    fn dense_errors(h: f64) -> (f64, f64) {
+        let mut integrator = Dopri45::new(1.0, f64::INFINITY);
+        integrator.next_step = h;
+        let mut step = integrator.step(&mut Test, 0.0, &start(), h).unwrap();
+        assert_eq!(step.h, h);
+        let t = 0.3 * h;
+        let error = |y: State| (y[0] - (-t).exp()).abs().max((y[1] - t.cos()).abs()).max((y[2] + t.sin()).abs());
+        let fourth = error(step.interpolate_4th_order(t));
+        let fifth = error(step.interpolate(&mut Test, t, &mut integrator.stats));
+        // two more evaluations, made once per step
+        step.interpolate(&mut Test, 0.6 * h, &mut integrator.stats);
+        assert_eq!(integrator.stats.rhs_evaluations, 7 + 2);
+        (fourth, fifth)
+    }
+
+    #[test]
+    fn the_dense_output_is_of_fifth_order() {
+        // local errors O(h^(p+1)): halving h divides them by 2^(p+1)
+        let (coarse, fine) = (dense_errors(0.2), dense_errors(0.1));
+        let fifth = (coarse.1 / fine.1).log2();
+        let fourth = (coarse.0 / fine.0).log2();
+        assert!(fifth > 5.7, "5th-order extension: observed local order {fifth}");
+        assert!((fourth - 5.0).abs() < 0.4, "Shampine's: observed local order {fourth}");
+        assert!(fine.1 < 0.1 * fine.0, "{fine:?}");
+        eprintln!("local error exponents (order + 1): 5th-order extension {fifth:.2}, Shampine's {fourth:.2}; errors at h = 0.1: {:.1e} vs {:.1e}", fine.1, fine.0);
+    }
 }
+

@@ -808,23 +808,27 @@ impl QuinticBezierCurve {
             // the secant between the knots
             -g_lo / (g_hi - g_lo)
         };
-        // x and y at u, and the Taylor coefficients g⁽ᵏ⁾(u)/k! (k = 1…3) of g there, from the side
-        // of the half u lies in: with t = t_end + s·u (s = ±1), d^k/du^k = s^k d^k/dt^k
-        let at = |u: f64| -> (f64, f64, [f64; 3]) {
-            let (side, t, s) = if u <= 0.5 { (&s.sides[0], u, 1.0) } else { (&s.sides[1], 1.0 - u, -1.0) };
-            let x = side.x_end + side.dir * side.x.value(t);
+        // x and y at u, and apart the Taylor coefficients g⁽ᵏ⁾(u)/k! (k = 1…3) of g there (needed
+        // only for a further step), from the side of the half u lies in: with t = t_end + s·u
+        // (s = ±1), d^k/du^k = s^k d^k/dt^k
+        let side_at = |u: f64| -> (&Side, f64, f64) { if u <= 0.5 { (&s.sides[0], u, 1.0) } else { (&s.sides[1], 1.0 - u, -1.0) } };
+        let values = |u: f64| -> (f64, f64) {
+            let (side, t, _) = side_at(u);
+            (side.x_end + side.dir * side.x.value(t), side.y.value(t))
+        };
+        let taylor = |u: f64| -> [f64; 3] {
+            let (side, t, s) = side_at(u);
             let (bx, ay) = (b * side.dir, a);
-            let taylor = [
+            [
                 s * (bx * side.x.slope(t) + ay * side.y.slope(t)),
                 bx * side.x.half_curvature(t) + ay * side.y.half_curvature(t),
                 s * (bx * side.x.third_taylor(t) + ay * side.y.third_taylor(t)),
-            ];
-            (x, side.y.value(t), taylor)
+            ]
         };
         let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
         let mut u = if start >= 0.0 && start <= 1.0 { start } else { 0.5 };
+        let (mut x, mut y) = values(u);
         for iteration in 1..=MAX_ITER as u32 {
-            let (x, y, [f1, f2, f3]) = at(u);
             let g = a * y + b * x - c;
             // (the iterate itself, not a last correction of it: a guess on a knot that already
             // meets the tolerance comes back exactly, so e.g. a fiber at rest, ṽ = 0, stays at 0)
@@ -840,6 +844,7 @@ impl QuinticBezierCurve {
             // Householder's fourth-order step (as in `Side::householder_step`, for −g): from an
             // estimate off by e it leaves an error of order e⁴, so one step from the pieces'
             // estimate of the guess usually meets the tolerance
+            let [f1, f2, f3] = taylor(u);
             let r = -g;
             let rf2 = r * f2;
             let d2 = f1 * f1 + rf2;
@@ -847,12 +852,11 @@ impl QuinticBezierCurve {
             let next = u + r * d2 / d3;
             // (NaN fails the comparison and bisects)
             u = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
+            (x, y) = values(u);
             if hi - lo <= BRACKET_TOL {
-                let (x, y, _) = at(u);
                 return (x, y, iteration);
             }
         }
-        let (x, y, _) = at(u);
         (x, y, MAX_ITER as u32)
     }
 

@@ -314,7 +314,8 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
                 (stop, "rk4", stats)
             }
             Integrator::Dopri45 { tolerance, max_step } => {
-                let (stop, stats) = run_adaptive(&mut sim, &mut recorder, scenario, y0, tolerance, max_step.unwrap_or(f64::INFINITY));
+                let max_step = max_step.unwrap_or(sim.muscle.default_max_step());
+                let (stop, stats) = run_adaptive(&mut sim, &mut recorder, scenario, y0, tolerance, max_step);
                 (stop, "dopri45", stats)
             }
         }
@@ -403,7 +404,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
             next_break += 1;
         }
         let limit = breakpoints[next_break];
-        let Some(step) = integrator.step(sim, t, &y, limit) else {
+        let Some(mut step) = integrator.step(sim, t, &y, limit) else {
             recorder.warn(format!("the adaptive step fell below its minimum at t = {t} s"));
             return (StopReason::StepTooSmall, integrator.stats);
         };
@@ -426,7 +427,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
                 break;
             }
             let t_out = t_out.min(t_end);
-            let y_out = step.interpolate(t_out);
+            let y_out = step.interpolate(sim, t_out, &mut integrator.stats);
             if sim.rigid_path_overrun(&y_out) {
                 recorder.warn(sim.rigid_overrun_note(t_out));
                 return (StopReason::MinMuscleLength, integrator.stats);

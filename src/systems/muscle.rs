@@ -48,6 +48,21 @@ impl MuscleModel {
         }
     }
 
+    /// The adaptive integrator's largest step when a scenario leaves `max_step` null [s].
+    ///
+    /// Millard: the activation time constant at full activation (20 ms with OpenSim's τ_act).
+    /// As the activation settles the error controller alone lets the step grow until h·|λ|
+    /// nears Dormand–Prince's stability limit (≈ 3.3), where its error estimate turns erratic
+    /// and a step can be 30× less accurate than asked (measured on the isometric rigid-tendon
+    /// run, a → 1 after 0.27 s); held at h·|λ| ≤ 1 the estimate stays reliable. The course
+    /// model's activation is not a state: no limit.
+    pub fn default_max_step(&self) -> f64 {
+        match self {
+            MuscleModel::Course(_) => f64::INFINITY,
+            MuscleModel::Millard { muscle, .. } => muscle.activation.time_constant_at_full_activation(),
+        }
+    }
+
     pub fn optimal_length(&self) -> f64 {
         match self {
             MuscleModel::Course(p) => p.optimal_length,
