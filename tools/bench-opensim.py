@@ -15,6 +15,11 @@ rigid tendon) this
    `max_abs_diff_acc1e-6_vs_1e-10`), and times `Manager.integrate(0.5)` at accuracy 1e-6;
 2. picks our tolerance: the largest on a grid (10^(-k/4)) whose max |ΔF_T| against the same
    tight CSV is no larger than OpenSim's own error at 1e-6 (from the JSON);
+   and a second one, like for like: OpenSim's JSON error comes from its grid run, which restarts
+   the integrator every 0.5 ms (1000 stops), far more accurate than the single `integrate(0.5)`
+   that is timed. So the error of the timed run itself is measured too (at the states it
+   computes, against OpenSim at accuracy 1e-10 stopped at those same times), and the largest
+   tolerance whose grid error is no larger than that is timed as well;
 3. times our run at that tolerance natively (the criterion bench binary's timing mode) and in
    wasm (tools/bench-wasm-repeat.mjs, `benchRepeat`), both with the 0.5 ms output grid (1001
    rows) and integration only (output_dt = t_end);
@@ -48,6 +53,8 @@ CASES = [
     "suspended_m2kg_rigid_damp0",
 ]
 TOLERANCES = [10 ** (-k / 4) for k in range(20, 49)]  # 1e-5 ... 1e-12
+# the like-for-like search, against the timed run's (larger) error
+WIDE_TOLERANCES = [10 ** (-k / 4) for k in range(12, 49)]  # 1e-3 ... 1e-12
 
 
 def read_tight(case):
@@ -159,6 +166,40 @@ def opensim_grid_error(model, state, accuracy, ref_time, ref_force):
     return worst
 
 
+def opensim_timed_run_error(model, state, accuracy):
+    """max |F_T − F_T,tight| of the single `integrate(0.5)` at `accuracy` that is timed, at the
+    states it computes, against OpenSim at accuracy 1e-10 stopped at those same times."""
+    import opensim as osim
+
+    muscle = osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get("muscle"))
+    s = osim.State(state)
+    s.setTime(0.0)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(accuracy)
+    manager.initialize(s)
+    manager.integrate(0.5)
+    trajectory = osim.StatesTrajectory.createFromStatesTable(model, manager.getStatesTable())
+    times, forces = [], []
+    for i in range(trajectory.getSize()):
+        st = trajectory.get(i)
+        model.realizeDynamics(st)
+        times.append(st.getTime())
+        forces.append(muscle.getTendonForce(st))
+    tight = osim.State(state)
+    tight.setTime(0.0)
+    reference = osim.Manager(model)
+    reference.setIntegratorAccuracy(1e-10)
+    reference.initialize(tight)
+    worst, at = 0.0, 0.0
+    for t, force in zip(times[1:], forces[1:]):
+        st = reference.integrate(t)
+        model.realizeDynamics(st)
+        diff = abs(force - muscle.getTendonForce(st))
+        if diff > worst:
+            worst, at = diff, t
+    return worst, at, len(times) - 1
+
+
 # ---- hillsim -----------------------------------------------------------------------------------
 def our_scenario(hillsim, case, tolerance, output_dt=None):
     preset = "millard-isometric" if case.startswith("isometric") else "millard-suspended"
@@ -224,17 +265,28 @@ def main():
             model, state = build_opensim(meta)
             models[case] = (model, state)
             entry["opensim_error_in_session"] = opensim_grid_error(model, state, 1e-6, ref_time, ref_force)
+            err, at, steps = opensim_timed_run_error(model, state, 1e-6)
+            entry["opensim_timed_run_error"] = {"max_abs_dF_T": err, "at_s": at, "steps": steps}
+
+        def search(tolerances, limit):
+            """The largest tolerance with our grid error ≤ limit, and what was tried."""
+            tried = []
+            for tol in tolerances:
+                err, stats = our_error(a.hillsim, our_scenario(a.hillsim, case, tol), ref_time, ref_force)
+                tried.append({"tolerance": tol, "max_abs_dF_T": err, "steps": stats["accepted_steps"], "rhs": stats["rhs_evaluations"]})
+                if err <= limit:
+                    return tried[-1], tried
+            return None, tried
+
         # the largest tolerance on the grid with our error ≤ OpenSim's at 1e-6
-        chosen, tried = None, []
-        for tol in TOLERANCES:
-            err, stats = our_error(a.hillsim, our_scenario(a.hillsim, case, tol), ref_time, ref_force)
-            tried.append({"tolerance": tol, "max_abs_dF_T": err, "steps": stats["accepted_steps"], "rhs": stats["rhs_evaluations"]})
-            if err <= target:
-                chosen = tried[-1]
-                break
-        entry["tolerance_search"] = tried
-        entry["matched"] = chosen
+        entry["matched"], entry["tolerance_search"] = search(TOLERANCES, target)
+        chosen = entry["matched"]
+        if "opensim_timed_run_error" in entry:
+            entry["like_for_like"], entry["like_for_like_search"] = search(WIDE_TOLERANCES, entry["opensim_timed_run_error"]["max_abs_dF_T"])
         print(f"{case}: OpenSim error {target:.2e} N (in session {entry.get('opensim_error_in_session', float('nan')):.2e}); ours ≤ that at tolerance {chosen and chosen['tolerance']:.2e}: {chosen and chosen['max_abs_dF_T']:.2e} N, {chosen and chosen['steps']} steps", flush=True)
+        if entry.get("like_for_like"):
+            l4l, timed = entry["like_for_like"], entry["opensim_timed_run_error"]
+            print(f"{case}: OpenSim's timed run: error {timed['max_abs_dF_T']:.2e} N at t = {timed['at_s']:.4f} s ({timed['steps']} steps); ours ≤ that at tolerance {l4l['tolerance']:.2e}: {l4l['max_abs_dF_T']:.2e} N, {l4l['steps']} steps", flush=True)
         result["cases"][case] = entry
 
     # timing, alternating OpenSim / native / wasm
@@ -244,12 +296,15 @@ def main():
             if not entry["matched"]:
                 continue
             tol = entry["matched"]["tolerance"]
-            for variant, output_dt in (("grid", None), ("integration_only", 0.5)):
-                out.append({"label": f"{case}|{variant}", "kind": "repeat", "scenario": our_scenario(a.hillsim, case, tol, output_dt), "repeats": calls_scale, "rounds": 3})
+            variants = [("grid", tol, None), ("integration_only", tol, 0.5)]
+            if entry.get("like_for_like"):
+                variants.append(("like_for_like", entry["like_for_like"]["tolerance"], 0.5))
+            for variant, tolerance, output_dt in variants:
+                out.append({"label": f"{case}|{variant}", "kind": "repeat", "scenario": our_scenario(a.hillsim, case, tolerance, output_dt), "repeats": calls_scale, "rounds": 3})
         return out
 
     job_list = jobs(60 if a.quick else 150)
-    samples = {case: {"opensim": [], "native_grid": [], "native_integration_only": [], "wasm_grid": [], "wasm_integration_only": []} for case in result["cases"]}
+    samples = {case: {"opensim": [], "native_grid": [], "native_integration_only": [], "native_like_for_like": [], "wasm_grid": [], "wasm_integration_only": [], "wasm_like_for_like": []} for case in result["cases"]}
     os_steps = {}
     for _ in range(alternations):
         if have_opensim:
@@ -274,11 +329,12 @@ def main():
         entry["opensim_steps_in_session"] = os_steps.get(case)
         os_t = med["opensim"] if med["opensim"] is not None else entry["opensim_recorded_median_s"]
         entry["opensim_timing_source"] = "in session" if med["opensim"] is not None else "recorded in sims JSON"
-        for k in ("native_grid", "native_integration_only", "wasm_grid", "wasm_integration_only"):
+        for k in ("native_grid", "native_integration_only", "native_like_for_like", "wasm_grid", "wasm_integration_only", "wasm_like_for_like"):
             entry[f"speedup_{k}"] = (os_t / med[k]) if med[k] else None
         fmt = lambda x: f"{x * 1e6:8.1f} µs" if x is not None else "     n/a"
         print(f"{case:32} OpenSim {fmt(os_t)} ({entry['opensim_timing_source']}); native {fmt(med['native_integration_only'])} / grid {fmt(med['native_grid'])}; wasm {fmt(med['wasm_integration_only'])} / grid {fmt(med['wasm_grid'])};"
-              f" speed-up native {entry['speedup_native_integration_only'] or 0:.0f}× (grid {entry['speedup_native_grid'] or 0:.0f}×), wasm {entry['speedup_wasm_integration_only'] or 0:.0f}× (grid {entry['speedup_wasm_grid'] or 0:.0f}×)", flush=True)
+              f" speed-up native {entry['speedup_native_integration_only'] or 0:.0f}× (grid {entry['speedup_native_grid'] or 0:.0f}×), wasm {entry['speedup_wasm_integration_only'] or 0:.0f}× (grid {entry['speedup_wasm_grid'] or 0:.0f}×);"
+              f" like for like native {entry['speedup_native_like_for_like'] or 0:.0f}×, wasm {entry['speedup_wasm_like_for_like'] or 0:.0f}×", flush=True)
 
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     Path(a.out).write_text(json.dumps(result, indent=1))

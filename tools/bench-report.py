@@ -133,6 +133,12 @@ def main():
                 v = c.get(f"speedup_{k}")
                 if v is not None:
                     rows.append((f"vs OpenSim `integrate(0.5)`, {case}, {label}", f"≥ {target}×", f"{v:.0f}× (with 0.5 ms output grid: {c.get('speedup_' + k.replace('integration_only', 'grid')) or 0:.0f}×)", v >= target))
+        # the same, with our error matched to that of the OpenSim run being timed (section 3)
+        for case, c in osim.get("cases", {}).items():
+            for k, label, target in (("native_like_for_like", "native", 100), ("wasm_like_for_like", "wasm", 50)):
+                v = c.get(f"speedup_{k}")
+                if v is not None:
+                    rows.append((f"like for like: vs the timed `integrate(0.5)`'s own error, {case}, {label}", f"≥ {target}×", f"{v:.0f}×", v >= target))
     if page:
         for p in page.get("pages", []):
             if p.get("drag"):
@@ -252,6 +258,23 @@ def main():
               f"| {case} | {c['opensim_error_recorded']:.2e} / n/a | {m.get('tolerance', float('nan')):.2e} | {m.get('max_abs_dF_T', float('nan')):.2e} N | {m.get('steps')} ({c.get('opensim_steps_recorded')}) | {t(os_t)}{src} | {t(med.get('native_integration_only'))} | {t(med.get('native_grid'))} | {t(med.get('wasm_integration_only'))} | {t(med.get('wasm_grid'))} | {fmt_x(c.get('speedup_native_integration_only'))} ({fmt_x(c.get('speedup_native_grid'))}) | {fmt_x(c.get('speedup_wasm_integration_only'))} ({fmt_x(c.get('speedup_wasm_grid'))}) |")
         w("")
         w("The tolerance search (our max |ΔF_T| and steps at each tolerance tried) is in `target/bench/opensim.json`.")
+        l4l = [(case, c) for case, c in osim.get("cases", {}).items() if c.get("like_for_like") and c.get("opensim_timed_run_error")]
+        if l4l:
+            w("")
+            w("**Like for like.** OpenSim's error above (the JSON's, re-measured) is that of its *grid* run, which calls")
+            w("`integrate(t)` at every 0.5 ms sample: 1000 restarts of the integrator, far more accurate (and far slower) than the")
+            w("single `integrate(0.5)` that is timed. The error of the timed run itself is measured here: its tendon force at every")
+            w("state it computes, against OpenSim at accuracy 1e-10 stopped at those same times. Our tolerance is then the largest")
+            w("on the grid 10^(−k/4) (from 1e-3) whose max |ΔF_T| on the 0.5 ms grid (dense output, so stricter for us than")
+            w("OpenSim's own step points) is no larger, and the run is timed integration only. The targets above are judged both ways;")
+            w("the issue's own yardstick is the first table.")
+            w("")
+            w("| case | OpenSim's timed run: error (at t, steps) | its grid run's error | our tolerance | our error | our steps | native | wasm | speed-up native | speed-up wasm |")
+            w("|---|---|---|---|---|---|---|---|---|---|")
+            for case, c in l4l:
+                e, m, med = c["opensim_timed_run_error"], c["like_for_like"], c.get("median_s", {})
+                grid_err = c.get("opensim_error_in_session") or c["opensim_error_recorded"]
+                w(f"| {case} | {e['max_abs_dF_T']:.2e} N (t = {e['at_s']:.3f} s, {e['steps']}) | {grid_err:.2e} N | {m['tolerance']:.2e} | {m['max_abs_dF_T']:.2e} N | {m['steps']} | {t(med.get('native_like_for_like'))} | {t(med.get('wasm_like_for_like'))} | {fmt_x(c.get('speedup_native_like_for_like'))} | {fmt_x(c.get('speedup_wasm_like_for_like'))} |")
     else:
         w("_No results (the `opensim` step did not run or failed)._")
     w("")
