@@ -89,6 +89,11 @@ pub fn minimum_fiber_length(p: &MillardParams) -> f64 {
     min_active.max(min_pennated).max(1e-12)
 }
 
+/// Residual (normalized force) at which the damped velocity solve stops: 2e-10 N at F0 = 20 N.
+/// Tighter (1e-13) took 10 % more iterations (suspended, damped) and left the agreement with OpenSim's tight runs
+/// unchanged at printed precision.
+const VELOCITY_SOLVE_TOLERANCE: f64 = 1e-11;
+
 /// Everything the muscle produces at one instant (SI, shortening-positive velocities).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MillardOutputs {
@@ -372,10 +377,11 @@ impl Millard {
     /// The left side rises strictly with ṽ (fV' ≥ 0, β > 0), so the root is unique. The
     /// force-velocity curve solves a·fL·fV(ṽ) + β·ṽ = fT/cos φ − fPE in its own Bézier parameter
     /// (bracketed Newton, one polynomial evaluation per iteration; no inner solve for the
-    /// parameter of each trial velocity), warm-started from `guess`.
+    /// parameter of each trial velocity), warm-started from `guess`, to a residual of
+    /// [`VELOCITY_SOLVE_TOLERANCE`].
     fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, guess: f64) -> (f64, f64, u32) {
         let target = ft / cos_phi - fpe;
-        self.curves.force_velocity.solve_affine(afl, beta, target, guess, 1e-13)
+        self.curves.force_velocity.solve_affine(afl, beta, target, guess, VELOCITY_SOLVE_TOLERANCE)
     }
 
     /// Static fiber equilibrium at activation `activation` and musculotendon length `l_mt`,

@@ -489,9 +489,29 @@ shared; a rigid tendon reuses its fiber state while the path is unchanged; equil
 so native and wasm take the same steps); fourth-order Householder steps in the u solve. Same steps, rejections and
 right-hand-side counts at the same matched tolerances; integration only, before → after (medians, same session):
 isometric damped 68.7 → 37.6 µs, undamped 46.6 → 34.0 µs, rigid 56.7 → 28.3 µs; suspended damped 183.7 → 106.3 µs,
-undamped 107.4 → 89.7 µs, rigid 69.7 → 52.9 µs. OpenSim agreement unchanged (≤ 6.3e-8 N, ≤ 2.8e-11 m). What is left:
-curve evaluation is ~45 % of the undamped and rigid runs at 20–35 ns a curve; in 5 of 8 cases the largest error
-against the reference is at the first output sample, so the tolerance is set by the start of the run."""
+undamped 107.4 → 89.7 µs, rigid 69.7 → 52.9 µs. OpenSim agreement unchanged (≤ 6.3e-8 N, ≤ 2.8e-11 m).
+
+**Millard, second round: where the matched tolerance came from.** Comparing each step's error with a tight run of our
+own (at the step's end and at 19 points inside it) showed three things. (1) Shampine's 4th-order dense output, not the
+steps, was the larger error on the 0.5 ms grid: inside the early isometric rigid steps 10–40× the error at their ends,
+20× over the suspended rigid run. (2) At the start of the elastic runs (a stiff fiber at low activation) a step that
+grew 5× had an error estimate a third of its true error (isometric undamped, third step: |ΔF_T| jumped from 2.3e-6 to
+6.9e-4 N); that spike then decayed but set the run's maximum. (3) As the activation settles the controller lets the step
+grow until h·|λ| nears the stability limit, where the estimate is erratic (isometric rigid, t ≈ 0.29 s: 2e-8 → 6.9e-7 N
+in one step). Changed: a 5th-order continuous extension (the quintic through y0, y1 and the slopes at 0, ⅓, ⅔, 1; the
+two inner slopes cost two more evaluations, made only in steps that hold output points), step growth held to 3×, and a
+default `max_step` of 2·τ_act for Millard. The damped solve evaluates its Taylor terms only when it steps again
+(bit-identical) and stops at a residual of 1e-11 instead of 1e-13 (10 % fewer iterations, 4 % faster suspended
+damped; agreement with OpenSim's tight runs unchanged at printed precision). Integration only, at the tolerances each search picks, before → after (same session, min of 9
+rounds): isometric damped 35.1 → 28.3 µs (42 → 42 steps), undamped 32.8 → 21.8 µs (53 → 38), rigid 26.9 → 19.5 µs
+(97 → 74); suspended damped 102.6 → 90.3 µs (123 → 123), undamped 87.1 → 85.9 µs (135 → 135), rigid 53.0 → 38.4 µs
+(97 → 72). Agreement at tolerance 1e-10 improved (≤ 3.7e-8 N, ≤ 1.2e-11 m). What is left: the suspended elastic runs,
+whose steps are set by accuracy at the matched tolerance and by the stability of the fiber mode at loose ones (90
+steps at 3.16e-6, OpenSim 95); there a right-hand side costs 120–140 ns, 41 % of it the damped velocity solve and 22 %
+the curves. Tried without gain: the Dormand–Prince loops over all 8 state slots (slower, 94 → 104 µs), branch-free
+piece selection in the curves (slower, undamped 85 → 116 µs), leaving the work quadratures out of the error test (the
+same F_T error per step), and a linearly extrapolated start for the velocity solve (10 % fewer iterations at
+tight tolerances, none at loose ones; not kept)."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm
