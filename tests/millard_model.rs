@@ -119,6 +119,30 @@ fn adaptive_error_falls_with_tolerance() {
 }
 
 #[test]
+fn the_default_max_step_is_the_activation_time_constant_at_full_activation() {
+    // max_step null: 2·τ_act for Millard; a given max_step overrides it
+    for (tau_act, max_step) in [(0.010, None), (0.004, None), (0.010, Some(0.005))] {
+        let mut scenario = opensim_case("isometric_rigid_damp0p1", 1e-6);
+        if let hillsim::scenario::Model::Millard(m) = &mut scenario.model {
+            m.params.tau_act = tau_act;
+        }
+        scenario.integrator = Integrator::Dopri45 { tolerance: 1e-6, max_step };
+        let stats = hillsim::simulate(&scenario).unwrap().summary.integrator_stats;
+        let limit = max_step.unwrap_or(2.0 * tau_act);
+        // the late, settled phase runs at the limit (the last step may be cut short by t_end)
+        assert!(stats.max_step <= limit * (1.0 + 1e-12) && stats.max_step > 0.9 * limit, "τ_act {tau_act}, max_step {max_step:?}: {stats:?}");
+    }
+    // the course model's activation is not a state: no limit (the same steps as with a huge one)
+    let stats = |max_step| {
+        let mut scenario = Scenario::preset("assignment-part2").unwrap();
+        scenario.integrator = Integrator::Dopri45 { tolerance: 1e-6, max_step };
+        hillsim::simulate(&scenario).unwrap().summary.integrator_stats
+    };
+    assert_eq!(stats(None), stats(Some(1e4)));
+    assert!(stats(None).max_step > 2.0 * 0.010, "{:?}", stats(None));
+}
+
+#[test]
 fn course_model_runs_on_the_suspended_system() {
     // no passive element and α(0) = 0: the mass is released at tendon slack, falls, then is caught
     let run = run("course-suspended", &[]);

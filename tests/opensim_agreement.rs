@@ -30,3 +30,27 @@ fn every_opensim_case_agrees_within_stated_tolerances() {
         assert!(start_error <= 1e-6, "{case}: starting musculotendon length differs by {start_error} m");
     }
 }
+
+/// The tolerances `make bench` picked (BENCHMARKS.md, section 3): at each, our error on the
+/// 0.5 ms grid is within OpenSim's own at accuracy 1e-6 (its grid run, as the sims JSON records).
+/// A change to the integrator that loses accuracy per tolerance fails here.
+#[test]
+fn at_the_benchmarked_tolerances_our_error_is_within_opensims_own() {
+    let matched = [
+        ("isometric_elastic_damp0p1", 1.78e-6),
+        ("isometric_elastic_damp0", 1e-5),
+        ("isometric_rigid_damp0p1", 1e-8),
+        ("isometric_rigid_damp0", 1e-8),
+        ("suspended_m2kg_elastic_damp0p1", 5.62e-8),
+        ("suspended_m2kg_elastic_damp0", 5.62e-8),
+        ("suspended_m2kg_rigid_damp0p1", 1e-8),
+        ("suspended_m2kg_rigid_damp0", 1e-8),
+    ];
+    for (case, tolerance) in matched {
+        let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(data_path(&format!("opensim/sims/{case}.json"))).unwrap()).unwrap();
+        let opensim_error = meta["max_abs_diff_acc1e-6_vs_1e-10"]["tendon_force"].as_f64().unwrap();
+        let (force_error, _, _, steps) = compare(case, tolerance);
+        println!("{case:34} tolerance {tolerance:.2e}: max|ΔF_T| = {force_error:.2e} N ≤ OpenSim's {opensim_error:.2e} N ({steps} steps)");
+        assert!(force_error <= opensim_error, "{case} at tolerance {tolerance}: {force_error} N > OpenSim's {opensim_error} N");
+    }
+}
