@@ -5,7 +5,7 @@
 //! **lengthening**, and the curves take it that way. Everything this module returns to the
 //! rest of hillsim is converted to the project's convention, **shortening positive**.
 
-use crate::curves::bezier::QuinticBezierCurve;
+use crate::curves::bezier::{AffineWarmStart, QuinticBezierCurve};
 use crate::curves::millard::{CurveMode, MillardCurves};
 use crate::activation::FirstOrderActivation;
 use serde::Serialize;
@@ -270,9 +270,9 @@ impl Millard {
 
     /// Evaluate the muscle at activation state `activation`, fiber length `fiber_length`
     /// (ignored for a rigid tendon), musculotendon length `l_mt` and its lengthening speed
-    /// `v_mt` [m/s]. `guess` is a starting normalized velocity for the damped solve.
+    /// `v_mt` [m/s]. `warm` carries the damped velocity solve from one evaluation to the next.
     #[inline(always)]
-    pub fn evaluate(&self, activation: f64, fiber_length: f64, l_mt: f64, v_mt: f64, guess: f64) -> MillardOutputs {
+    pub fn evaluate(&self, activation: f64, fiber_length: f64, l_mt: f64, v_mt: f64, warm: &mut AffineWarmStart) -> MillardOutputs {
         let p = &self.params;
         let f0 = p.max_isometric_force;
         let a = self.activation.clamp(activation);
@@ -299,7 +299,7 @@ impl Millard {
         } else {
             let ft = self.curves.tendon_force_length.value(tendon_length / p.tendon_slack_length);
             if beta > 0.0 {
-                let (norm_v, fv, iterations) = self.solve_damped_velocity(a * fl, fpe, ft, beta, cos_phi, guess);
+                let (norm_v, fv, iterations) = self.solve_damped_velocity(a * fl, fpe, ft, beta, cos_phi, warm);
                 (norm_v, fv, ft, iterations)
             } else {
                 // undamped: invert force-velocity; a ≥ a_min and fL ≥ 0.1 keep this finite
@@ -377,11 +377,11 @@ impl Millard {
     /// The left side rises strictly with ṽ (fV' ≥ 0, β > 0), so the root is unique. The
     /// force-velocity curve solves a·fL·fV(ṽ) + β·ṽ = fT/cos φ − fPE in its own Bézier parameter
     /// (bracketed Newton, one polynomial evaluation per iteration; no inner solve for the
-    /// parameter of each trial velocity), warm-started from `guess`, to a residual of
-    /// [`VELOCITY_SOLVE_TOLERANCE`].
-    fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, guess: f64) -> (f64, f64, u32) {
+    /// parameter of each trial velocity), started from where the last solve left `warm`, to a
+    /// residual of [`VELOCITY_SOLVE_TOLERANCE`].
+    fn solve_damped_velocity(&self, afl: f64, fpe: f64, ft: f64, beta: f64, cos_phi: f64, warm: &mut AffineWarmStart) -> (f64, f64, u32) {
         let target = ft / cos_phi - fpe;
-        self.curves.force_velocity.solve_affine(afl, beta, target, guess, VELOCITY_SOLVE_TOLERANCE)
+        self.curves.force_velocity.solve_affine_warm(afl, beta, target, warm, VELOCITY_SOLVE_TOLERANCE)
     }
 
     /// Static fiber equilibrium at activation `activation` and musculotendon length `l_mt`,

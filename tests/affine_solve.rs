@@ -1,7 +1,9 @@
 //! `QuinticBezierCurve::solve_affine` (the damped fiber-velocity solve in the Bézier parameter):
 //! its root satisfies the equation through the curve's own evaluation, on the segments and on
-//! the lines beyond them, in few iterations, and agrees with Newton's method on x.
+//! the lines beyond them, in few iterations, and agrees with Newton's method on x; warm-started
+//! (`solve_affine_warm`) it follows a drifting root in fewer iterations than from the last root.
 
+use hillsim::curves::bezier::AffineWarmStart;
 use hillsim::curves::millard::{CurveMode, MillardCurves};
 
 /// A small deterministic generator (xorshift) of numbers in [0, 1).
@@ -56,5 +58,38 @@ fn a_nan_in_the_equation_gives_nan() {
     for (a, b, c) in [(f64::NAN, 0.1, 0.5), (0.5, f64::NAN, 0.5), (0.5, 0.1, f64::NAN)] {
         let (x, y, _) = curves.force_velocity.solve_affine(a, b, c, 0.0, 1e-13);
         assert!(x.is_nan() && y.is_nan(), "a {a} b {b} c {c}: {x} {y}");
+    }
+}
+
+#[test]
+fn a_warm_start_follows_a_moving_root_in_fewer_iterations() {
+    // a drifting sequence of equations, as successive right-hand sides pose them: the root
+    // wanders over the curve (across segments and off its ends) in steps of up to 0.01, and
+    // the activation term a in steps of up to 0.02. Warm: `solve_affine_warm` carrying its
+    // state; from the last root: `solve_affine` started from the previous root's x.
+    for mode in [CurveMode::Damped, CurveMode::UndampedElastic] {
+        let curves = MillardCurves::for_muscle(mode, 0.049, 1.4);
+        let curve = &curves.force_velocity;
+        let mut warm = AffineWarmStart::default();
+        let mut state = 0x2545f4914f6cdd1d;
+        let (mut root, mut a, b, n) = (0.0_f64, 0.5_f64, 0.1, 20_000);
+        let (mut last_x, mut worst, mut total_warm, mut total_from_last) = (0.0, 0, 0, 0);
+        for _ in 0..n {
+            root = (root + 0.02 * (uniform(&mut state) - 0.5)).clamp(-1.3, 1.3);
+            a = (a + 0.04 * (uniform(&mut state) - 0.5)).clamp(0.01, 1.0);
+            let c = a * curve.value(root) + b * root;
+            let (x, y, iterations) = curve.solve_affine_warm(a, b, c, &mut warm, 1e-11);
+            assert!((y - curve.value(x)).abs() <= 1e-15);
+            assert!((a * curve.value(x) + b * x - c).abs() <= 1.5e-11, "root {root}: found {x}");
+            let (from_last, _, iterations_from_last) = curve.solve_affine(a, b, c, last_x, 1e-11);
+            assert!((x - from_last).abs() <= 3e-11 / b, "warm {x}, from the last root {from_last}");
+            last_x = x;
+            worst = worst.max(iterations);
+            total_warm += iterations;
+            total_from_last += iterations_from_last;
+        }
+        let (mean, mean_from_last) = (total_warm as f64 / n as f64, total_from_last as f64 / n as f64);
+        println!("{mode:?}: mean {mean:.2} iterations (from the last root: {mean_from_last:.2}), worst {worst}");
+        assert!(worst <= 3 && mean < 0.85 * mean_from_last, "{mode:?}: worst {worst}, mean {mean} vs {mean_from_last}");
     }
 }

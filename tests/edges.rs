@@ -188,7 +188,7 @@ fn rigid_tendon_below_the_minimum_path_is_flagged_clamped() {
     let params = MillardParams { rigid_tendon: true, max_isometric_force: 20.0, optimal_fiber_length: 0.2, tendon_slack_length: 0.1, ..MillardParams::default() };
     let muscle = Millard::new(params);
     let short = params.tendon_slack_length + 0.9 * muscle.min_fiber_length;
-    let out = muscle.evaluate(1.0, 0.0, short, -0.1, 0.0);
+    let out = muscle.evaluate(1.0, 0.0, short, -0.1, &mut hillsim::curves::bezier::AffineWarmStart::default());
     assert!(out.clamped, "{out:?}");
 }
 

@@ -583,6 +583,30 @@ impl Side {
     }
 }
 
+/// What [`QuinticBezierCurve::solve_affine_warm`] carries from one solve to the next.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AffineWarmStart {
+    /// 1 + the segment of the last root (0: none yet)
+    segment: usize,
+    /// the last root's x: the start when the root moves to another segment
+    root_x: f64,
+    /// the last point on `segment` where a step was taken: its parameter, x and y there and the
+    /// Taylor coefficients of x(u) and y(u) (valid when `has_taylor`)
+    u: f64,
+    x: f64,
+    y: f64,
+    xt: [f64; 3],
+    yt: [f64; 3],
+    has_taylor: bool,
+}
+
+impl AffineWarmStart {
+    /// A start from a guess of the root's x alone.
+    pub fn from_guess(x: f64) -> Self {
+        AffineWarmStart { root_x: x, ..Default::default() }
+    }
+}
+
 /// A C2 curve made of quintic Bézier segments, linearly extrapolated outside its domain.
 #[derive(Clone, Debug)]
 pub struct QuinticBezierCurve {
@@ -756,20 +780,36 @@ impl QuinticBezierCurve {
     /// Solves `a·y(x) + b·x = c` for x, where `a ≥ 0`, `b > 0` and y does not fall with x, so
     /// that the left side rises strictly with x and the root is unique. Returns
     /// `(x, y(x), iterations)`, the first iterate with `|a·y + b·x − c| ≤ tolerance` (or the
-    /// root to a bracket on the parameter as narrow as rounding allows).
+    /// root to a bracket on the parameter as narrow as rounding allows). `guess` (an x) starts
+    /// the iteration when it lies on the root's segment; see [`Self::solve_affine_warm`].
+    pub fn solve_affine(&self, a: f64, b: f64, c: f64, guess: f64, tolerance: f64) -> (f64, f64, u32) {
+        self.solve_affine_warm(a, b, c, &mut AffineWarmStart::from_guess(guess), tolerance)
+    }
+
+    /// [`Self::solve_affine`] for a sequence of nearby equations (the damped fiber velocity at
+    /// successive right-hand-side evaluations), each started from what the last one left in
+    /// `warm`.
     ///
     /// Newton's method on x would need a solve of x(u) = x for the Bézier parameter u at every
     /// iterate; instead the equation is solved in u itself. The segment holding the root follows
     /// from the sign of the residual at the knots; on it, Householder's fourth-order method on
     /// the quintic `g(u) = a·y(u) + b·x(u) − c` inside a shrinking bracket of u (bisecting
     /// whenever a step would leave it), each iterate one evaluation of the segment's polynomials
-    /// (from the end of the half u lies in, as everywhere here). Beyond the domain the curve is a line and the root
-    /// follows directly. `guess` (an x) starts the iteration when it lies on the root's segment.
-    pub fn solve_affine(&self, a: f64, b: f64, c: f64, guess: f64, tolerance: f64) -> (f64, f64, u32) {
+    /// (from the end of the half u lies in, as everywhere here). Beyond the domain the curve is a
+    /// line and the root follows directly.
+    ///
+    /// The first step costs no evaluation of the curve: `warm` keeps x, y and the Taylor
+    /// coefficients of x(u) and y(u) at the last point where a step was taken, so the new
+    /// equation's g and its Taylor coefficients there are a few products away, and the step
+    /// from there lands within O(Δu⁴) of the new root (Δu: how far the root moved since). Only
+    /// when that is not yet within the tolerance are the coefficients evaluated again (and kept).
+    /// On another segment the start is the parameter of the last root's x, or the secant.
+    pub fn solve_affine_warm(&self, a: f64, b: f64, c: f64, warm: &mut AffineWarmStart, tolerance: f64) -> (f64, f64, u32) {
         // the line beyond either end, when the root lies there
         let residual_left = a * self.y_left + b * self.x_left - c;
         if residual_left > 0.0 {
             let x = self.x_left - residual_left / (a * self.slope_left + b);
+            warm.root_x = x;
             return (x, self.y_left + self.slope_left * (x - self.x_left), 1);
         }
         let residual_right = a * self.y_right + b * self.x_right - c;
@@ -779,61 +819,82 @@ impl QuinticBezierCurve {
         }
         if residual_right < 0.0 {
             let x = self.x_right - residual_right / (a * self.slope_right + b);
+            warm.root_x = x;
             return (x, self.y_right + self.slope_right * (x - self.x_right), 1);
         }
         // the first segment whose right knot has a residual ≥ 0 holds the root
         let mut g_lo = residual_left;
-        let (last, rest) = self.segments.split_last().expect("at least one segment");
-        let mut segment = last;
-        for s in rest {
+        let last_index = self.segments.len() - 1;
+        let mut index = last_index;
+        for (i, s) in self.segments[..last_index].iter().enumerate() {
             let g_hi = a * s.y_hi() + b * s.x_hi - c;
             if g_hi >= 0.0 {
-                segment = s;
+                index = i;
                 break;
             }
             g_lo = g_hi;
         }
-        let s = segment;
+        let s = &self.segments[index];
         let g_hi = a * s.y_hi() + b * s.x_hi - c;
         // a root on a knot is exact there (e.g. ṽ = 0 when nothing pulls); keep it exact
         if g_lo == 0.0 {
+            warm.root_x = s.x_lo;
             return (s.x_lo, s.sides[0].y.p[0], 1);
         }
         if g_hi == 0.0 {
+            warm.root_x = s.x_hi;
             return (s.x_hi, s.y_hi(), 1);
         }
-        let start = if guess >= s.x_lo && guess <= s.x_hi {
-            s.estimate_u(guess)
-        } else {
-            // the secant between the knots
-            -g_lo / (g_hi - g_lo)
-        };
-        // x and y at u, and apart the Taylor coefficients g⁽ᵏ⁾(u)/k! (k = 1…3) of g there (needed
-        // only for a further step), from the side of the half u lies in: with t = t_end + s·u
-        // (s = ±1), d^k/du^k = s^k d^k/dt^k
+        if warm.segment != index + 1 {
+            warm.segment = index + 1;
+            warm.has_taylor = false;
+        }
+        // x and y at u, and apart the Taylor coefficients d^k/du^k / k! (k = 1…3) of x(u) and
+        // y(u) there (needed only for a further step), from the side of the half u lies in: with
+        // t = t_end + s·u (s = ±1) and x = x_end + dir·X(t), d^k/du^k = s^k d^k/dt^k
         let side_at = |u: f64| -> (&Side, f64, f64) { if u <= 0.5 { (&s.sides[0], u, 1.0) } else { (&s.sides[1], 1.0 - u, -1.0) } };
         let values = |u: f64| -> (f64, f64) {
             let (side, t, _) = side_at(u);
             (side.x_end + side.dir * side.x.value(t), side.y.value(t))
         };
-        let taylor = |u: f64| -> [f64; 3] {
+        let taylor = |u: f64| -> ([f64; 3], [f64; 3]) {
             let (side, t, s) = side_at(u);
-            let (bx, ay) = (b * side.dir, a);
-            [
-                s * (bx * side.x.slope(t) + ay * side.y.slope(t)),
-                bx * side.x.half_curvature(t) + ay * side.y.half_curvature(t),
-                s * (bx * side.x.third_taylor(t) + ay * side.y.third_taylor(t)),
-            ]
+            let (xs, xd) = (side.dir * s, side.dir);
+            (
+                [xs * side.x.slope(t), xd * side.x.half_curvature(t), xs * side.x.third_taylor(t)],
+                [s * side.y.slope(t), side.y.half_curvature(t), s * side.y.third_taylor(t)],
+            )
+        };
+        // Householder's fourth-order step for g = 0 from a point where g has the Taylor
+        // coefficients f: from an estimate off by e it leaves an error of order e⁴
+        let householder = |g: f64, [f1, f2, f3]: [f64; 3]| -> f64 {
+            let r = -g;
+            let rf2 = r * f2;
+            let d2 = f1 * f1 + rf2;
+            let d3 = f1 * (d2 + rf2) + (r * r) * f3;
+            r * d2 / d3
+        };
+        let combine = |xt: [f64; 3], yt: [f64; 3]| -> [f64; 3] { [b * xt[0] + a * yt[0], b * xt[1] + a * yt[1], b * xt[2] + a * yt[2]] };
+        let start = if warm.has_taylor {
+            warm.u + householder(a * warm.y + b * warm.x - c, combine(warm.xt, warm.yt))
+        } else if warm.root_x >= s.x_lo && warm.root_x <= s.x_hi {
+            s.estimate_u(warm.root_x)
+        } else {
+            // the secant between the knots
+            -g_lo / (g_hi - g_lo)
         };
         let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        // (NaN fails the comparison and starts in the middle)
         let mut u = if start >= 0.0 && start <= 1.0 { start } else { 0.5 };
         let (mut x, mut y) = values(u);
+        let mut iterations = MAX_ITER as u32;
         for iteration in 1..=MAX_ITER as u32 {
             let g = a * y + b * x - c;
             // (the iterate itself, not a last correction of it: a guess on a knot that already
             // meets the tolerance comes back exactly, so e.g. a fiber at rest, ṽ = 0, stays at 0)
             if g.abs() <= tolerance {
-                return (x, y, iteration);
+                iterations = iteration;
+                break;
             }
             // g rises with u: its sign tells which side of u the root is on
             if g > 0.0 {
@@ -841,23 +902,19 @@ impl QuinticBezierCurve {
             } else {
                 lo = u;
             }
-            // Householder's fourth-order step (as in `Side::householder_step`, for −g): from an
-            // estimate off by e it leaves an error of order e⁴, so one step from the pieces'
-            // estimate of the guess usually meets the tolerance
-            let [f1, f2, f3] = taylor(u);
-            let r = -g;
-            let rf2 = r * f2;
-            let d2 = f1 * f1 + rf2;
-            let d3 = f1 * (d2 + rf2) + (r * r) * f3;
-            let next = u + r * d2 / d3;
+            let (xt, yt) = taylor(u);
+            *warm = AffineWarmStart { u, x, y, xt, yt, has_taylor: true, ..*warm };
+            let next = u + householder(g, combine(xt, yt));
             // (NaN fails the comparison and bisects)
             u = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
             (x, y) = values(u);
             if hi - lo <= BRACKET_TOL {
-                return (x, y, iteration);
+                iterations = iteration;
+                break;
             }
         }
-        (x, y, MAX_ITER as u32)
+        warm.root_x = x;
+        (x, y, iterations)
     }
 
     /// `(left, right)` ends of the Bézier part; outside it the curve is linear.

@@ -18,6 +18,7 @@ use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
 use crate::schema::format_number;
+use crate::curves::bezier::AffineWarmStart;
 use muscle::{MuscleModel, MuscleSample};
 
 /// What the musculotendon's free end is attached to.
@@ -38,8 +39,8 @@ pub struct Simulation {
     load_index: usize,
     /// Index of the muscle-work quadrature.
     work_index: usize,
-    /// Warm start for the damped velocity solve (normalized, lengthening positive).
-    velocity_guess: f64,
+    /// Where the last damped velocity solve ended, to start the next.
+    velocity_warm_start: AffineWarmStart,
     /// Velocity-solve counters.
     pub solver_iterations: u64,
     pub solver_max_iterations: u32,
@@ -76,10 +77,7 @@ impl Simulation {
     #[inline]
     fn evaluate(&mut self, t: f64, y: &State) -> MuscleSample {
         let (l_mt, v_mt) = self.path(y);
-        let sample = self.muscle.sample(t, &y[..self.load_index], l_mt, v_mt, self.velocity_guess);
-        if let MuscleModel::Millard { muscle, .. } = &self.muscle {
-            self.velocity_guess = -sample.muscle_velocity / (muscle.params.optimal_fiber_length * muscle.params.max_contraction_velocity);
-        }
+        let sample = self.muscle.sample(t, &y[..self.load_index], l_mt, v_mt, &mut self.velocity_warm_start);
         self.solver_iterations += sample.iterations as u64;
         self.solver_max_iterations = self.solver_max_iterations.max(sample.iterations);
         sample
@@ -217,7 +215,7 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, State, Initialization
         y[load_index + 1] = 0.0;
     }
     let work_index = load_index + if matches!(load, Load::Mass { .. }) { 2 } else { 0 };
-    let simulation = Simulation { muscle, load, load_index, work_index, velocity_guess: 0.0, solver_iterations: 0, solver_max_iterations: 0, last_sample: None };
+    let simulation = Simulation { muscle, load, load_index, work_index, velocity_warm_start: AffineWarmStart::default(), solver_iterations: 0, solver_max_iterations: 0, last_sample: None };
     Ok((simulation, y, init))
 }
 

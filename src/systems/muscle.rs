@@ -5,6 +5,7 @@
 //! - Millard elastic: [activation, fiber length]; Millard rigid: [activation].
 
 use crate::activation::{course_activation, Excitation};
+use crate::curves::bezier::AffineWarmStart;
 use crate::curves::course;
 use crate::musculotendon::Millard;
 use crate::scenario::CourseParams;
@@ -78,14 +79,15 @@ impl MuscleModel {
     }
 
     /// Evaluate at time `t`, muscle states `y`, musculotendon length `l_mt` and its
-    /// lengthening speed `v_mt` [m/s]. `guess` warm-starts the damped Millard velocity solve.
+    /// lengthening speed `v_mt` [m/s]. `warm` carries the damped Millard velocity solve from one
+    /// evaluation to the next.
     #[inline]
-    pub fn sample(&self, t: f64, y: &[f64], l_mt: f64, v_mt: f64, guess: f64) -> MuscleSample {
+    pub fn sample(&self, t: f64, y: &[f64], l_mt: f64, v_mt: f64, warm: &mut AffineWarmStart) -> MuscleSample {
         match self {
             MuscleModel::Course(p) => course_sample(p, t, y[0], l_mt),
             MuscleModel::Millard { muscle, excitation } => {
                 let (activation, fiber_length) = (y[0], if muscle.is_rigid() { 0.0 } else { y[1] });
-                let out = muscle.evaluate(activation, fiber_length, l_mt, v_mt, guess);
+                let out = muscle.evaluate(activation, fiber_length, l_mt, v_mt, warm);
                 // cos φ from the geometry (square roots only), not cos(acos(·)): exact the same
                 // on every platform, where libm's cos and acos may round differently
                 let cos_phi = muscle.cos_pennation(out.fiber_length);
