@@ -244,7 +244,7 @@ def main():
     ap.add_argument("--out", default=str(ROOT / "target" / "bench" / "opensim.json"))
     ap.add_argument("--quick", action="store_true")
     a = ap.parse_args()
-    alternations = 2 if a.quick else 3
+    alternations = 2 if a.quick else 5
     os_repeats = 5 if a.quick else 7
 
     have_opensim = opensim_available()

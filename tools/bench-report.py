@@ -501,21 +501,23 @@ grow until h·|λ| nears the stability limit, where the estimate is erratic (iso
 in one step). Changed: a 5th-order continuous extension (the quintic through y0, y1 and the slopes at 0, ⅓, ⅔, 1; the
 two inner slopes cost two more evaluations, made only in steps that hold output points), step growth held to 3×, and a
 default `max_step` of 2·τ_act for Millard. The damped solve evaluates its Taylor terms only when it steps again
-(bit-identical) and stops at a residual of 1e-11 instead of 1e-13 (10 % fewer iterations, 4 % faster suspended
-damped; agreement with OpenSim's tight runs unchanged at printed precision). Integration only, at the tolerances each search picks, before → after (same session, min of 9
+(bit-identical), stops at a residual of 1e-11 instead of 1e-13 (10 % fewer iterations, 4 % faster suspended damped;
+agreement with OpenSim's tight runs unchanged at printed precision), and is warm-started from the last step's Taylor
+data (`AffineWarmStart`): the first step costs no evaluation of the curve, and a solve takes 1.2–1.35 iterations
+instead of 2.1–2.7 (suspended damped, tight and loose tolerance; 90.3 → 83.3 µs, same session). Integration only, at the tolerances each search picks, before → after (same session, min of 9
 rounds): isometric damped 35.1 → 28.3 µs (42 → 42 steps), undamped 32.8 → 21.8 µs (53 → 38), rigid 26.9 → 19.5 µs
 (97 → 74); suspended damped 102.6 → 90.3 µs (123 → 123), undamped 87.1 → 85.9 µs (135 → 135), rigid 53.0 → 38.4 µs
-(97 → 72). Agreement at tolerance 1e-10 improved (≤ 3.7e-8 N, ≤ 1.2e-11 m). What is left: the suspended elastic runs,
+(97 → 72), before the warm start. Agreement at tolerance 1e-10 improved (≤ 3.7e-8 N, ≤ 1.2e-11 m). What is left: the suspended elastic runs,
 whose steps are set by accuracy at the matched tolerance and by the stability of the fiber mode at loose ones (90
-steps at 3.16e-6, OpenSim 95); there a right-hand side costs 120–140 ns, 41 % of it the damped velocity solve and 22 %
-the curves. Tried without gain: the Dormand–Prince loops over all 8 state slots (slower, 94 → 104 µs), branch-free
+steps at 3.16e-6, OpenSim 95); there a right-hand side costs about 110 ns, a third of it the damped velocity solve (whose first
+step's division is its longest stall) and a quarter the curves. Tried without gain: the Dormand–Prince loops over all 8 state slots (slower, 94 → 104 µs), branch-free
 piece selection in the curves (slower, undamped 85 → 116 µs), leaving the work quadratures out of the error test (the
 same F_T error per step), and a linearly extrapolated start for the velocity solve (10 % fewer iterations at
 tight tolerances, none at loose ones; not kept)."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm
-  rounds; OpenSim, native and wasm alternate 3 times. Load from other builds then hits all contenders alike.
+  rounds; OpenSim, native and wasm alternate 5 times. Load from other builds then hits all contenders alike.
 - **Native core** is the criterion bench binary (`cargo bench` profile = release: `opt-level`, LTO, `codegen-units = 1`
   as in `Cargo.toml`), either under criterion or in its `HILLSIM_NATIVE_TIMING` mode, which repeats `hillsim::simulate`
   on a parsed scenario exactly as wasm `benchRepeat` does (same checksum: the sum of final tendon forces).
