@@ -107,8 +107,15 @@ impl Excitation {
                 if time < t_start {
                     return low;
                 }
-                let phase = (time - t_start) % period;
-                if phase < width {
+                // the pulse that started last, by the same arithmetic as `breakpoints`, so that
+                // the value changes exactly at the edges the integrator stops on
+                let mut k = ((time - t_start) / period).floor();
+                if time < pulse_start(t_start, period, k) {
+                    k -= 1.0;
+                } else if time >= pulse_start(t_start, period, k + 1.0) {
+                    k += 1.0;
+                }
+                if time < pulse_start(t_start, period, k) + width {
                     high
                 } else {
                     low
@@ -126,11 +133,11 @@ impl Excitation {
             Excitation::Ramp { t_start, t_stop, .. } => times.extend([t_start, t_stop]),
             Excitation::PulseTrain { t_start, period, width, .. } => {
                 // a pulse train may have many edges; cap to keep memory bounded
-                let mut start = t_start;
-                while start < t_end && times.len() < 200_000 {
-                    times.push(start);
-                    times.push(start + width);
-                    start += period;
+                let mut k = 0.0;
+                while pulse_start(t_start, period, k) < t_end && times.len() < 200_000 {
+                    let start = pulse_start(t_start, period, k);
+                    times.extend([start, start + width]);
+                    k += 1.0;
                 }
             }
         }
@@ -141,9 +148,29 @@ impl Excitation {
     }
 }
 
+/// When pulse `k` (0, 1, …) of a pulse train starts [s]: one expression for both
+/// [`Excitation::at`] and [`Excitation::breakpoints`] (a running sum would drift from it by ulps).
+#[inline]
+fn pulse_start(t_start: f64, period: f64, k: f64) -> f64 {
+    t_start + k * period
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_pulse_train_changes_exactly_at_its_breakpoints() {
+        let train = Excitation::PulseTrain { t_start: 0.1, period: 0.2, width: 0.05, low: 0.0, high: 1.0 };
+        let edges = train.breakpoints(10.0);
+        assert_eq!(edges.len(), 100);
+        for (i, &edge) in edges.iter().enumerate() {
+            // on at even edges, off at odd ones: the new value from the edge on, the old one before
+            let (before, after) = if i % 2 == 0 { (0.0, 1.0) } else { (1.0, 0.0) };
+            assert_eq!(train.at(edge), after, "edge {i} at {edge}");
+            assert_eq!(train.at(edge.next_down()), before, "just before edge {i} at {edge}");
+        }
+    }
 
     #[test]
     fn course_activation_closed_form() {

@@ -279,9 +279,11 @@ impl Dopri45 {
         Dopri45 { tolerance, max_step, next_step: 0.0, stats: StepStats::default(), fsal: None }
     }
 
-    /// Forget the stored derivative (after a discontinuity in the right-hand side).
+    /// Start afresh after a discontinuity in the right-hand side: forget the stored derivative
+    /// and pick the next step from the derivative after the jump, not from the steps before it.
     pub fn reset(&mut self) {
         self.fsal = None;
+        self.next_step = 0.0;
     }
 
     /// Take one accepted step from (t, y) not past `t_limit`. `None` when the step
@@ -316,11 +318,14 @@ impl Dopri45 {
             ode.rhs(t + C[3] * h, &y4, &mut k[3]);
             let y5 = axpy(n, y, h, &[(A5[0], &k[0]), (A5[1], &k[1]), (A5[2], &k[2]), (A5[3], &k[3])]);
             ode.rhs(t + C[4] * h, &y5, &mut k[4]);
+            // a step cut at `t_limit` ends where the right-hand side may jump (an excitation
+            // breakpoint): its last two stages see that time from the left, as the step does
+            let t_end_stage = if last { t_limit.next_down() } else { t + h };
             let y6 = axpy(n, y, h, &[(A6[0], &k[0]), (A6[1], &k[1]), (A6[2], &k[2]), (A6[3], &k[3]), (A6[4], &k[4])]);
-            ode.rhs(t + h, &y6, &mut k[5]);
+            ode.rhs(t_end_stage, &y6, &mut k[5]);
             let y_new = axpy(n, y, h, &[(B[0], &k[0]), (B[2], &k[2]), (B[3], &k[3]), (B[4], &k[4]), (B[5], &k[5])]);
             let t_new = if last { t_limit } else { t + h };
-            ode.rhs(t_new, &y_new, &mut k[6]);
+            ode.rhs(t_end_stage, &y_new, &mut k[6]);
             self.stats.rhs_evaluations += 6;
 
             // scaled max-norm of the embedded error estimate
@@ -338,7 +343,8 @@ impl Dopri45 {
             if error <= 1.0 {
                 self.stats.record(h);
                 self.next_step = if last && h < self.next_step { self.next_step } else { h * factor };
-                self.fsal = Some((t_new, k[6]));
+                // (the last stage of a cut step is the left limit: not the next step's first)
+                self.fsal = if last { None } else { Some((t_new, k[6])) };
                 return Some(DopriStep { t0: t, h, y0: *y, y1: y_new, k, n, quintic: None });
             }
             self.stats.rejected_steps += 1;

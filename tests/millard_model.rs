@@ -119,6 +119,24 @@ fn adaptive_error_falls_with_tolerance() {
 }
 
 #[test]
+fn a_step_in_excitation_mid_run_is_integrated_from_the_left_and_right() {
+    // the excitation steps 0 → 1 at 0.3 s: the step ending there sees it from the left (no
+    // rejections to find it, no error from it), and the rise after follows the closed form
+    let (t_on, tau, a0) = (0.3, 0.010, 0.01);
+    let run = run("millard-isometric", &["rigid_tendon=true", "t_end=0.6", "tolerance=1e-10", "model.excitation={\"type\":\"step\",\"t_on\":0.3,\"before\":0,\"value\":1}"]);
+    let stats = run.summary.integrator_stats;
+    assert!(stats.rejected_steps <= 1 && stats.min_step >= 1e-7, "{stats:?}");
+    for (t, a) in col(&run, "time").iter().zip(col(&run, "activation")) {
+        if *t <= t_on {
+            assert_eq!(*a, a0, "t = {t}");
+        } else if *a < 0.999 {
+            let exact = t_on + tau * (-2.0 * ((1.0 - a) / (1.0 - a0)).ln() - 1.5 * (a - a0));
+            assert!((t - exact).abs() < 1e-8, "a = {a}: t = {t}, closed form {exact}");
+        }
+    }
+}
+
+#[test]
 fn the_default_max_step_is_the_activation_time_constant_at_full_activation() {
     // max_step null: 2·τ_act for Millard; a given max_step overrides it
     for (tau_act, max_step) in [(0.010, None), (0.004, None), (0.010, Some(0.005))] {
