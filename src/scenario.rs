@@ -116,8 +116,9 @@ pub enum Integrator {
     Euler { dt: f64 },
     /// Classical fixed-step Runge–Kutta 4 with step `dt` [s].
     Rk4 { dt: f64 },
-    /// Adaptive Dormand–Prince 5(4) with error `tolerance` (relative and absolute, 1e-8)
-    /// and an optional `max_step` [s] (null = unlimited).
+    /// Adaptive Dormand–Prince 5(4) with error `tolerance` (relative and absolute; 1e-7 unless given)
+    /// and an optional `max_step` [s] (null: 2·τ_act for Millard, unlimited for the course model;
+    /// see `MuscleModel::default_max_step`).
     Dopri45 { tolerance: f64, max_step: Option<f64> },
 }
 
