@@ -78,12 +78,22 @@ pub fn euler_update(n: usize, y: &State, h: f64, slope: &State, stats: &mut Step
 
 /// One classical Runge–Kutta 4 step.
 pub fn rk4_step(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
+    rk4_stages(ode, t, y, h, t + h, stats)
+}
+
+/// One Runge–Kutta 4 step onto a jump of the right-hand side at t + h: its last stage sees that
+/// time from the left.
+pub fn rk4_step_onto_jump(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
+    rk4_stages(ode, t, y, h, (t + h).next_down(), stats)
+}
+
+fn rk4_stages(ode: &mut impl Ode, t: f64, y: &State, h: f64, t_last_stage: f64, stats: &mut StepStats) -> State {
     let n = ode.dim();
     let (mut k1, mut k2, mut k3, mut k4) = ([0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM]);
     ode.rhs(t, y, &mut k1);
     ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, &[(1.0, &k1)]), &mut k2);
     ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, &[(1.0, &k2)]), &mut k3);
-    ode.rhs(t + h, &axpy(n, y, h, &[(1.0, &k3)]), &mut k4);
+    ode.rhs(t_last_stage, &axpy(n, y, h, &[(1.0, &k3)]), &mut k4);
     stats.rhs_evaluations += 4;
     stats.record(h);
     axpy(n, y, h / 6.0, &[(1.0, &k1), (2.0, &k2), (2.0, &k3), (1.0, &k4)])

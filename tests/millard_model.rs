@@ -137,6 +137,27 @@ fn a_step_in_excitation_mid_run_is_integrated_from_the_left_and_right() {
 }
 
 #[test]
+fn rk4_splits_a_step_at_an_excitation_edge() {
+    // the edge at 0.30005 s lies inside a 0.1 ms step: taken in two there, RK4 keeps its order
+    // and the rise follows the closed form (straddling the jump, its stages mixed both
+    // excitations and the rise was off by 3e-5 s)
+    let (t_on, tau, a0) = (0.30005, 0.010, 0.01);
+    let run = run("millard-isometric", &["rigid_tendon=true", "t_end=0.6", "integrator={\"method\":\"rk4\",\"dt\":1e-4}", "output_dt=null", "model.excitation={\"type\":\"step\",\"t_on\":0.30005,\"before\":0,\"value\":1}"]);
+    let mut worst: f64 = 0.0;
+    for (t, a) in col(&run, "time").iter().zip(col(&run, "activation")) {
+        if *t <= t_on {
+            assert_eq!(*a, a0, "t = {t}");
+        } else if *a < 0.999 {
+            let exact = t_on + tau * (-2.0 * ((1.0 - a) / (1.0 - a0)).ln() - 1.5 * (a - a0));
+            worst = worst.max((t - exact).abs());
+        }
+    }
+    assert!(worst < 1e-9, "largest time error {worst} s");
+    // one step more than the grid's: the split
+    assert_eq!(run.summary.integrator_stats.accepted_steps, 6001);
+}
+
+#[test]
 fn the_default_max_step_is_the_activation_time_constant_at_full_activation() {
     // max_step null: 2·τ_act for Millard; a given max_step overrides it
     for (tau_act, max_step) in [(0.010, None), (0.004, None), (0.010, Some(0.005))] {

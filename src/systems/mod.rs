@@ -13,7 +13,7 @@ pub mod muscle;
 
 use crate::error::{Error, Result};
 use std::collections::VecDeque;
-use crate::integrate::{euler_update, rk4_step, Dopri45, Ode, State, StepStats, MAX_DIM};
+use crate::integrate::{euler_update, rk4_step, rk4_step_onto_jump, Dopri45, Ode, State, StepStats, MAX_DIM};
 use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
@@ -335,6 +335,13 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
     let total = (t_end / dt - 1e-9).ceil().max(1.0) as u64;
     let mut stats = StepStats::default();
     let mut watch = StabilityWatch::new(recorder.max_isometric_force, dt, euler, &y0, first.tendon_force);
+    // RK4's stages must not straddle an excitation edge (its order would drop to one there):
+    // a step across one is taken in two, onto the edge from the left and on from its right
+    let breakpoints = match &sim.muscle {
+        MuscleModel::Millard { excitation, .. } if !euler => excitation.breakpoints(t_end),
+        _ => Vec::new(),
+    };
+    let mut next_break = 0;
     let (mut t, mut y, mut sample) = (0.0, y0, *first);
     for n in 1..=total {
         if n > scenario.max_steps {
@@ -342,15 +349,29 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         }
         // the last step is shortened to land on t_end
         let h = if n == total { t_end - dt * (n - 1) as f64 } else { dt };
+        let t_next = if n == total { t_end } else { dt * n as f64 };
         y = if euler {
             // f(t, y) from the sample already taken for the last row
             let mut slope = [0.0; MAX_DIM];
             sim.derivatives_from(t, &y, &sample, &mut slope);
             euler_update(sim.dim(), &y, h, &slope, &mut stats)
         } else {
-            rk4_step(sim, t, &y, h, &mut stats)
+            while next_break < breakpoints.len() && breakpoints[next_break] <= t {
+                next_break += 1;
+            }
+            if next_break < breakpoints.len() && breakpoints[next_break] < t_next {
+                let (mut t_part, mut y_part) = (t, y);
+                while next_break < breakpoints.len() && breakpoints[next_break] < t_next {
+                    let edge = breakpoints[next_break];
+                    y_part = rk4_step_onto_jump(sim, t_part, &y_part, edge - t_part, &mut stats);
+                    (t_part, next_break) = (edge, next_break + 1);
+                }
+                rk4_step(sim, t_part, &y_part, t_next - t_part, &mut stats)
+            } else {
+                rk4_step(sim, t, &y, h, &mut stats)
+            }
         };
-        t = if n == total { t_end } else { dt * n as f64 };
+        t = t_next;
         if !y[..sim.dim()].iter().all(|v| v.is_finite()) {
             recorder.warn(watch.non_finite_note(sim, t));
             return (StopReason::Unstable, stats);
