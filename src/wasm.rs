@@ -29,7 +29,53 @@ fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
         }
         return serde_json::from_str(&text).map_err(|e| js_error(crate::Error::Json { message: e.to_string() }));
     }
+    // the fast way: one JSON.stringify on the JS side. It gives up (None) on what JSON cannot
+    // hold; the walk below then names the field
+    if let Some(value) = scenario_json_text(input).and_then(|text| serde_json::from_str::<Value>(&text).ok()) {
+        if nesting(&value) <= MAX_NESTING {
+            return Ok(value);
+        }
+    }
     js_to_json(input, FieldPath::Root, 0)
+}
+
+#[wasm_bindgen(inline_js = r#"
+export function scenarioJsonText(value) {
+  let plain = true;
+  const replacer = (key, v) => {
+    switch (typeof v) {
+      case 'number': return Number.isFinite(v) ? v : String(v);
+      case 'undefined': return null;
+      case 'bigint': case 'function': case 'symbol': plain = false; return null;
+      default: return v;
+    }
+  };
+  try {
+    const text = JSON.stringify(value, replacer);
+    return plain && typeof text === 'string' ? text : undefined;
+  } catch (e) {
+    return undefined;
+  }
+}
+"#)]
+extern "C" {
+    /// The scenario as JSON text from one `JSON.stringify` (~40 µs less than asking for each
+    /// field across the boundary), NaN and ±Infinity as the strings and undefined as null, as the walk
+    /// gives them; `None` for what JSON cannot hold (BigInt, a function, a symbol, a cycle).
+    #[wasm_bindgen(js_name = scenarioJsonText)]
+    fn scenario_json_text(value: &JsValue) -> Option<String>;
+}
+
+/// How deeply a scenario may nest objects and arrays (the schema needs 3 levels).
+const MAX_NESTING: usize = 16;
+
+/// The nesting depth of a JSON value (a number is 0, `[1]` is 1).
+fn nesting(value: &Value) -> usize {
+    match value {
+        Value::Array(items) => 1 + items.iter().map(nesting).max().unwrap_or(0),
+        Value::Object(map) => 1 + map.values().map(nesting).max().unwrap_or(0),
+        _ => 0,
+    }
 }
 
 /// Where a value sits in the scenario (`model.k_se`, `excitation.times.2`); made into text only
@@ -55,8 +101,8 @@ impl std::fmt::Display for FieldPath<'_> {
 
 /// Convert a JS value to JSON; `path` names the field, for messages.
 fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, JsError> {
-    if depth > 16 {
-        return Err(js_error(format!("{path} is nested too deeply (more than 16 levels)")));
+    if depth > MAX_NESTING {
+        return Err(js_error(format!("{path} is nested too deeply (more than {MAX_NESTING} levels)")));
     }
     // most fields are numbers: ask that first (each question is a call into JS)
     if let Some(x) = value.as_f64() {

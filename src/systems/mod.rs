@@ -632,53 +632,61 @@ impl Recorder {
         if self.rows == self.capacity {
             self.grow();
         }
-        let (at, capacity) = (self.rows, self.capacity);
-        let data = &mut self.data[..];
-        let (mut k, mut finite) = (0, s.residual.is_finite());
-        let mut put = |column: Column, value: f64| {
-            // the calls below follow the layout (once unrolled, this is a constant comparison)
-            assert!(layout[k] as u8 == column as u8, "recorder: {:?} is not column {k} of the layout", column);
-            data[k * capacity + at] = value;
-            finite &= value.is_finite();
-            k += 1;
-        };
-        put(Column::Time, t);
-        if MILLARD {
-            put(Column::Excitation, s.excitation);
+        // the row, in layout order: `put!` checks each column against the layout (constants
+        // once unrolled, so the check costs nothing; a closure here was not inlined and cost
+        // ~20 instructions a value)
+        let mut row = [0.0; Column::COUNT];
+        let mut k = 0;
+        macro_rules! put {
+            ($column:expr, $value:expr) => {{
+                assert!(layout[k] as u8 == $column as u8, "recorder: {:?} is not column {k} of the layout", $column);
+                row[k] = $value;
+                k += 1;
+            }};
         }
-        put(Column::Activation, s.activation);
-        put(Column::MuscleForce, s.muscle_force);
-        put(Column::TendonForce, s.tendon_force);
-        put(Column::MuscleLength, s.muscle_length);
-        put(Column::TendonLength, s.tendon_length);
-        put(Column::MusculotendonLength, l_mt);
-        put(Column::MuscleVelocity, s.muscle_velocity);
-        put(Column::MusclePower, s.muscle_force * s.muscle_velocity);
-        put(Column::TendonPower, -s.tendon_force * tendon_lengthening);
-        put(Column::MuscleWork, y[sim.work_index]);
-        put(Column::ContractileWork, y[sim.work_index + 1]);
-        put(Column::TendonEnergy, tendon_energy);
-        put(Column::NormMuscleLength, s.muscle_length / lo);
-        put(Column::NormMuscleForce, s.muscle_force / f0);
-        put(Column::NormMuscleVelocity, s.muscle_velocity / lo);
-        put(Column::NormMusclePower, s.muscle_force * s.muscle_velocity / (f0 * lo));
-        put(Column::ActiveForceLength, s.active_force_length_multiplier);
-        put(Column::ForceVelocity, s.force_velocity_multiplier);
+        put!(Column::Time, t);
         if MILLARD {
-            put(Column::PassiveForce, s.passive_force_multiplier);
-            put(Column::PennationAngle, s.pennation_angle);
+            put!(Column::Excitation, s.excitation);
+        }
+        put!(Column::Activation, s.activation);
+        put!(Column::MuscleForce, s.muscle_force);
+        put!(Column::TendonForce, s.tendon_force);
+        put!(Column::MuscleLength, s.muscle_length);
+        put!(Column::TendonLength, s.tendon_length);
+        put!(Column::MusculotendonLength, l_mt);
+        put!(Column::MuscleVelocity, s.muscle_velocity);
+        put!(Column::MusclePower, s.muscle_force * s.muscle_velocity);
+        put!(Column::TendonPower, -s.tendon_force * tendon_lengthening);
+        put!(Column::MuscleWork, y[sim.work_index]);
+        put!(Column::ContractileWork, y[sim.work_index + 1]);
+        put!(Column::TendonEnergy, tendon_energy);
+        put!(Column::NormMuscleLength, s.muscle_length / lo);
+        put!(Column::NormMuscleForce, s.muscle_force / f0);
+        put!(Column::NormMuscleVelocity, s.muscle_velocity / lo);
+        put!(Column::NormMusclePower, s.muscle_force * s.muscle_velocity / (f0 * lo));
+        put!(Column::ActiveForceLength, s.active_force_length_multiplier);
+        put!(Column::ForceVelocity, s.force_velocity_multiplier);
+        if MILLARD {
+            put!(Column::PassiveForce, s.passive_force_multiplier);
+            put!(Column::PennationAngle, s.pennation_angle);
         }
         if MASS {
-            put(Column::MassPosition, initial_length - l_mt);
-            put(Column::MassVelocity, mass_velocity);
-            put(Column::MassAcceleration, s.tendon_force / mass.max(f64::MIN_POSITIVE) - gravity);
-            put(Column::MassPower, s.tendon_force * mass_velocity);
-            put(Column::KineticEnergy, 0.5 * mass * mass_velocity * mass_velocity);
-            put(Column::PotentialEnergy, mass * gravity * (initial_length - l_mt));
+            put!(Column::MassPosition, initial_length - l_mt);
+            put!(Column::MassVelocity, mass_velocity);
+            put!(Column::MassAcceleration, s.tendon_force / mass.max(f64::MIN_POSITIVE) - gravity);
+            put!(Column::MassPower, s.tendon_force * mass_velocity);
+            put!(Column::KineticEnergy, 0.5 * mass * mass_velocity * mass_velocity);
+            put!(Column::PotentialEnergy, mass * gravity * (initial_length - l_mt));
         }
-        debug_assert_eq!(k, count, "recorder: the row writer misses columns of the layout");
-        if !finite {
+        assert_eq!(k, count, "recorder: the row writer misses columns of the layout");
+        let row = &row[..count];
+        if !(s.residual.is_finite() && row.iter().all(|v| v.is_finite())) {
             return false;
+        }
+        let (at, capacity) = (self.rows, self.capacity);
+        let column_starts = self.data.chunks_exact_mut(capacity);
+        for (column, &value) in column_starts.zip(row) {
+            column[at] = value;
         }
         self.rows += 1;
         if self.initial_tendon_energy.is_nan() {
