@@ -59,9 +59,10 @@ export function scenarioJsonText(value) {
 }
 "#)]
 extern "C" {
-    /// The scenario as JSON text from one `JSON.stringify` (~40 µs less than asking for each
-    /// field across the boundary), NaN and ±Infinity as the strings and undefined as null, as the walk
-    /// gives them; `None` for what JSON cannot hold (BigInt, a function, a symbol, a cycle).
+    /// The scenario as JSON text from one `JSON.stringify`, NaN and ±Infinity as the strings
+    /// and undefined as null, as the walk gives them; `None` for what JSON cannot hold (BigInt,
+    /// a function, a symbol, a cycle). A preset's object then costs ~5.6 µs more than its JSON
+    /// text, against ~9.7 µs through the walk (minimum over rounds, Node 20, 2026-12-17).
     #[wasm_bindgen(js_name = scenarioJsonText)]
     fn scenario_json_text(value: &JsValue) -> Option<String>;
 }
