@@ -37,8 +37,8 @@ impl StepStats {
             self.min_step = h;
             self.max_step = h;
         } else {
-            self.min_step = self.min_step.min(h);
-            self.max_step = self.max_step.max(h);
+            self.min_step = crate::math::smaller(self.min_step, h);
+            self.max_step = crate::math::larger(self.max_step, h);
         }
         self.accepted_steps += 1;
     }
@@ -342,8 +342,8 @@ impl Dopri45 {
             let mut error: f64 = 0.0;
             for i in 0..error_n {
                 let estimate: f64 = h * (0..7).map(|s| E[s] * k[s][i]).sum::<f64>();
-                let scale = self.tolerance * (1.0 + y[i].abs().max(y_new[i].abs()));
-                error = error.max((estimate / scale).abs());
+                let scale = self.tolerance * (1.0 + crate::math::larger(y[i].abs(), y_new[i].abs()));
+                error = crate::math::larger(error, (estimate / scale).abs());
             }
             if !error.is_finite() {
                 error = 1e10;

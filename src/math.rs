@@ -5,6 +5,20 @@
 //! behind musl's, Rust's wasm libm's and V8's `Math.exp` — written out, so native and wasm
 //! runs agree bit for bit and the browser's plain-JS comparison does too. Error < 1 ulp.
 
+/// The larger of `x` and `y`: `x` on a tie and when `y` is NaN, as `f64::max` (for an `x`
+/// that is not NaN). In wasm `f64::max` is a call to `fmax` (the instruction `f64.max` would
+/// propagate NaN); this compare-and-select is inlined. Hot loops and per-row folds use it.
+#[inline(always)]
+pub fn larger(x: f64, y: f64) -> f64 {
+    if y > x { y } else { x }
+}
+
+/// The smaller of `x` and `y`: `x` on a tie and when `y` is NaN (see [`larger`]).
+#[inline(always)]
+pub fn smaller(x: f64, y: f64) -> f64 {
+    if y < x { y } else { x }
+}
+
 /// e^x (fdlibm: reduction by k·ln 2 in two parts, a degree-5 Remez rational on
 /// [−ln2/2, ln2/2], the exponent added to the bits).
 pub fn exp(x: f64) -> f64 {

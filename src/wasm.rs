@@ -12,6 +12,15 @@ fn js_error(error: impl std::fmt::Display) -> JsError {
     JsError::new(&error.to_string())
 }
 
+/// A JS copy of `values`: a new array filled by one `set` from a view of wasm memory. (js-sys's
+/// `Float64Array::from` is `new Float64Array(view)`, which V8 copies far more slowly: for a run's
+/// 152 KB, median 60 µs against 22 µs in Node 20.)
+fn float64_array(values: &[f64]) -> Float64Array {
+    let array = Float64Array::new_with_length(values.len() as u32);
+    array.copy_from(values);
+    array
+}
+
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
     // one JSON text and one JSON.parse: far fewer boundary crossings than building the object
     // field by field (serde's JSON keeps every finite f64 exact; a non-finite one would arrive
@@ -170,7 +179,7 @@ pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsError> {
     let (names, units) = column_labels(&run.columns);
     // the columns: one copy of the whole buffer, then a view per column
     let rows = run.rows() as u32;
-    let data = Float64Array::from(run.data.as_slice());
+    let data = float64_array(&run.data);
     let columns: PlainObject = Object::new().unchecked_into();
     for i in 0..run.columns.len() as u32 {
         columns.set(&names.get(i), &data.subarray(i * rows, (i + 1) * rows));
@@ -254,9 +263,9 @@ pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsVal
     let scenario = Scenario::from_value(&value).map_err(js_error)?;
     let (values, derivatives) = crate::curves::sample_for_scenario(&scenario, curve, x).map_err(js_error)?;
     let result = Object::new();
-    let _ = Reflect::set(&result, &"x".into(), &Float64Array::from(x));
-    let _ = Reflect::set(&result, &"value".into(), &Float64Array::from(values.as_slice()));
-    let _ = Reflect::set(&result, &"derivative".into(), &Float64Array::from(derivatives.as_slice()));
+    let _ = Reflect::set(&result, &"x".into(), &float64_array(x));
+    let _ = Reflect::set(&result, &"value".into(), &float64_array(&values));
+    let _ = Reflect::set(&result, &"derivative".into(), &float64_array(&derivatives));
     Ok(result.into())
 }
 
@@ -287,7 +296,7 @@ pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, J
         ("peak_tendon_force", &result.peak_tendon_force),
         ("stop_time", &result.stop_time),
     ] {
-        let _ = Reflect::set(&out, &name.into(), &Float64Array::from(data.as_slice()));
+        let _ = Reflect::set(&out, &name.into(), &float64_array(data));
     }
     Ok(out.into())
 }

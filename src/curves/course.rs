@@ -49,7 +49,7 @@ pub fn active_force_length_slope(norm_length: f64) -> f64 {
 #[inline]
 pub fn hill_shortening_velocity(isometric_force: f64, force: f64, a: f64, b: f64) -> f64 {
     // p + a > 0 for any non-negative force, since a > 0 is validated upstream
-    let denominator = (force + a).max(f64::MIN_POSITIVE);
+    let denominator = crate::math::larger(f64::MIN_POSITIVE, force + a);
     b * (isometric_force - force) / denominator
 }
 

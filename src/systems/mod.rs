@@ -17,6 +17,7 @@ use crate::integrate::{euler_update, rk4_step, rk4_step_onto_jump, Dopri45, Ode,
 use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
+use crate::math::{larger, smaller};
 use crate::schema::format_number;
 use crate::curves::bezier::AffineWarmStart;
 use muscle::{MuscleModel, MuscleSample};
@@ -673,7 +674,7 @@ impl Recorder {
         if MASS {
             put!(Column::MassPosition, initial_length - l_mt);
             put!(Column::MassVelocity, mass_velocity);
-            put!(Column::MassAcceleration, s.tendon_force / mass.max(f64::MIN_POSITIVE) - gravity);
+            put!(Column::MassAcceleration, s.tendon_force / larger(f64::MIN_POSITIVE, mass) - gravity);
             put!(Column::MassPower, s.tendon_force * mass_velocity);
             put!(Column::KineticEnergy, 0.5 * mass * mass_velocity * mass_velocity);
             put!(Column::PotentialEnergy, mass * gravity * (initial_length - l_mt));
@@ -780,7 +781,7 @@ impl Recorder {
             stop_reason_text: stop.describe(),
             stop_time: time.last().copied().unwrap_or(0.0),
             rows: time.len(),
-            peak_muscle_force: muscle_force.iter().copied().fold(0.0, f64::max),
+            peak_muscle_force: muscle_force.iter().copied().fold(0.0, larger),
             peak_tendon_force,
             time_of_peak_force: time.get(peak_force_index).copied().unwrap_or(0.0),
             time_to_90_percent_force: first_crossing(&time, &tendon_force, 0.9 * peak_tendon_force),
@@ -788,16 +789,16 @@ impl Recorder {
             time_of_peak_muscle_power: time.get(peak_power_index).copied().unwrap_or(0.0),
             norm_peak_muscle_power: peak_muscle_power / (f0 * lo),
             muscle_work: work.last().copied().unwrap_or(0.0),
-            peak_muscle_velocity: velocity.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            norm_peak_muscle_velocity: velocity.iter().copied().fold(f64::NEG_INFINITY, f64::max) / lo,
-            min_muscle_length: length.iter().copied().fold(f64::INFINITY, f64::min),
+            peak_muscle_velocity: velocity.iter().copied().fold(f64::NEG_INFINITY, larger),
+            norm_peak_muscle_velocity: velocity.iter().copied().fold(f64::NEG_INFINITY, larger) / lo,
+            min_muscle_length: length.iter().copied().fold(f64::INFINITY, smaller),
             final_muscle_length: length.last().copied().unwrap_or(0.0),
             final_tendon_force: tendon_force.last().copied().unwrap_or(0.0),
             peak_mass_power,
             power_amplification: peak_mass_power.map(|p| if peak_muscle_power > 0.0 { p / peak_muscle_power } else { 0.0 }),
             peak_mass_velocity: mass_velocity.map(|v| argmax(&v).1),
             final_mass_position: mass_position.and_then(|p| p.last().copied()),
-            max_force_residual: self.residuals.iter().copied().fold(0.0, f64::max),
+            max_force_residual: self.residuals.iter().copied().fold(0.0, larger),
             velocity_solver_iterations: sim.solver_iterations,
             velocity_solver_max_iterations: sim.solver_max_iterations,
             clamped_samples: clamped,
@@ -1031,7 +1032,7 @@ impl Recorder {
         let kinetic = column(Column::KineticEnergy).unwrap_or(&zeros);
         let potential = column(Column::PotentialEnergy).unwrap_or(&zeros);
         let flux = |p: &[f64]| (1..rows).map(|i| 0.5 * (p[i].abs() + p[i - 1].abs()) * (time[i] - time[i - 1])).sum::<f64>();
-        let stored = (0..rows).map(|i| work[i].abs().max(tendon[i]).max(kinetic[i]).max(potential[i].abs())).fold(0.0, f64::max);
+        let stored = (0..rows).map(|i| larger(larger(larger(work[i].abs(), tendon[i]), kinetic[i]), potential[i].abs())).fold(0.0, larger);
         // energies below 1e-9 F0max·Lo are round-off
         let scale = stored.max(flux(power)).max(column(Column::MassPower).map_or(0.0, flux)).max(1e-9 * self.max_isometric_force * self.optimal_length);
         if !scale.is_finite() {

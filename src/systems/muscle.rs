@@ -149,12 +149,12 @@ fn course_sample(p: &CourseParams, t: f64, state: f64, l_mt: f64) -> MuscleSampl
     let alpha = course_activation(t, p.tau);
     // the state is either the muscle length or the tendon force
     let (muscle_length, tendon_force) = if p.force_state {
-        let force = state.max(0.0);
+        let force = crate::math::larger(0.0, state);
         (l_mt - p.tendon_slack_length - force / p.k_se, force)
     } else {
         // ΔL_T = ΔL_MT − ΔL_M from the slack configuration (L_M = Lo), exactly 0 at the start
         let stretch = (l_mt - (p.optimal_length + p.tendon_slack_length)) - (state - p.optimal_length);
-        (state, p.k_se * stretch.max(0.0))
+        (state, p.k_se * crate::math::larger(0.0, stretch))
     };
     let muscle_force = tendon_force;
     let fl = course::active_force_length(muscle_length / p.optimal_length);
