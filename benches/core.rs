@@ -162,7 +162,7 @@ fn timing_mode(path: &str) {
         let values: Vec<f64> = job["values"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
         let key = job["key"].as_str().unwrap_or("k_se").to_string();
         let mut checksum = 0.0;
-        let mut once = || -> f64 {
+        let once = || -> f64 {
             match kind {
                 "simulate_json" => {
                     let s = Scenario::from_json(black_box(&scenario_text)).expect("parse");

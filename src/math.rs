@@ -21,6 +21,7 @@ pub fn smaller(x: f64, y: f64) -> f64 {
 
 /// e^x (fdlibm: reduction by k·ln 2 in two parts, a degree-5 Remez rational on
 /// [−ln2/2, ln2/2], the exponent added to the bits).
+#[allow(clippy::approx_constant, clippy::excessive_precision)] // fdlibm's constants, digit for digit
 pub fn exp(x: f64) -> f64 {
     const LN2_HI: f64 = 6.93147180369123816490e-01; // 0x3fe62e42_fee00000: k·LN2_HI is exact
     const LN2_LO: f64 = 1.90821492927058770002e-10; // 0x3dea39ef_35793c76

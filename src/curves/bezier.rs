@@ -327,7 +327,10 @@ impl Piece {
         let mut positive = true;
         for n in at {
             let [f1, f2, f3, f4] = n.f;
-            if !(f1 > 1e-3 * width / span) {
+            // (negated so that a NaN slope also counts as not positive)
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            let flat = !(f1 > 1e-3 * width / span);
+            if flat {
                 positive = false;
                 break;
             }
@@ -541,7 +544,7 @@ impl Side {
     /// would leave it, from the estimate `t`.
     #[inline(never)]
     fn solve_safeguarded(&self, x: f64, t: f64) -> f64 {
-        let mut t = if t >= 0.0 && t <= 1.0 { t } else { 0.5 };
+        let mut t = if (0.0..=1.0).contains(&t) { t } else { 0.5 };
         let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
         for _ in 0..MAX_ITER {
             let f = self.x.value(t) - x;
@@ -885,7 +888,7 @@ impl QuinticBezierCurve {
         };
         let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
         // (NaN fails the comparison and starts in the middle)
-        let mut u = if start >= 0.0 && start <= 1.0 { start } else { 0.5 };
+        let mut u = if (0.0..=1.0).contains(&start) { start } else { 0.5 };
         let (mut x, mut y) = values(u);
         let mut iterations = MAX_ITER as u32;
         for iteration in 1..=MAX_ITER as u32 {

@@ -744,8 +744,8 @@ impl Recorder {
         let mass_velocity = get(Column::MassVelocity);
         let mass_position = get(Column::MassPosition);
 
-        let (peak_force_index, peak_tendon_force) = argmax(&tendon_force);
-        let (peak_power_index, peak_muscle_power) = argmax(&power);
+        let (peak_force_index, peak_tendon_force) = argmax(tendon_force);
+        let (peak_power_index, peak_muscle_power) = argmax(power);
         let peak_mass_power = mass_power.as_ref().map(|p| argmax(p).1);
         let lo = self.optimal_length;
         let f0 = self.max_isometric_force;
@@ -784,7 +784,7 @@ impl Recorder {
             peak_muscle_force: muscle_force.iter().copied().fold(0.0, larger),
             peak_tendon_force,
             time_of_peak_force: time.get(peak_force_index).copied().unwrap_or(0.0),
-            time_to_90_percent_force: first_crossing(&time, &tendon_force, 0.9 * peak_tendon_force),
+            time_to_90_percent_force: first_crossing(time, tendon_force, 0.9 * peak_tendon_force),
             peak_muscle_power,
             time_of_peak_muscle_power: time.get(peak_power_index).copied().unwrap_or(0.0),
             norm_peak_muscle_power: peak_muscle_power / (f0 * lo),
@@ -796,7 +796,7 @@ impl Recorder {
             final_tendon_force: tendon_force.last().copied().unwrap_or(0.0),
             peak_mass_power,
             power_amplification: peak_mass_power.map(|p| if peak_muscle_power > 0.0 { p / peak_muscle_power } else { 0.0 }),
-            peak_mass_velocity: mass_velocity.map(|v| argmax(&v).1),
+            peak_mass_velocity: mass_velocity.map(|v| argmax(v).1),
             final_mass_position: mass_position.and_then(|p| p.last().copied()),
             max_force_residual: self.residuals.iter().copied().fold(0.0, larger),
             velocity_solver_iterations: sim.solver_iterations,
