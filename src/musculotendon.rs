@@ -8,6 +8,7 @@
 use crate::curves::bezier::{AffineWarmStart, QuinticBezierCurve};
 use crate::curves::millard::{CurveMode, MillardCurves};
 use crate::activation::FirstOrderActivation;
+use crate::math::{larger, smaller};
 use serde::Serialize;
 use std::cell::Cell;
 use std::sync::Arc;
@@ -210,7 +211,7 @@ impl Millard {
             return 1.0;
         }
         // at or below the minimum length the angle is held at its maximum
-        let sin_phi = (self.height / fiber_length.max(self.min_fiber_length)).min(MAXIMUM_PENNATION_ANGLE.sin());
+        let sin_phi = smaller(MAXIMUM_PENNATION_ANGLE.sin(), self.height / larger(self.min_fiber_length, fiber_length));
         (1.0 - sin_phi * sin_phi).sqrt()
     }
 
@@ -283,7 +284,7 @@ impl Millard {
             let fiber = self.rigid_fiber(l_mt, v_mt);
             (fiber.unclamped_length, fiber.length, fiber.cos_phi, fiber.fl, fiber.fpe, Some((fiber.norm_v, fiber.fv)))
         } else {
-            let lf = fiber_length.max(self.min_fiber_length);
+            let lf = larger(self.min_fiber_length, fiber_length);
             let norm_lf = lf / p.optimal_fiber_length;
             let (fl, fpe) = (self.curves.active_force_length.value(norm_lf), self.curves.fiber_force_length.value(norm_lf));
             (fiber_length, lf, self.cos_pennation(lf), fl, fpe, None)
@@ -303,7 +304,7 @@ impl Millard {
                 (norm_v, fv, ft, iterations)
             } else {
                 // undamped: invert force-velocity; a ≥ a_min and fL ≥ 0.1 keep this finite
-                let afl = (a * fl).max(1e-12);
+                let afl = larger(1e-12, a * fl);
                 let fv = (ft / cos_phi - fpe) / afl;
                 (self.curves.force_velocity_inverse.value(fv), fv, ft, 0)
             }
@@ -352,7 +353,7 @@ impl Millard {
         }
         let p = &self.params;
         let unclamped_length = self.rigid_path_fiber_length(l_mt);
-        let length = unclamped_length.max(self.min_fiber_length);
+        let length = larger(self.min_fiber_length, unclamped_length);
         let cos_phi = self.cos_pennation(length);
         let norm_lf = length / p.optimal_fiber_length;
         // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model

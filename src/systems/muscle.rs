@@ -99,7 +99,7 @@ impl MuscleModel {
                     muscle_length: out.fiber_length,
                     tendon_length: out.tendon_length,
                     muscle_velocity: out.fiber_shortening_velocity,
-                    muscle_velocity_along_tendon: out.fiber_shortening_velocity / cos_phi.max(1e-9),
+                    muscle_velocity_along_tendon: out.fiber_shortening_velocity / crate::math::larger(1e-9, cos_phi),
                     active_force: out.active_fiber_force,
                     pennation_angle: out.pennation_angle,
                     active_force_length_multiplier: out.active_force_length_multiplier,
