@@ -515,7 +515,30 @@ steps at 3.16e-6, OpenSim 95); there a right-hand side costs about 110 ns, a thi
 step's division is its longest stall) and a quarter the curves. Tried without gain: the Dormand–Prince loops over all 8 state slots (slower, 94 → 104 µs), branch-free
 piece selection in the curves (slower, undamped 85 → 116 µs), leaving the work quadratures out of the error test (the
 same F_T error per step), and a linearly extrapolated start for the velocity solve (10 % fewer iterations at
-tight tolerances, none at loose ones; not kept)."""
+tight tolerances, none at loose ones; not kept).
+
+**2026-12-17 (by hand).** The host changed to an AMD EPYC: OpenSim's `integrate(0.5)` took 5.0–16 ms there (2.3–7.5 ms
+on the Intel Xeon of 2026-12-12) while our runs took ~1.4× longer than on 12-12, so the OpenSim ratios rose to
+133–311× natively (two runs) without any change of the solver; the 12-12 figures (87–114×, 5 of 8 cases under 100×)
+stand for that host. The machine was also noisier (median and minimum of a round differ by up to 2×), so the changes
+below were judged by instruction counts (`valgrind --tool=callgrind`, deterministic) and by Node profiles, not by
+wall clock. (1) The recorder's per-value closure was not inlined (~20 instructions a value, 370 a row): the row is now
+built by a macro into a local array and stored column by column. (2) In wasm `f64::max`/`min` are calls to `fmax`/`fmin`
+(the instruction `f64.max` propagates NaN), 5 % of a course `simulate()` in the profile, most of it the summary's
+per-row folds: those, the step statistics, the error norm and the model clamps now use an inlined compare-and-select
+(`math::larger`/`smaller`, the same result for a non-NaN first argument). Native instructions per run, session start →
+now: course part 1 1.341M → 1.174M (−12.5 %), part 2 826k → 762k (−7.8 %), Millard suspended damped and isometric
+damped at their matched tolerances, integration only, 995k → 973k and 295k → 289k (−2 %). Bits unchanged (the
+determinism tables pass). (3) The columns leave wasm by `new Float64Array(n)` + `set` instead of js-sys's
+`Float64Array::from` (`new Float64Array(view)`): for a run's 152 KB, median 60 µs against 22 µs in Node 20 (best of
+9 rounds: 17–20 µs both); in a profile of `simulate()` (part 1) the copy went from 27 % to 25 %, of which 22 % is V8
+allocating the 152 KB buffer, which the plain-JS version pays too. (4) A scenario object comes in through one
+`JSON.stringify` in an inline-JS snippet (non-finite numbers as the strings the validator names; BigInt, functions,
+symbols, cycles and nesting past 16 levels fall back to the field-by-field walk): ~5.6 µs more than JSON text
+instead of ~9.7 µs (minimum of 11 rounds, `tendonStiffness`, whose only work is the way in). None of this comes near
+the 3× target: V8 runs the same arithmetic about as fast as wasm, and the page's results must own their columns,
+so each call allocates them. Size on today's sources: opt-level 3 343 KiB / 145 KiB gzipped; "s" 295 / 132; "z"
+278 / 128 (the profile overridden by `CARGO_PROFILE_RELEASE_OPT_LEVEL`, wasm-pack's release build otherwise)."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm
