@@ -44,13 +44,17 @@ impl StepStats {
     }
 }
 
-#[inline]
-fn axpy(n: usize, y: &State, h: f64, terms: &[(f64, &State)]) -> State {
+/// y + h·Σ c_j·k_j over the first `n` states, each sum in the order given. Generic in the number
+/// of terms, and always inlined, so that the coefficients (constants at every call) are folded in
+/// and the inner loop unrolled: through a slice of (coefficient, stage) pairs it cost ~160
+/// instructions a call, 12 % of a Millard run.
+#[inline(always)]
+fn axpy<const T: usize>(n: usize, y: &State, h: f64, coefficients: [f64; T], stages: [&State; T]) -> State {
     let mut out = *y;
-    for i in 0..n {
+    for i in 0..n.min(MAX_DIM) {
         let mut sum = 0.0;
-        for (coefficient, k) in terms {
-            sum += coefficient * k[i];
+        for j in 0..T {
+            sum += coefficients[j] * stages[j][i];
         }
         out[i] += h * sum;
     }
@@ -91,12 +95,12 @@ fn rk4_stages(ode: &mut impl Ode, t: f64, y: &State, h: f64, t_last_stage: f64, 
     let n = ode.dim();
     let (mut k1, mut k2, mut k3, mut k4) = ([0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM]);
     ode.rhs(t, y, &mut k1);
-    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, &[(1.0, &k1)]), &mut k2);
-    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, &[(1.0, &k2)]), &mut k3);
-    ode.rhs(t_last_stage, &axpy(n, y, h, &[(1.0, &k3)]), &mut k4);
+    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, [1.0], [&k1]), &mut k2);
+    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, [1.0], [&k2]), &mut k3);
+    ode.rhs(t_last_stage, &axpy(n, y, h, [1.0], [&k3]), &mut k4);
     stats.rhs_evaluations += 4;
     stats.record(h);
-    axpy(n, y, h / 6.0, &[(1.0, &k1), (2.0, &k2), (2.0, &k3), (1.0, &k4)])
+    axpy(n, y, h / 6.0, [1.0, 2.0, 2.0, 1.0], [&k1, &k2, &k3, &k4])
 }
 
 // Dormand–Prince 5(4) tableau
@@ -320,20 +324,20 @@ impl Dopri45 {
                 h = remaining;
             }
             // stages
-            let y2 = axpy(n, y, h, &[(A2[0], &k[0])]);
+            let y2 = axpy(n, y, h, [A2[0]], [&k[0]]);
             ode.rhs(t + C[1] * h, &y2, &mut k[1]);
-            let y3 = axpy(n, y, h, &[(A3[0], &k[0]), (A3[1], &k[1])]);
+            let y3 = axpy(n, y, h, [A3[0], A3[1]], [&k[0], &k[1]]);
             ode.rhs(t + C[2] * h, &y3, &mut k[2]);
-            let y4 = axpy(n, y, h, &[(A4[0], &k[0]), (A4[1], &k[1]), (A4[2], &k[2])]);
+            let y4 = axpy(n, y, h, [A4[0], A4[1], A4[2]], [&k[0], &k[1], &k[2]]);
             ode.rhs(t + C[3] * h, &y4, &mut k[3]);
-            let y5 = axpy(n, y, h, &[(A5[0], &k[0]), (A5[1], &k[1]), (A5[2], &k[2]), (A5[3], &k[3])]);
+            let y5 = axpy(n, y, h, [A5[0], A5[1], A5[2], A5[3]], [&k[0], &k[1], &k[2], &k[3]]);
             ode.rhs(t + C[4] * h, &y5, &mut k[4]);
             // a step cut at `t_limit` ends where the right-hand side may jump (an excitation
             // breakpoint): its last two stages see that time from the left, as the step does
             let t_end_stage = if last { t_limit.next_down() } else { t + h };
-            let y6 = axpy(n, y, h, &[(A6[0], &k[0]), (A6[1], &k[1]), (A6[2], &k[2]), (A6[3], &k[3]), (A6[4], &k[4])]);
+            let y6 = axpy(n, y, h, [A6[0], A6[1], A6[2], A6[3], A6[4]], [&k[0], &k[1], &k[2], &k[3], &k[4]]);
             ode.rhs(t_end_stage, &y6, &mut k[5]);
-            let y_new = axpy(n, y, h, &[(B[0], &k[0]), (B[2], &k[2]), (B[3], &k[3]), (B[4], &k[4]), (B[5], &k[5])]);
+            let y_new = axpy(n, y, h, [B[0], B[2], B[3], B[4], B[5]], [&k[0], &k[2], &k[3], &k[4], &k[5]]);
             let t_new = if last { t_limit } else { t + h };
             ode.rhs(t_end_stage, &y_new, &mut k[6]);
             self.stats.rhs_evaluations += 6;

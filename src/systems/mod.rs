@@ -45,8 +45,12 @@ pub struct Simulation {
     /// Velocity-solve counters.
     pub solver_iterations: u64,
     pub solver_max_iterations: u32,
-    /// The most recent sample and where it was taken.
+    /// The most recent sample and where it was taken, kept only while `cache_samples` is set.
     last_sample: Option<(f64, State, MuscleSample)>,
+    /// Whether [`Simulation::sample`] keeps its last sample: the fixed-step drivers ask for the
+    /// same point twice every step; the adaptive one only to check a stop length at a step's
+    /// end (its last stage). Otherwise keeping it costs ~3 % of a Millard run for nothing.
+    cache_samples: bool,
 }
 
 impl Simulation {
@@ -70,7 +74,9 @@ impl Simulation {
             }
         }
         let sample = self.evaluate(t, y);
-        self.last_sample = Some((t, *y, sample));
+        if self.cache_samples {
+            self.last_sample = Some((t, *y, sample));
+        }
         sample
     }
 
@@ -216,7 +222,7 @@ pub fn prepare(scenario: &Scenario) -> Result<(Simulation, State, Initialization
         y[load_index + 1] = 0.0;
     }
     let work_index = load_index + if matches!(load, Load::Mass { .. }) { 2 } else { 0 };
-    let simulation = Simulation { muscle, load, load_index, work_index, velocity_warm_start: AffineWarmStart::default(), solver_iterations: 0, solver_max_iterations: 0, last_sample: None };
+    let simulation = Simulation { muscle, load, load_index, work_index, velocity_warm_start: AffineWarmStart::default(), solver_iterations: 0, solver_max_iterations: 0, last_sample: None, cache_samples: true };
     Ok((simulation, y, init))
 }
 
@@ -408,6 +414,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
     let t_end = scenario.t_end;
     let non_finite = |t: f64| format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6)));
     let mut integrator = Dopri45::new(tolerance, max_step);
+    sim.cache_samples = scenario.stop_norm_muscle_length.is_some();
     let output_dt = scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT);
     let mut breakpoints = match &sim.muscle {
         MuscleModel::Millard { excitation, .. } => excitation.breakpoints(t_end),
@@ -468,7 +475,8 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
             recorder.warn(sim.rigid_overrun_note(t));
             return (StopReason::MinMuscleLength, integrator.stats);
         }
-        let sample = sim.sample(t, &y);
+        // (the last stage was evaluated at this point: the cache answers)
+        let sample = if sim.cache_samples { sim.sample(t, &y) } else { continue };
         if below_stop_length(scenario, &sample) {
             if !recorder.push(sim, t, &y, &sample) {
                 recorder.warn(non_finite(t));
