@@ -519,8 +519,9 @@ tight tolerances, none at loose ones; not kept).
 
 **2026-12-17 (by hand).** The host changed to an AMD EPYC: OpenSim's `integrate(0.5)` took 5.0–16 ms there (2.3–7.5 ms
 on the Intel Xeon of 2026-12-12) while our runs took ~1.4× longer than on 12-12, so the OpenSim ratios rose to
-133–311× natively (two runs) without any change of the solver; the 12-12 figures (87–114×, 5 of 8 cases under 100×)
-stand for that host. The machine was also noisier (median and minimum of a round differ by up to 2×), so the changes
+133–311× natively in two runs before any change of the solver (130–187× in this run, after (5) and (6) below: the host's
+load moved OpenSim's times by 2× between runs); the 12-12 figures (87–114×, 5 of 8 cases under 100×) stand for that
+host. The machine was also noisier (median and minimum of a round differ by up to 2×), so the changes
 below were judged by instruction counts (`valgrind --tool=callgrind`, deterministic) and by Node profiles, not by
 wall clock. (1) The recorder's per-value closure was not inlined (~20 instructions a value, 370 a row): the row is now
 built by a macro into a local array and stored column by column. (2) In wasm `f64::max`/`min` are calls to `fmax`/`fmin`
@@ -538,7 +539,15 @@ symbols, cycles and nesting past 16 levels fall back to the field-by-field walk)
 instead of ~9.7 µs (minimum of 11 rounds, `tendonStiffness`, whose only work is the way in). None of this comes near
 the 3× target: V8 runs the same arithmetic about as fast as wasm, and the page's results must own their columns,
 so each call allocates them. Size on today's sources: opt-level 3 343 KiB / 145 KiB gzipped; "s" 295 / 132; "z"
-278 / 128 (the profile overridden by `CARGO_PROFILE_RELEASE_OPT_LEVEL`, wasm-pack's release build otherwise)."""
+278 / 128 (the profile overridden by `CARGO_PROFILE_RELEASE_OPT_LEVEL`, wasm-pack's release build otherwise).
+(5) dopri45's stage sums: `axpy` took a slice of (coefficient, stage) pairs and was not inlined (~160 instructions a
+call, 12 % of a Millard run); it is now generic in the number of terms and always inlined, so the tableau's constants
+fold in (bits unchanged). (6) The adaptive driver keeps no sample cache (~3 % of a run) unless a stop length needs the
+sample at a step's end; an output row that falls on a step end is then evaluated afresh, with another warm start of
+the damped velocity solve, so damped runs move by ≤ 1e-11 relative (determinism table regenerated). With (2), Millard
+suspended damped at its matched tolerance, integration only: 995k → 889k instructions per run (−10.7 %), isometric
+damped 295k → 265k (−10.1 %), the suspended 0.5 ms grid run 3.53M → 3.10M (−12.3 %); wall clock, the session-start and
+current native builds alternated 8 times (min): 118.4 → 110.9 µs and 37.7 → 34.5 µs."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm
