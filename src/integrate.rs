@@ -2,6 +2,7 @@
 //! and adaptive Dormand–Prince 5(4) with a 5th-order dense output (two extra stages on top of
 //! Shampine's 4th-order one).
 
+use crate::math::{larger, smaller};
 use serde::Serialize;
 
 /// Largest state dimension of any hillsim system.
@@ -37,8 +38,8 @@ impl StepStats {
             self.min_step = h;
             self.max_step = h;
         } else {
-            self.min_step = crate::math::smaller(self.min_step, h);
-            self.max_step = crate::math::larger(self.max_step, h);
+            self.min_step = smaller(self.min_step, h);
+            self.max_step = larger(self.max_step, h);
         }
         self.accepted_steps += 1;
     }
@@ -346,8 +347,8 @@ impl Dopri45 {
             let mut error: f64 = 0.0;
             for i in 0..error_n {
                 let estimate: f64 = h * (0..7).map(|s| E[s] * k[s][i]).sum::<f64>();
-                let scale = self.tolerance * (1.0 + crate::math::larger(y[i].abs(), y_new[i].abs()));
-                error = crate::math::larger(error, (estimate / scale).abs());
+                let scale = self.tolerance * (1.0 + larger(y[i].abs(), y_new[i].abs()));
+                error = larger(error, (estimate / scale).abs());
             }
             if !error.is_finite() {
                 error = 1e10;

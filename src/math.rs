@@ -82,7 +82,20 @@ pub fn exp(x: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::exp;
+    use super::{exp, larger, smaller};
+
+    #[test]
+    fn larger_and_smaller_keep_the_first_on_a_tie_or_a_nan() {
+        for (x, y) in [(1.0, 2.0), (2.0, 1.0), (-3.0, -0.5), (f64::NEG_INFINITY, 0.0), (1e-300, 1e300)] {
+            assert_eq!(larger(x, y), x.max(y));
+            assert_eq!(smaller(x, y), x.min(y));
+        }
+        assert_eq!(larger(1.5, f64::NAN), 1.5);
+        assert_eq!(smaller(1.5, f64::NAN), 1.5);
+        // ties keep x, bit for bit (the folds start from +0 and keep it against a −0)
+        assert_eq!(larger(0.0, -0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(smaller(-0.0, 0.0).to_bits(), (-0.0f64).to_bits());
+    }
 
     fn ulps(a: f64, b: f64) -> u64 {
         (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()

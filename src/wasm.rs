@@ -13,8 +13,8 @@ fn js_error(error: impl std::fmt::Display) -> JsError {
 }
 
 /// A JS copy of `values`: a new array filled by one `set` from a view of wasm memory. (js-sys's
-/// `Float64Array::from` is `new Float64Array(view)`, which V8 copies far more slowly: for a run's
-/// 152 KB, median 60 µs against 22 µs in Node 20.)
+/// `Float64Array::from` is `new Float64Array(view)`, which V8 copies more slowly: for a run's
+/// 152 KB from a `WebAssembly.Memory` view, median 60 µs against 22 µs in Node 20.)
 fn float64_array(values: &[f64]) -> Float64Array {
     let array = Float64Array::new_with_length(values.len() as u32);
     array.copy_from(values);

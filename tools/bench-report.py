@@ -523,8 +523,8 @@ on the Intel Xeon of 2026-12-12) while our runs took ~1.4× longer than on 12-12
 load moved OpenSim's times by 2× between runs); the 12-12 figures (87–114×, 5 of 8 cases under 100×) stand for that
 host. The machine was also noisier (median and minimum of a round differ by up to 2×), so the changes
 below were judged by instruction counts (`valgrind --tool=callgrind`, deterministic) and by Node profiles, not by
-wall clock. (1) The recorder's per-value closure was not inlined (~20 instructions a value, 370 a row): the row is now
-built by a macro into a local array and stored column by column. (2) In wasm `f64::max`/`min` are calls to `fmax`/`fmin`
+wall clock. (1) The recorder's per-value closure was not inlined (the row writer: 466 instructions a row inclusive, 251 of them
+the closure's lines): the row is now built by a macro into a local array and stored column by column (325 a row). (2) In wasm `f64::max`/`min` are calls to `fmax`/`fmin`
 (the instruction `f64.max` propagates NaN), 5 % of a course `simulate()` in the profile, most of it the summary's
 per-row folds: those, the step statistics, the error norm and the model clamps now use an inlined compare-and-select
 (`math::larger`/`smaller`, the same result for a non-NaN first argument). Native instructions per run, session start →

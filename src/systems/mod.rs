@@ -414,6 +414,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
     let t_end = scenario.t_end;
     let non_finite = |t: f64| format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6)));
     let mut integrator = Dopri45::new(tolerance, max_step);
+    // only the stop-length check below asks for a point twice
     sim.cache_samples = scenario.stop_norm_muscle_length.is_some();
     let output_dt = scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT);
     let mut breakpoints = match &sim.muscle {
@@ -475,14 +476,16 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
             recorder.warn(sim.rigid_overrun_note(t));
             return (StopReason::MinMuscleLength, integrator.stats);
         }
-        // (the last stage was evaluated at this point: the cache answers)
-        let sample = if sim.cache_samples { sim.sample(t, &y) } else { continue };
-        if below_stop_length(scenario, &sample) {
-            if !recorder.push(sim, t, &y, &sample) {
-                recorder.warn(non_finite(t));
-                return (StopReason::Unstable, integrator.stats);
+        if scenario.stop_norm_muscle_length.is_some() {
+            // (the last stage was evaluated at this point: the cache answers)
+            let sample = sim.sample(t, &y);
+            if below_stop_length(scenario, &sample) {
+                if !recorder.push(sim, t, &y, &sample) {
+                    recorder.warn(non_finite(t));
+                    return (StopReason::Unstable, integrator.stats);
+                }
+                return (StopReason::MinMuscleLength, integrator.stats);
             }
-            return (StopReason::MinMuscleLength, integrator.stats);
         }
     }
     // close on t_end if the grid did not land there
@@ -642,8 +645,7 @@ impl Recorder {
             self.grow();
         }
         // the row, in layout order: `put!` checks each column against the layout (constants
-        // once unrolled, so the check costs nothing; a closure here was not inlined and cost
-        // ~20 instructions a value)
+        // once unrolled, so the check costs nothing; a closure here was not inlined)
         let mut row = [0.0; Column::COUNT];
         let mut k = 0;
         macro_rules! put {

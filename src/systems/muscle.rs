@@ -7,6 +7,7 @@
 use crate::activation::{course_activation, Excitation};
 use crate::curves::bezier::AffineWarmStart;
 use crate::curves::course;
+use crate::math::larger;
 use crate::musculotendon::Millard;
 use crate::scenario::CourseParams;
 
@@ -99,7 +100,7 @@ impl MuscleModel {
                     muscle_length: out.fiber_length,
                     tendon_length: out.tendon_length,
                     muscle_velocity: out.fiber_shortening_velocity,
-                    muscle_velocity_along_tendon: out.fiber_shortening_velocity / crate::math::larger(1e-9, cos_phi),
+                    muscle_velocity_along_tendon: out.fiber_shortening_velocity / larger(1e-9, cos_phi),
                     active_force: out.active_fiber_force,
                     pennation_angle: out.pennation_angle,
                     active_force_length_multiplier: out.active_force_length_multiplier,
@@ -149,12 +150,12 @@ fn course_sample(p: &CourseParams, t: f64, state: f64, l_mt: f64) -> MuscleSampl
     let alpha = course_activation(t, p.tau);
     // the state is either the muscle length or the tendon force
     let (muscle_length, tendon_force) = if p.force_state {
-        let force = crate::math::larger(0.0, state);
+        let force = larger(0.0, state);
         (l_mt - p.tendon_slack_length - force / p.k_se, force)
     } else {
         // ΔL_T = ΔL_MT − ΔL_M from the slack configuration (L_M = Lo), exactly 0 at the start
         let stretch = (l_mt - (p.optimal_length + p.tendon_slack_length)) - (state - p.optimal_length);
-        (state, p.k_se * crate::math::larger(0.0, stretch))
+        (state, p.k_se * larger(0.0, stretch))
     };
     let muscle_force = tendon_force;
     let fl = course::active_force_length(muscle_length / p.optimal_length);
