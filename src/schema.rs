@@ -198,13 +198,18 @@ impl<'a> ObjectReader<'a> {
 
     /// Reject any key that was never asked for.
     pub fn finish(&self) -> Result<()> {
-        let mut unknown: Vec<&String> = self.map.keys().filter(|k| !self.known.contains(&k.as_str())).collect();
-        unknown.sort();
-        match unknown.first() {
+        // serde_json keeps a map's keys sorted (a BTreeMap; its `preserve_order` feature is
+        // off), so the first unknown key is the smallest
+        match self.map.keys().find(|k| !self.known.contains(&k.as_str())) {
             Some(key) => {
-                let mut known = self.known.clone();
-                known.sort();
-                known.dedup();
+                // sorted and deduplicated as they go in (a few dozen names, on the error path:
+                // a slice::sort here cost ~6 KB of wasm)
+                let mut known: Vec<&'static str> = Vec::with_capacity(self.known.len());
+                for &name in &self.known {
+                    if let Err(at) = known.binary_search(&name) {
+                        known.insert(at, name);
+                    }
+                }
                 Err(Error::UnknownField { field: self.field_path(key), known })
             }
             None => Ok(()),

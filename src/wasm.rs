@@ -49,7 +49,32 @@ fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
 }
 
 #[wasm_bindgen(inline_js = r#"
+// Whether JSON.stringify alone gives what the replacer below would: finite numbers, strings,
+// booleans, null, and arrays and plain objects of them, fewer than 16 levels deep. Checking
+// first is ~10x cheaper than stringifying with a replacer (V8 leaves its fast path for it).
+function plainJson(v, depth) {
+  switch (typeof v) {
+    case 'number': return Number.isFinite(v);
+    case 'string': case 'boolean': return true;
+    case 'object': {
+      if (v === null) return true;
+      if (depth >= 16 || typeof v.toJSON === 'function') return false;
+      if (Array.isArray(v)) {
+        for (let i = 0; i < v.length; i++) if (!plainJson(v[i], depth + 1)) return false;
+        return true;
+      }
+      for (const key in v) if (Object.prototype.hasOwnProperty.call(v, key) && !plainJson(v[key], depth + 1)) return false;
+      return true;
+    }
+    default: return false; // undefined, bigint, function, symbol
+  }
+}
 export function scenarioJsonText(value) {
+  try {
+    if (plainJson(value, 0)) return JSON.stringify(value);
+  } catch (e) {
+    // a getter that throws: the replacer path below gives up on it too
+  }
   let plain = true;
   const replacer = (key, v) => {
     switch (typeof v) {
@@ -70,8 +95,8 @@ export function scenarioJsonText(value) {
 extern "C" {
     /// The scenario as JSON text from one `JSON.stringify`, NaN and ±Infinity as the strings
     /// and undefined as null, as the walk gives them; `None` for what JSON cannot hold (BigInt,
-    /// a function, a symbol, a cycle). A preset's object then costs ~5.6 µs more than its JSON
-    /// text, against ~9.7 µs through the walk (minimum over rounds, Node 20, 2026-12-17).
+    /// a function, a symbol, a cycle). A plain object (the usual case) is checked in JS and
+    /// stringified without a replacer.
     #[wasm_bindgen(js_name = scenarioJsonText)]
     fn scenario_json_text(value: &JsValue) -> Option<String>;
 }

@@ -189,3 +189,20 @@ fn plateau_isometric_rise_matches_closed_form() {
         assert!((t - exact_t).abs() < 2e-6, "p = {force}: t = {t}, closed form {exact_t}");
     }
 }
+
+#[test]
+fn a_run_that_outgrows_its_first_row_buffer_records_every_row_intact() {
+    // a moving load with a stop length gets a small first buffer (it usually stops early);
+    // a stop it never reaches makes the buffer grow, twice here (600 -> 1200 -> 2400 rows)
+    let grown = part("assignment-part2", &["stop_norm_muscle_length=0.01", "mass=50"]);
+    let full = part("assignment-part2", &["stop_norm_muscle_length=null", "mass=50"]);
+    assert_eq!(grown.summary.stop_reason, StopReason::TimeLimit);
+    assert_eq!(grown.rows(), 2001);
+    assert_eq!(grown.data.len(), grown.columns.len() * grown.rows());
+    // bit for bit the run recorded into one buffer of the final size
+    assert_eq!(grown.data, full.data);
+    let time = col(&grown, "time");
+    for (i, t) in time.iter().enumerate() {
+        assert!((t - 0.001 * i as f64).abs() < 1e-12, "row {i} at t = {t}");
+    }
+}

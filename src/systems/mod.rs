@@ -12,8 +12,7 @@
 pub mod muscle;
 
 use crate::error::{Error, Result};
-use std::collections::VecDeque;
-use crate::integrate::{euler_update, rk4_step, rk4_step_onto_jump, Dopri45, Ode, State, StepStats, MAX_DIM};
+use crate::integrate::{euler_advance, rk4_step, rk4_step_onto_jump, Dopri45, Ode, State, StepStats, MAX_DIM};
 use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
@@ -80,8 +79,9 @@ impl Simulation {
         sample
     }
 
-    /// Evaluate the muscle at (t, y), without the cache.
-    #[inline]
+    /// Evaluate the muscle at (t, y), without the cache. (Always inlined: the course sample's
+    /// fields then stay out of memory; Millard's evaluation is a call of its own.)
+    #[inline(always)]
     fn evaluate(&mut self, t: f64, y: &State) -> MuscleSample {
         let (l_mt, v_mt) = self.path(y);
         let sample = self.muscle.sample(t, &y[..self.load_index], l_mt, v_mt, &mut self.velocity_warm_start);
@@ -349,6 +349,8 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         _ => Vec::new(),
     };
     let mut next_break = 0;
+    // steps to the next output row (a countdown: `n % stride` was a division every step)
+    let mut until_row = stride;
     let (mut t, mut y, mut sample) = (0.0, y0, *first);
     for n in 1..=total {
         if n > scenario.max_steps {
@@ -357,16 +359,16 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         // the last step is shortened to land on t_end
         let h = if n == total { t_end - dt * (n - 1) as f64 } else { dt };
         let t_next = if n == total { t_end } else { dt * n as f64 };
-        y = if euler {
+        if euler {
             // f(t, y) from the sample already taken for the last row
             let mut slope = [0.0; MAX_DIM];
             sim.derivatives_from(t, &y, &sample, &mut slope);
-            euler_update(sim.dim(), &y, h, &slope, &mut stats)
+            euler_advance(sim.dim(), &mut y, h, &slope, &mut stats);
         } else {
             while next_break < breakpoints.len() && breakpoints[next_break] <= t {
                 next_break += 1;
             }
-            if next_break < breakpoints.len() && breakpoints[next_break] < t_next {
+            y = if next_break < breakpoints.len() && breakpoints[next_break] < t_next {
                 let (mut t_part, mut y_part) = (t, y);
                 while next_break < breakpoints.len() && breakpoints[next_break] < t_next {
                     let edge = breakpoints[next_break];
@@ -376,8 +378,8 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
                 rk4_step(sim, t_part, &y_part, t_next - t_part, &mut stats)
             } else {
                 rk4_step(sim, t, &y, h, &mut stats)
-            }
-        };
+            };
+        }
         t = t_next;
         if !y[..sim.dim()].iter().all(|v| v.is_finite()) {
             recorder.warn(watch.non_finite_note(sim, t));
@@ -397,7 +399,11 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
             return (StopReason::Unstable, stats);
         }
         let below = below_stop_length(scenario, &sample);
-        if (n % stride == 0 || n == total || below) && !recorder.push(sim, t, &y, &sample) {
+        until_row -= 1;
+        if until_row == 0 {
+            until_row = stride;
+        }
+        if (until_row == stride || n == total || below) && !recorder.push(sim, t, &y, &sample) {
             recorder.warn(watch.non_finite_note(sim, t));
             return (StopReason::Unstable, stats);
         }
@@ -545,6 +551,10 @@ struct Recorder {
 }
 
 impl Recorder {
+    /// The rows first allotted to a moving load's run with a stop length. (Not a multiple of
+    /// 512: columns 4 KiB apart share cache sets, and 512 made part 2 slower than no cap.)
+    const ROWS_BEFORE_A_STOP: f64 = 600.0;
+
     fn new(sim: &Simulation, scenario: &Scenario, y0: &State) -> Recorder {
         let millard = matches!(sim.muscle, MuscleModel::Millard { .. });
         let has_mass = matches!(sim.load, Load::Mass { .. });
@@ -561,6 +571,10 @@ impl Recorder {
             }
             Integrator::Dopri45 { .. } => scenario.t_end / scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT) + 2.0,
         };
+        // a moving load with a stop length usually stops well before t_end (the course's part 2
+        // after 301 of 2001 rows): start smaller there and grow, rather than zero a buffer
+        // mostly left unused (it was 15 % of that run)
+        let rows = if has_mass && scenario.stop_norm_muscle_length.is_some() { rows.min(Self::ROWS_BEFORE_A_STOP) } else { rows };
         let capacity = rows.min(1e5) as usize;
         let l_mt0 = match sim.load {
             Load::Fixed { length } => length,
@@ -587,12 +601,6 @@ impl Recorder {
         if !self.warnings.contains(&text) {
             self.warnings.push(text);
         }
-    }
-
-    /// The recorded values of `column`, if the run has it.
-    fn column(&self, column: Column) -> Option<&[f64]> {
-        let k = self.columns.iter().position(|&c| c == column)?;
-        Some(&self.data[k * self.capacity..][..self.rows])
     }
 
     /// Drop the rows after time `t` (an unstable stretch of a fixed-step run); keeps row 0.
@@ -647,11 +655,15 @@ impl Recorder {
         // the row, in layout order: `put!` checks each column against the layout (constants
         // once unrolled, so the check costs nothing; a closure here was not inlined)
         let mut row = [0.0; Column::COUNT];
-        let mut k = 0;
+        let (mut k, mut finite) = (0, s.residual.is_finite());
         macro_rules! put {
             ($column:expr, $value:expr) => {{
                 assert!(layout[k] as u8 == $column as u8, "recorder: {:?} is not column {k} of the layout", $column);
-                row[k] = $value;
+                let value: f64 = $value;
+                // (checked here, in registers: a pass over the stored row reloaded it in 16-byte
+                // pieces that missed store forwarding)
+                finite &= value.is_finite();
+                row[k] = value;
                 k += 1;
             }};
         }
@@ -690,14 +702,16 @@ impl Recorder {
             put!(Column::PotentialEnergy, mass * gravity * (initial_length - l_mt));
         }
         assert_eq!(k, count, "recorder: the row writer misses columns of the layout");
-        let row = &row[..count];
-        if !(s.residual.is_finite() && row.iter().all(|v| v.is_finite())) {
+        if !finite {
             return false;
         }
+        let row = &row[..count];
+        // stored straight to the columns (one bounds check for all: `at` is below the
+        // capacity, so every index is inside the buffer)
         let (at, capacity) = (self.rows, self.capacity);
-        let column_starts = self.data.chunks_exact_mut(capacity);
-        for (column, &value) in column_starts.zip(row) {
-            column[at] = value;
+        let data = &mut self.data[..count * capacity];
+        for (k, &value) in row.iter().enumerate() {
+            data[k * capacity + at] = value;
         }
         self.rows += 1;
         if self.initial_tendon_energy.is_nan() {
@@ -733,16 +747,15 @@ impl Recorder {
 
     fn finish(mut self, sim: &Simulation, scenario: &Scenario, stop: StopReason, integrator: &'static str, stats: StepStats, init: Initialization) -> Run {
         self.compact();
+        let (data, rows) = (std::mem::take(&mut self.data), self.rows);
+        let columns = std::mem::take(&mut self.columns);
+        let get = |c: Column| columns.iter().position(|&x| x == c).map(|i| &data[i * rows..(i + 1) * rows]);
         // the energy balance tells an inaccurate (too coarse) solution from a good one
         if stop != StopReason::Unstable {
-            if let Some(note) = self.energy_balance_note(scenario) {
+            if let Some(note) = self.energy_balance_note(scenario, get) {
                 self.warn(note);
             }
         }
-        // borrow the columns the summary needs (taken out so warnings can still be added)
-        let (data, rows) = (std::mem::take(&mut self.data), self.rows);
-        let columns = self.columns.clone();
-        let get = |c: Column| columns.iter().position(|&x| x == c).map(|i| &data[i * rows..(i + 1) * rows]);
         let time = get(Column::Time).unwrap_or_default();
         let tendon_force = get(Column::TendonForce).unwrap_or_default();
         let muscle_force = get(Column::MuscleForce).unwrap_or_default();
@@ -866,8 +879,15 @@ struct StabilityWatch {
     changes: [f64; 2 * Self::WINDOW],
     /// How many changes have been seen, and where the next one goes.
     seen: usize,
-    /// The last states, for the stiffness estimate in the note.
-    states: VecDeque<(f64, State)>,
+    /// The index (in `seen`'s count) of the last change larger than `threshold`: both
+    /// signatures need one in the window, so most steps end at that check.
+    last_large: Option<usize>,
+    /// The last states, for the stiffness estimate in the note: a ring, the i-th state stored
+    /// in slot i % (WINDOW + 1) (a fixed array: a deque's bookkeeping cost more than the
+    /// copy, every step).
+    states: [(f64, State); Self::WINDOW + 1],
+    /// How many states have been stored.
+    stored: usize,
     /// The state at t = 0 (the slack start of the course model is its stiffest point).
     initial: State,
 }
@@ -882,8 +902,6 @@ impl StabilityWatch {
 
     /// Start from the initial state `y0` and its tendon force.
     fn new(max_isometric_force: f64, dt: f64, euler: bool, y0: &State, force0: f64) -> Self {
-        let mut states = VecDeque::with_capacity(Self::WINDOW + 2);
-        states.push_back((0.0, *y0));
         StabilityWatch {
             threshold: 0.05 * max_isometric_force,
             dt,
@@ -891,31 +909,40 @@ impl StabilityWatch {
             previous: Some(force0),
             changes: [0.0; 2 * Self::WINDOW],
             seen: 0,
-            states,
+            last_large: None,
+            states: [(0.0, *y0); Self::WINDOW + 1],
+            stored: 1,
             initial: *y0,
         }
     }
 
     /// The time of the last state before the watched changes: what came after is suspect.
     fn trusted_time(&self) -> f64 {
-        // changes[k] is the change from states[k] to states[k + 1]
-        self.states.front().map_or(0.0, |(t, _)| *t)
+        // the oldest state kept; changes[k] is the change from the k-th oldest state to the next
+        let oldest = if self.stored <= Self::WINDOW + 1 { 0 } else { self.stored % (Self::WINDOW + 1) };
+        self.states[oldest].0
     }
 
     /// Record the tendon force after a step to (t, y). When the solution is unstable: the note
     /// and the time after which the recorded rows are not to be trusted.
     fn observe(&mut self, sim: &Simulation, t: f64, y: &State, force: f64) -> Option<(String, f64)> {
         // the states around the window's changes: one more than there are changes
-        self.states.push_back((t, *y));
-        if self.states.len() > Self::WINDOW + 1 {
-            self.states.pop_front();
-        }
+        self.states[self.stored % (Self::WINDOW + 1)] = (t, *y);
+        self.stored += 1;
         let previous = self.previous.replace(force)?;
-        let slot = self.seen % Self::WINDOW;
-        self.changes[slot] = force - previous;
-        self.changes[slot + Self::WINDOW] = force - previous;
+        let (slot, change) = (self.seen % Self::WINDOW, force - previous);
+        self.changes[slot] = change;
+        self.changes[slot + Self::WINDOW] = change;
+        if change.abs() > self.threshold {
+            self.last_large = Some(self.seen);
+        }
         self.seen += 1;
         let n = self.seen.min(Self::WINDOW);
+        // a mean change above the threshold, or a growing run ending above it, needs one
+        // change above it among the last n
+        if self.last_large.is_none_or(|i| i < self.seen - n) {
+            return None;
+        }
         let changes = &self.changes[(self.seen - n) % Self::WINDOW..][..n];
         let first: f64 = changes.iter().map(|d| d.abs()).sum();
         let second = || changes.windows(2).map(|w| (w[1] - w[0]).abs()).sum::<f64>();
@@ -945,7 +972,7 @@ impl StabilityWatch {
     /// The note, with a step suggested from the stiffness: the largest |λ| of the Jacobian over
     /// the recent states; forward Euler is stable for |λ|·dt < 2, RK4 for < 2.785 (real λ).
     fn note(&self, sim: &Simulation, t: f64, what: &str) -> String {
-        let rho = self.states.iter().map(|(t, y)| stiffness(sim, *t, y)).fold(stiffness(sim, 0.0, &self.initial), f64::max);
+        let rho = self.states[..self.stored.min(Self::WINDOW + 1)].iter().map(|(t, y)| stiffness(sim, *t, y)).fold(stiffness(sim, 0.0, &self.initial), f64::max);
         let rho = if rho.is_finite() { rho } else { 0.0 };
         // the course model is stiffest when the tendon is just taut at full activation:
         // |∂v/∂L|·K = K·Lo·b·(1 + a)/(F0max·a²), whether or not the run has got there yet
@@ -1031,8 +1058,7 @@ impl Recorder {
     /// and the load, or the largest stored energy). A note when it exceeds 5 %: the step (or the
     /// tolerance) is too coarse for this system. Forward Euler at the course's dt = 1 ms stays
     /// below 1 % on the presets.
-    fn energy_balance_note(&self, scenario: &Scenario) -> Option<String> {
-        let column = |c: Column| self.column(c);
+    fn energy_balance_note<'a>(&self, scenario: &Scenario, column: impl Fn(Column) -> Option<&'a [f64]>) -> Option<String> {
         let (time, work, tendon, power) = (column(Column::Time)?, column(Column::MuscleWork)?, column(Column::TendonEnergy)?, column(Column::MusclePower)?);
         let rows = time.len();
         if rows < 2 {
