@@ -79,9 +79,8 @@ impl Simulation {
         sample
     }
 
-    /// Evaluate the muscle at (t, y), without the cache. (Always inlined: the course sample's
-    /// fields then stay out of memory; Millard's evaluation is a call of its own.)
-    #[inline(always)]
+    /// Evaluate the muscle at (t, y), without the cache.
+    #[inline]
     fn evaluate(&mut self, t: f64, y: &State) -> MuscleSample {
         let (l_mt, v_mt) = self.path(y);
         let sample = self.muscle.sample(t, &y[..self.load_index], l_mt, v_mt, &mut self.velocity_warm_start);

@@ -82,11 +82,35 @@ impl MuscleModel {
     /// Evaluate at time `t`, muscle states `y`, musculotendon length `l_mt` and its
     /// lengthening speed `v_mt` [m/s]. `warm` carries the damped Millard velocity solve from one
     /// evaluation to the next.
-    #[inline(always)]
+    #[inline]
     pub fn sample(&self, t: f64, y: &[f64], l_mt: f64, v_mt: f64, warm: &mut AffineWarmStart) -> MuscleSample {
         match self {
             MuscleModel::Course(p) => course_sample(p, t, y[0], l_mt),
-            MuscleModel::Millard { muscle, excitation } => millard_sample(muscle, excitation, t, y, l_mt, v_mt, warm),
+            MuscleModel::Millard { muscle, excitation } => {
+                let (activation, fiber_length) = (y[0], if muscle.is_rigid() { 0.0 } else { y[1] });
+                let out = muscle.evaluate(activation, fiber_length, l_mt, v_mt, warm);
+                // cos φ from the geometry (square roots only), not cos(acos(·)): exact the same
+                // on every platform, where libm's cos and acos may round differently
+                let cos_phi = muscle.cos_pennation(out.fiber_length);
+                MuscleSample {
+                    excitation: excitation.at(t),
+                    activation: out.activation,
+                    muscle_force: out.fiber_force,
+                    tendon_force: out.tendon_force,
+                    muscle_length: out.fiber_length,
+                    tendon_length: out.tendon_length,
+                    muscle_velocity: out.fiber_shortening_velocity,
+                    muscle_velocity_along_tendon: out.fiber_shortening_velocity / larger(1e-9, cos_phi),
+                    active_force: out.active_fiber_force,
+                    pennation_angle: out.pennation_angle,
+                    active_force_length_multiplier: out.active_force_length_multiplier,
+                    force_velocity_multiplier: out.force_velocity_multiplier,
+                    passive_force_multiplier: out.passive_force_multiplier,
+                    residual: out.residual,
+                    iterations: out.iterations,
+                    clamped: out.clamped,
+                }
+            }
         }
     }
 
@@ -112,37 +136,6 @@ impl MuscleModel {
                 }
             }
         }
-    }
-}
-
-/// The Millard arm of [`MuscleModel::sample`], kept out of line: inlined, its size kept the
-/// whole evaluation from inlining into the drivers, so that the course model's few operations
-/// went through a call and a 16-field sample in memory every step.
-#[inline(never)]
-fn millard_sample(muscle: &Millard, excitation: &Excitation, t: f64, y: &[f64], l_mt: f64, v_mt: f64, warm: &mut AffineWarmStart) -> MuscleSample {
-    let (activation, fiber_length) = (y[0], if muscle.is_rigid() { 0.0 } else { y[1] });
-    let out = muscle.evaluate(activation, fiber_length, l_mt, v_mt, warm);
-    // cos φ from the geometry (square roots only), not cos(acos(·)): exact the same
-    // on every platform, where libm's cos and acos may round differently
-    let cos_phi = muscle.cos_pennation(out.fiber_length);
-    MuscleSample {
-
-        excitation: excitation.at(t),
-        activation: out.activation,
-        muscle_force: out.fiber_force,
-        tendon_force: out.tendon_force,
-        muscle_length: out.fiber_length,
-        tendon_length: out.tendon_length,
-        muscle_velocity: out.fiber_shortening_velocity,
-        muscle_velocity_along_tendon: out.fiber_shortening_velocity / larger(1e-9, cos_phi),
-        active_force: out.active_fiber_force,
-        pennation_angle: out.pennation_angle,
-        active_force_length_multiplier: out.active_force_length_multiplier,
-        force_velocity_multiplier: out.force_velocity_multiplier,
-        passive_force_multiplier: out.passive_force_multiplier,
-        residual: out.residual,
-        iterations: out.iterations,
-        clamped: out.clamped,
     }
 }
 
