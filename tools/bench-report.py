@@ -207,14 +207,25 @@ def main():
             g = lambda k: t(tm[k]["median_s"]) if k in tm else "n/a"
             w(f"| {name} | {c['rows']} | {g('wasm_simulate')} | {g('wasm_simulate_json')} | {g('wasm_summarize')} | {g('wasm_bench_repeat')} | {g('plain_js')} | {g('plain_js_naive')} | {g('native_repeat')} | {c['plain_over_wasm']:.2f}× | {100 * c['boundary_share']:.0f} % ({t(c['boundary_s'])}) | {fmt_ratio(c.get('wasm_over_native_core'))} |")
         w("")
+        w("**What 3× would take.** The whole `simulate()` call must fit in a third of the plain-JS run. Both sides first")
+        w("allocate the result: a zeroed `Float64Array` of rows × columns (timed alone below, in the same rounds), and the")
+        w("wasm side must also compute the run, which natively, with no boundary at all, takes the *native core* time:")
+        w("")
+        w("| course model | plain JS | 3× budget for `simulate()` | zeroed result buffer alone | native core alone | wasm `simulate()` |")
+        w("|---|---|---|---|---|---|")
+        for name, c in wasm.get("course", {}).items():
+            tm = c["timings"]
+            if "result_buffer" in tm:
+                w(f"| {name} | {t(tm['plain_js']['median_s'])} | {t(c['budget_for_3x_s'])} | {t(tm['result_buffer']['median_s'])} | {t(tm.get('native_repeat', {}).get('median_s'))} | {t(tm['wasm_simulate']['median_s'])} |")
+        w("")
         w("| Millard (preset, tolerance 1e-7) | steps | rows | `simulate(obj)` | `benchRepeat` per run | native core | boundary share | wasm core / native |")
         w("|---|---|---|---|---|---|---|---|")
         for name, c in wasm.get("millard", {}).items():
             tm = c["timings"]
             w(f"| {name} | {c['steps']} | {c['rows']} | {t(tm['wasm_simulate']['median_s'])} | {t(tm['wasm_bench_repeat']['median_s'])} | {t(tm.get('native_repeat', {}).get('median_s'))} | {100 * c['boundary_share']:.0f} % ({t(c['boundary_s'])}) | {fmt_ratio(c.get('wasm_over_native_core'))} |")
         w("")
-        w("- `simulate(obj)`: the whole call from JS: the scenario object's way in (read key by key across the boundary into")
-        w("  JSON, validated), the run (which records straight into one column-major buffer), that buffer copied out as one")
+        w("- `simulate(obj)`: the whole call from JS: the scenario object's way in (checked and `JSON.stringify`-ed on the JS")
+        w("  side, parsed and validated in wasm), the run (which records straight into one column-major buffer), that buffer copied out as one")
         w("  `Float64Array` (columns are `subarray` views), the summary and the complete scenario as one JSON text for `JSON.parse`.")
         w("- `benchRepeat` per run: the same run repeated inside wasm, scenario parsed once: the core alone.")
         w("- boundary share = (`simulate` − `benchRepeat` per run) / `simulate`; `summarize()` is the way in + the run + the")

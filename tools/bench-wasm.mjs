@@ -174,9 +174,12 @@ function race(contenders) {
 results.course = {};
 for (const [name, s] of Object.entries(courseCases)) {
   const text = JSON.stringify(s);
-  const rows = simulate(s).rows;
+  const { rows, names } = simulate(s);
   const steps = summarize(s).integrator_stats.accepted_steps;
+  let kept = null;
   const t = race({
+    // what both sides pay before computing anything: a zeroed Float64Array of the result's size
+    result_buffer: loopContender(() => { kept = new Float64Array(rows * names.length); }),
     wasm_simulate: loopContender(() => simulate(s)),
     wasm_simulate_json: loopContender(() => simulate(text)),
     wasm_summarize: loopContender(() => summarize(s)),
@@ -195,9 +198,14 @@ for (const [name, s] of Object.entries(courseCases)) {
     boundary_share: (sim - core) / sim,
     wasm_over_native_core: t.native_repeat ? core / t.native_repeat.median_s : null,
     per_step_wasm_core_s: core / steps,
+    // the whole call may take at most this long for the 3× target
+    budget_for_3x_s: t.plain_js.median_s / 3,
+    result_buffer_s: t.result_buffer.median_s,
   };
+  if (kept && kept.length !== rows * names.length) throw new Error('bench-wasm: result buffer has the wrong size');
   results.course[name] = entry;
   log(`${name} (${steps} steps, ${rows} rows): simulate ${fmt(sim)}, JSON ${fmt(t.wasm_simulate_json.median_s)}, summarize ${fmt(t.wasm_summarize.median_s)}, benchRepeat ${fmt(core)}/run, plain JS ${fmt(t.plain_js.median_s)} (naive ${fmt(t.plain_js_naive.median_s)}), native ${t.native_repeat ? fmt(t.native_repeat.median_s) : 'n/a'}`);
+  log(`   3× needs simulate ≤ ${fmt(entry.budget_for_3x_s)}; a zeroed result buffer alone takes ${fmt(entry.result_buffer_s)}, the native core alone ${t.native_repeat ? fmt(t.native_repeat.median_s) : 'n/a'}`);
   log(`   plain/wasm ${entry.plain_over_wasm.toFixed(2)}× (naive/wasm ${entry.naive_over_wasm.toFixed(2)}×), boundary ${fmt(entry.boundary_s)} = ${(100 * entry.boundary_share).toFixed(0)} % of simulate, wasm core/native ${entry.wasm_over_native_core?.toFixed(2) ?? 'n/a'}×`);
 }
 
