@@ -558,7 +558,37 @@ sample at a step's end; an output row that falls on a step end is then evaluated
 the damped velocity solve, so damped runs move by ≤ 1e-11 relative (determinism table regenerated). With (2), Millard
 suspended damped at its matched tolerance, integration only: 995k → 889k instructions per run (−10.7 %), isometric
 damped 295k → 265k (−10.1 %), the suspended 0.5 ms grid run 3.53M → 3.10M (−12.3 %); wall clock, the session-start and
-current native builds alternated 8 times (min): 118.4 → 110.9 µs and 37.7 → 34.5 µs."""
+current native builds alternated 8 times (min): 118.4 → 110.9 µs and 37.7 → 34.5 µs.
+
+**2026-12-17, second session (by hand): the course model's fixed-step path.** `perf` (native, `cpu-clock`) and Node
+profiles of a wasm build with names showed, in a part 1 run: the recorder's column stores through a `zip` of
+`chunks_exact_mut` and a zeroed buffer sized for t_end even when a stop length ends the run early (part 2: 2001 rows
+allotted, 301 used); the stability watch summing its 12-step window every step; a division every step for the output
+stride; the Euler update returned by value, whose copy back stalled on store forwarding (9 % of the native run), and
+the row's finiteness test, vectorized over the row just stored in 8-byte pieces (another stall); and `exp`, whose
+latency chain (Horner steps and a division) is ~25 % of the native run and which V8's `Math.exp` (the same fdlibm
+algorithm) pays as well. Changed: rows stored straight to their columns; finiteness checked in registers as the row is
+built; a countdown for the stride; Euler in place; the watch's sums skipped unless a change in its window exceeds its
+threshold (both of its signatures need one: exact, same flags); a fixed ring for its states; a moving load with a stop
+length starts at 600 rows and grows (a multiple of 512 made part 2 slower: columns 4 KiB apart share cache sets).
+Tried and dropped: recording row-major and transposing at the end (no zeroing, but the transpose cost more in wasm:
+1.64M against 1.41M instructions a part 1 run), and the Millard arm of the sample out of line (the course sample then
+inlines, < 1 % on the course run, but Millard runs took 1–2 % more instructions). Plain scenario objects are now
+checked by a small JS walk and stringified without a replacer (V8 leaves its fast path for one). The schema reader's
+two sorts are gone (−14 KB of wasm: serde_json's map is sorted already). All bit-identical: the determinism table is
+unchanged. x86 instructions of V8's compiled wasm per run (valgrind on Node, the difference of a 250- and a 50-run
+process), session start → now: part 1 core 1.715M → 1.361M (−21 %), part 2 core 893k → 525k (−41 %); native
+(callgrind, `simulate` per run) part 1 1.173M → 0.961M, part 2 0.762M → 0.426M (memset counts about one instruction a
+byte there, so these overweight zeroing), Millard unchanged (suspended damped at its matched tolerance 886k). Wall
+clock, both wasm builds and the plain JS interleaved in one Node process, minimum of 25 rounds: part 1 `simulate()`
+251 → 191 µs (core 173 → 155 µs), part 2 202 → 171 µs (core 128 → 98 µs); plain JS 94–131 µs in the same rounds.
+Why 3× stays out of reach: the table *What 3× would take* above (each figure from this run) sets the budget, a third
+of the plain-JS run, beside two things `simulate()` cannot avoid: allocating the zeroed result buffer, which V8 alone
+makes cost 17–25 µs at best for part 1's 152 KB and far more in the medians once the collector is involved, and the run
+itself, whose native time with no boundary at all is above the budget. The JS baseline also does less than our run
+(see `tools/course-plain.js`). Even a bare Rust loop with only the plain JS's arithmetic took 31–35 µs for part 1 in
+wasm (2026-12-12, above): about twice the speed of the JS's own compute. Add the result buffer and the way in and out,
+and no implementation that returns owned columns gets to 3×."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm

@@ -2,9 +2,10 @@
 // assignment), for benchmarking the wasm build against. It follows src/systems/muscle.rs
 // (course_sample), src/systems/mod.rs (the forward-Euler driver and the recorder) and
 // src/curves/course.rs operation for operation, so it produces the same columns as
-// `simulate()` to rounding (tools/bench-wasm.mjs checks ~1e-12 before timing). Like a plain
-// implementation would, it evaluates the muscle once per step (the Rust driver evaluates it
-// twice: in the Euler step and again for the output row, with the same inputs).
+// `simulate()` to rounding (tools/bench-wasm.mjs checks ~1e-12 before timing). Like the Rust
+// driver, it evaluates the muscle once per step and takes the Euler slope from that sample.
+// What it leaves out (the Rust run has them): the stability watch, the per-row force residual
+// and clamp flags, the energy-balance check and most of the summary.
 //
 // Scope: model.type "course" with the length state (force_state false), systems "isometric"
 // and "mass" (horizontal, no gravity), integrator "euler". Anything else throws.
