@@ -587,8 +587,8 @@ of the plain-JS run, beside two things `simulate()` cannot avoid: allocating the
 makes cost 17–25 µs at best for part 1's 152 KB and far more in the medians once the collector is involved, and the run
 itself, whose native time with no boundary at all is above the budget. The JS baseline also does less than our run
 (see `tools/course-plain.js`). Even a bare Rust loop with only the plain JS's arithmetic took 31–35 µs for part 1 in
-wasm (2026-12-12, above): about twice the speed of the JS's own compute. Add the result buffer and the way in and out,
-and no implementation that returns owned columns gets to 3×."""
+wasm (2026-12-12, above): about twice the speed of the JS's own compute, and already above the 3× budget (27–44 µs
+when the JS takes 80–130 µs) before the result buffer and the way in and out are counted."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm
