@@ -374,7 +374,7 @@ def main():
             ws, ns = tm["wasm_sweep"]["median_s"], tm.get("native_sweep", {}).get("median_s")
             w(f"| {r['points']} | {t(ws)} | {t(ws / r['points'])} | {t(ns)} | {t(ns / r['points']) if ns else 'n/a'} |")
         w("")
-        w("Linearity (see *Targets*): the exponent p of cost ∝ size^p between consecutive sizes (from each size's fastest round), 1 for linear; a fixed cost per")
+        w("Linearity (see *Targets*): the exponent p of cost ∝ size^p between consecutive sizes (from each size's fastest round; the t_end series runs twice the rounds of the other tables), 1 for linear; a fixed cost per")
         w("call makes the first exponents smaller than 1. The course model's steps are fixed (Δt = 1 ms); the adaptive Millard run takes fewer")
         w("steps per simulated second once the muscle settles, but its 0.5 ms output grid (a full muscle evaluation per row)")
         w("grows linearly and dominates. assignment-part2 sweeps stop early at high K_SE (the muscle reaches 0.6 Lo sooner, or")

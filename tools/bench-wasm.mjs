@@ -161,10 +161,10 @@ function nativeContender(label, scenario, kind = 'repeat', extra = {}) {
 }
 
 // run contenders round-robin; returns {name: {median_s, min_s, all_s, n}}
-function race(contenders) {
+function race(contenders, rounds = ROUNDS) {
   const entries = Object.entries(contenders).filter(([, c]) => c);
   const all = Object.fromEntries(entries.map(([k]) => [k, []]));
-  for (let r = 0; r < ROUNDS; r++) {
+  for (let r = 0; r < rounds; r++) {
     for (const [name, c] of entries) all[name].push(c.run());
   }
   return Object.fromEntries(entries.map(([name, c]) => [name, { median_s: median(all[name]), min_s: Math.min(...all[name]), all_s: all[name], n: c.n }]));
@@ -246,7 +246,9 @@ for (const [name, base] of [['assignment-part1', courseCases['assignment-part1']
     contenders[`wasm_bench_repeat@${tEnd}`] = repeatContender(s);
     contenders[`native_repeat@${tEnd}`] = nativeContender(`${name}@${tEnd}`, s);
   }
-  const all = race(contenders);
+  // twice the rounds: the exponents compare each size's fastest round, and with the host's load swinging
+  // 2x over seconds, 7 rounds left one size without a quiet one (an exponent of 1.24 once, 0.92-1.00 rerun)
+  const all = race(contenders, 2 * ROUNDS);
   for (const { tEnd, s } of sizes) {
     const summary = summarize(s);
     const t = Object.fromEntries(['wasm_simulate', 'wasm_bench_repeat', 'native_repeat'].filter((k) => all[`${k}@${tEnd}`]).map((k) => [k, all[`${k}@${tEnd}`]]));
