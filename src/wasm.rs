@@ -29,6 +29,14 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
     js_sys::JSON::parse(&text).map_err(|_| js_error("could not build the result"))
 }
 
+/// Read and validate a JS scenario (object or JSON text). One out-of-line copy for every
+/// entry point: inlined into each, the way in was the larger part of their shims.
+#[inline(never)]
+fn read_scenario(input: &JsValue) -> Result<Scenario, JsError> {
+    let value = scenario_value(input)?;
+    Scenario::from_value(&value).map_err(js_error)
+}
+
 /// Turn a JS scenario (object or JSON text) into JSON, keeping NaN and ±Infinity as the
 /// strings "NaN"/"Infinity"/"-Infinity" so the validator can name them.
 fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
@@ -183,8 +191,7 @@ fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, J
 /// the boundary once. Throws an `Error` naming the field, value, unit and range on bad input.
 #[wasm_bindgen]
 pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsError> {
-    let value = scenario_value(scenario)?;
-    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let scenario = read_scenario(scenario)?;
     let run = crate::simulate(&scenario).map_err(js_error)?;
 
     // everything but the columns as one JSON text, parsed on the JS side in one call; the
@@ -255,8 +262,7 @@ fn column_labels(columns: &[crate::output::Column]) -> (Array, Object) {
 /// Validate a scenario and return its complete form (defaults filled in), or throw.
 #[wasm_bindgen(js_name = validateScenario)]
 pub fn validate_scenario(scenario: &JsValue) -> Result<JsValue, JsError> {
-    let value = scenario_value(scenario)?;
-    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let scenario = read_scenario(scenario)?;
     to_js(&scenario)
 }
 
@@ -284,8 +290,7 @@ pub fn column_info() -> Result<JsValue, JsError> {
 /// `course_force_length`, `course_force_velocity` (shortening velocity in Lo/s against force).
 #[wasm_bindgen(js_name = curveSamples)]
 pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsValue, JsError> {
-    let value = scenario_value(scenario)?;
-    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let scenario = read_scenario(scenario)?;
     let (values, derivatives) = crate::curves::sample_for_scenario(&scenario, curve, x).map_err(js_error)?;
     let result = Object::new();
     let _ = Reflect::set(&result, &"x".into(), &float64_array(x));
@@ -297,8 +302,7 @@ pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsVal
 /// Run a scenario and return only its summary (no columns cross the boundary).
 #[wasm_bindgen]
 pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsError> {
-    let value = scenario_value(scenario)?;
-    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let scenario = read_scenario(scenario)?;
     to_js(&crate::simulate(&scenario).map_err(js_error)?.summary)
 }
 
@@ -307,8 +311,7 @@ pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsError> {
 /// power_amplification, muscle_work, peak_tendon_force, stop_time }`, each a `Float64Array`.
 #[wasm_bindgen]
 pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, JsError> {
-    let value = scenario_value(scenario)?;
-    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let scenario = read_scenario(scenario)?;
     let result = crate::sweep::sweep(&scenario, key, values).map_err(js_error)?;
     let out = Object::new();
     let _ = Reflect::set(&out, &"key".into(), &result.key.as_str().into());
@@ -330,8 +333,7 @@ pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, J
 /// boundary crossing per run. Returns the sum of the final tendon forces (so the work is kept).
 #[wasm_bindgen(js_name = benchRepeat)]
 pub fn bench_repeat(scenario: &JsValue, repeats: u32) -> Result<f64, JsError> {
-    let value = scenario_value(scenario)?;
-    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let scenario = read_scenario(scenario)?;
     let mut checksum = 0.0;
     for _ in 0..repeats {
         checksum += crate::simulate(&scenario).map_err(js_error)?.summary.final_tendon_force;
@@ -343,8 +345,7 @@ pub fn bench_repeat(scenario: &JsValue, repeats: u32) -> Result<f64, JsError> {
 /// slope of the linear region, F0·fT'/l_ts (infinite for a rigid tendon).
 #[wasm_bindgen(js_name = tendonStiffness)]
 pub fn tendon_stiffness(scenario: &JsValue) -> Result<f64, JsError> {
-    let value = scenario_value(scenario)?;
-    let scenario = Scenario::from_value(&value).map_err(js_error)?;
+    let scenario = read_scenario(scenario)?;
     Ok(match &scenario.model {
         crate::scenario::Model::Course(p) => p.k_se,
         crate::scenario::Model::Millard(m) if m.params.rigid_tendon => f64::INFINITY,
