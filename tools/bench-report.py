@@ -374,7 +374,7 @@ def main():
             ws, ns = tm["wasm_sweep"]["median_s"], tm.get("native_sweep", {}).get("median_s")
             w(f"| {r['points']} | {t(ws)} | {t(ws / r['points'])} | {t(ns)} | {t(ns / r['points']) if ns else 'n/a'} |")
         w("")
-        w("Linearity (see *Targets*): the exponent p of cost ∝ size^p between consecutive sizes (from each size's fastest round; the t_end series runs twice the rounds of the other tables), 1 for linear; a fixed cost per")
+        w("Linearity (see *Targets*): the exponent p of cost ∝ size^p between consecutive sizes (from each size's median round; the t_end series runs twice the rounds of the other tables), 1 for linear; a fixed cost per")
         w("call makes the first exponents smaller than 1. The course model's steps are fixed (Δt = 1 ms); the adaptive Millard run takes fewer")
         w("steps per simulated second once the muscle settles, but its 0.5 ms output grid (a full muscle evaluation per row)")
         w("grows linearly and dominates. assignment-part2 sweeps stop early at high K_SE (the muscle reaches 0.6 Lo sooner, or")
@@ -416,23 +416,29 @@ def linearity(wasm):
     """(label, measured text, linear?) for each scaling series: the exponent p of cost ∝ size^p
     between consecutive sizes (1 = linear; a fixed part per call, or an adaptive integrator taking
     longer steps once the muscle settles, makes it smaller). Met when no exponent exceeds 1.2.
-    From the fastest round of each size (all sizes race interleaved): the question is how the
-    work grows, and load from other processes only ever adds to a round's time."""
+    Judged on each size's median round, like every other figure here (all sizes race interleaved,
+    so load hits them alike); the fastest rounds are shown too. (Judged on those alone until
+    2026-12-17: on a host whose load comes in bursts one size could miss every quiet moment, e.g.
+    fastest rounds 112, 285, 460 µs for 1, 2, 4 s of part 1 where the medians were 182, 360, 719.)"""
     import math
 
     out = []
     by_case = {}
     for r in wasm.get("scaling_time", []):
         by_case.setdefault(r["case"], []).append(r)
+    timing = lambda r, key, stat: r["timings"][key][stat]
     series = [(f"cost vs t_end ({', '.join(str(r['t_end']) for r in sorted(rs, key=lambda r: r['t_end']))} s), {case}, wasm core",
-               sorted((r["t_end"], r["timings"]["wasm_bench_repeat"]["min_s"]) for r in rs), "s simulated") for case, rs in by_case.items()]
+               {stat: sorted((r["t_end"], timing(r, "wasm_bench_repeat", stat)) for r in rs) for stat in ("median_s", "min_s")}, "s simulated") for case, rs in by_case.items()]
     sw = wasm.get("scaling_sweep", [])
     if len(sw) >= 2:
-        series.append((f"cost vs sweep points ({', '.join(str(r['points']) for r in sw)}), wasm `sweep()`", sorted((r["points"], r["timings"]["wasm_sweep"]["min_s"]) for r in sw), "point"))
-    for label, pts, unit in series:
-        exps = [math.log(c1 / c0) / math.log(x1 / x0) for (x0, c0), (x1, c1) in zip(pts, pts[1:])]
-        per = pts[-1][1] / pts[-1][0]
-        text = f"exponents {', '.join(f'{e:.2f}' for e in exps)} (1 = linear); {t(per)} per {unit} at the largest"
+        series.append((f"cost vs sweep points ({', '.join(str(r['points']) for r in sw)}), wasm `sweep()`",
+                       {stat: sorted((r["points"], timing(r, "wasm_sweep", stat)) for r in sw) for stat in ("median_s", "min_s")}, "point"))
+    exponents = lambda pts: [math.log(c1 / c0) / math.log(x1 / x0) for (x0, c0), (x1, c1) in zip(pts, pts[1:])]
+    for label, by_stat, unit in series:
+        exps, fastest = exponents(by_stat["median_s"]), exponents(by_stat["min_s"])
+        per = by_stat["median_s"][-1][1] / by_stat["median_s"][-1][0]
+        text = (f"exponents {', '.join(f'{e:.2f}' for e in exps)} (1 = linear; fastest rounds: {', '.join(f'{e:.2f}' for e in fastest)}); "
+                f"{t(per)} per {unit} at the largest")
         out.append((label, text, max(exps) <= 1.2))
     return out
 
