@@ -374,7 +374,7 @@ def main():
             ws, ns = tm["wasm_sweep"]["median_s"], tm.get("native_sweep", {}).get("median_s")
             w(f"| {r['points']} | {t(ws)} | {t(ws / r['points'])} | {t(ns)} | {t(ns / r['points']) if ns else 'n/a'} |")
         w("")
-        w("Linearity (see *Targets*): the exponent p of cost ∝ size^p between consecutive sizes (from each size's median round; the t_end series runs twice the rounds of the other tables), 1 for linear; a fixed cost per")
+        w("Linearity (see *Targets*): the exponent p of cost ∝ size^p between consecutive sizes (from the median of per-round ratios, sizes paired within a round; the t_end series runs twice the rounds of the other tables), 1 for linear; a fixed cost per")
         w("call makes the first exponents smaller than 1. The course model's steps are fixed (Δt = 1 ms); the adaptive Millard run takes fewer")
         w("steps per simulated second once the muscle settles, but its 0.5 ms output grid (a full muscle evaluation per row)")
         w("grows linearly and dominates. assignment-part2 sweeps stop early at high K_SE (the muscle reaches 0.6 Lo sooner, or")
@@ -416,28 +416,36 @@ def linearity(wasm):
     """(label, measured text, linear?) for each scaling series: the exponent p of cost ∝ size^p
     between consecutive sizes (1 = linear; a fixed part per call, or an adaptive integrator taking
     longer steps once the muscle settles, makes it smaller). Met when no exponent exceeds 1.2.
-    Judged on each size's median round, like every other figure here (all sizes race interleaved,
-    so load hits them alike); the fastest rounds are shown too. (Judged on those alone until
-    2026-12-17: on a host whose load comes in bursts one size could miss every quiet moment, e.g.
-    fastest rounds 112, 285, 460 µs for 1, 2, 4 s of part 1 where the medians were 182, 360, 719.)"""
+
+    Paired by round: all sizes race interleaved, so in each round the larger size's time is divided
+    by the smaller's, taken a moment apart under the same load, and the exponent comes from the
+    median of those ratios. Neither statistic of the sizes taken apart held up on this host: the
+    medians of one loaded run gave exponents up to 1.58 (2026-12-12), and the fastest rounds 1.34
+    where the medians gave 0.99 (2026-12-17), as load that comes in bursts missed one size's rounds
+    or caught them. The fastest-round exponents are shown beside."""
     import math
+    import statistics
+
+    def paired(lo, hi, key):
+        ratios = [b / a for a, b in zip(lo["timings"][key]["all_s"], hi["timings"][key]["all_s"])]
+        return statistics.median(ratios)
 
     out = []
     by_case = {}
     for r in wasm.get("scaling_time", []):
         by_case.setdefault(r["case"], []).append(r)
-    timing = lambda r, key, stat: r["timings"][key][stat]
     series = [(f"cost vs t_end ({', '.join(str(r['t_end']) for r in sorted(rs, key=lambda r: r['t_end']))} s), {case}, wasm core",
-               {stat: sorted((r["t_end"], timing(r, "wasm_bench_repeat", stat)) for r in rs) for stat in ("median_s", "min_s")}, "s simulated") for case, rs in by_case.items()]
+               sorted(rs, key=lambda r: r["t_end"]), "t_end", "wasm_bench_repeat", "s simulated") for case, rs in by_case.items()]
     sw = wasm.get("scaling_sweep", [])
     if len(sw) >= 2:
         series.append((f"cost vs sweep points ({', '.join(str(r['points']) for r in sw)}), wasm `sweep()`",
-                       {stat: sorted((r["points"], timing(r, "wasm_sweep", stat)) for r in sw) for stat in ("median_s", "min_s")}, "point"))
-    exponents = lambda pts: [math.log(c1 / c0) / math.log(x1 / x0) for (x0, c0), (x1, c1) in zip(pts, pts[1:])]
-    for label, by_stat, unit in series:
-        exps, fastest = exponents(by_stat["median_s"]), exponents(by_stat["min_s"])
-        per = by_stat["median_s"][-1][1] / by_stat["median_s"][-1][0]
-        text = (f"exponents {', '.join(f'{e:.2f}' for e in exps)} (1 = linear; fastest rounds: {', '.join(f'{e:.2f}' for e in fastest)}); "
+                       sorted(sw, key=lambda r: r["points"]), "points", "wasm_sweep", "point"))
+    for label, rs, size, key, unit in series:
+        steps = list(zip(rs, rs[1:]))
+        exps = [math.log(paired(a, b, key)) / math.log(b[size] / a[size]) for a, b in steps]
+        fastest = [math.log(b["timings"][key]["min_s"] / a["timings"][key]["min_s"]) / math.log(b[size] / a[size]) for a, b in steps]
+        per = rs[-1]["timings"][key]["median_s"] / rs[-1][size]
+        text = (f"exponents {', '.join(f'{e:.2f}' for e in exps)} (1 = linear; from the fastest rounds alone: {', '.join(f'{e:.2f}' for e in fastest)}); "
                 f"{t(per)} per {unit} at the largest")
         out.append((label, text, max(exps) <= 1.2))
     return out
