@@ -1045,10 +1045,18 @@ fn round_down(x: f64) -> f64 {
     if x <= 0.0 || !x.is_finite() {
         return x;
     }
-    let scale = 10f64.powf(x.log10().floor());
-    let rounded = (x / scale * (1.0 + 1e-12)).floor() * scale;
-    // shortest text for the digit: 3e-4, not 0.00030000000000000003
-    format!("{rounded:.0e}").parse().unwrap_or(rounded)
+    let k = x.log10().floor();
+    if k.abs() > 22.0 {
+        let scale = 10f64.powf(k);
+        return (x / scale * (1.0 + 1e-12)).floor() * scale;
+    }
+    // d·10^k as the f64 nearest to it (what "3e-4" parses to, not 0.00030000000000000003): one
+    // correctly rounded product or quotient of exact values, as 10^|k| is exact up to 10^22.
+    // (Formatting and parsing it again cost the wasm build core's float parser, 16 KB.)
+    let power = 10f64.powi(k.abs() as i32);
+    let digit = if k >= 0.0 { x / power } else { x * power };
+    let digit = (digit * (1.0 + 1e-12)).floor();
+    if k >= 0.0 { digit * power } else { digit / power }
 }
 
 impl Recorder {
@@ -1090,5 +1098,33 @@ impl Recorder {
             format_number(round_to(100.0 * relative, 2)),
             format_number(round_to(at, 4))
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_down;
+
+    /// The old definition: one significant digit, rounded down, through its shortest text.
+    fn round_down_by_text(x: f64) -> f64 {
+        let scale = 10f64.powf(x.log10().floor());
+        let rounded = (x / scale * (1.0 + 1e-12)).floor() * scale;
+        format!("{rounded:.0e}").parse().unwrap_or(rounded)
+    }
+
+    #[test]
+    fn round_down_keeps_one_digit_as_its_text_would() {
+        assert_eq!(round_down(3.7e-4), 3e-4);
+        assert_eq!(round_down(9.99e-4), 9e-4);
+        assert_eq!(round_down(1e-3), 1e-3);
+        assert_eq!(round_down(0.3), 0.3);
+        assert_eq!(round_down(25.0), 20.0);
+        assert_eq!(round_down(1.0), 1.0);
+        // bit for bit the nearest f64 to the digit's text, over 20 decades
+        let mut x = 1.234e-12;
+        while x < 1e8 {
+            assert_eq!(round_down(x).to_bits(), round_down_by_text(x).to_bits(), "x = {x:e}");
+            x *= 1.0173;
+        }
     }
 }
