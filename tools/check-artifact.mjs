@@ -21,9 +21,10 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const KIB = 1024;
 const TARGET = { wasmRaw: 150 * KIB, wasmGzip: 60 * KIB };
 // measured 303 KiB / 131 KiB on 2026-12-12 (BENCHMARKS.md, "Size"), then 351 / 146 KiB after the
-// hardening checks and the power-basis curve evaluation (2.5× faster curves) landed; lower these
-// as the size falls, never raise them without saying why here
-const BUDGET = { wasmRaw: 355 * KIB, wasmGzip: 150 * KIB, html: 500 * KIB };
+// hardening checks and the power-basis curve evaluation (2.5× faster curves) landed, and 318 / 127
+// KiB on 2026-12-17 (the schema reader's sorts and core's float parser gone); lower these as the
+// size falls, never raise them without saying why here
+const BUDGET = { wasmRaw: 330 * KIB, wasmGzip: 135 * KIB, html: 500 * KIB };
 const wasmPath = path.join(root, 'www', 'pkg', 'hillsim_bg.wasm');
 const gluePath = path.join(root, 'www', 'pkg', 'hillsim.js');
 const htmlPath = path.join(root, 'dist', 'hillsim.html');
