@@ -477,7 +477,22 @@ measurable change in speed; the remaining budget needs source changes.
 Where the bytes are (the breakdown above): the core's own code (`hillsim`, ~40 %: the adaptive driver with both
 models and three integrators inlined, and again into the `sweep` export), Rust's formatting machinery (`core::fmt`,
 float printing for the error messages' numbers), `serde_json` (`Value` parsing for JSON text, the `Map` it builds,
-float parsing) and ~45 KiB of data (error/validation strings, column descriptions, float tables)."""
+float parsing) and ~45 KiB of data (error/validation strings, column descriptions, float tables).
+
+**2026-12-17 (by hand).** A review of the whole build (twiggy on a build with names, each change measured through
+`wasm-pack build`) found where today's 347 KiB went: the physics ~92 KiB (the run driver alone 33 KiB, its layouts
+and both models inlined), data 47 KiB (10 KiB of it the table of core's float parser), wasm-bindgen shims 34 KiB, the
+scenario reader 26 KiB, serde_json's parser 23 KiB + 14 KiB for `float_roundtrip`, its output and `Value` 23 KiB, core's
+float formatting ~17 KiB, three sorts 17 KiB, dlmalloc 10 KiB, libm 8.5 KiB. Applied, with no change to any result: the
+schema reader's two sorts (its map's keys are sorted already), core's float parser (only `round_down` used it, to
+format a digit and parse it back; it now builds the f64 directly, bit-identical), and one out-of-line scenario reader
+for every export: 355.1 → 325.4 KB, 144.8 → 126.6 KiB gzipped. Measured and not taken: wasm-opt -Os/-Oz (≤ 0.7 %),
+dropping `float_roundtrip` (numbers 1 ulp off: the determinism test fails), serde_json's `arbitrary_precision` (−19 KB, but
+−0 and out-of-range numbers change meaning and messages), a hand-written sort for the excitation's breakpoints
+(−5 KB), replacing the precision formats in messages (+0.5 KB: the exact formatter stays for other uses). The estimated
+floor without removing features: ~250–270 KiB (~110–118 KiB gzipped) with one float formatter for every message,
+the boundary code in a sub-crate built for size and a smaller allocator; ~215–235 KiB with a hand-written JSON reader
+and writer in place of serde. The 150 / 60 KiB target needs less than the physics and its strings alone."""
 
 PROFILES = """## Profiles of the missed targets, and what was changed (by hand, 2026-12-12)
 
