@@ -492,7 +492,8 @@ dropping `float_roundtrip` (numbers 1 ulp off: the determinism test fails), serd
 (−5 KB), replacing the precision formats in messages (+0.5 KB: the exact formatter stays for other uses). The estimated
 floor without removing features: ~250–270 KiB (~110–118 KiB gzipped) with one float formatter for every message,
 the boundary code in a sub-crate built for size and a smaller allocator; ~215–235 KiB with a hand-written JSON reader
-and writer in place of serde. The 150 / 60 KiB target needs less than the physics and its strings alone."""
+and writer in place of serde. The 150 KiB target leaves ~11 KiB beyond the physics and the data: less than the
+wasm-bindgen shims alone."""
 
 PROFILES = """## Profiles of the missed targets, and what was changed (by hand, 2026-12-12)
 
