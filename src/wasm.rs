@@ -58,8 +58,9 @@ fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
 
 #[wasm_bindgen(inline_js = r#"
 // Whether JSON.stringify alone gives what the replacer below would: finite numbers, strings,
-// booleans, null, and arrays and plain objects of them, fewer than 16 levels deep. Checking
-// first is ~10x cheaper than stringifying with a replacer (V8 leaves its fast path for it).
+// booleans, null, and arrays and plain objects of them, fewer than 16 levels deep (MAX_NESTING
+// on the Rust side). With a replacer V8 leaves its fast path: a preset's object took ~310k
+// instructions that way against ~24k for JSON.stringify alone (valgrind, Node 20).
 function plainJson(v, depth) {
   switch (typeof v) {
     case 'number': return Number.isFinite(v);

@@ -399,10 +399,11 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         }
         let below = below_stop_length(scenario, &sample);
         until_row -= 1;
-        if until_row == 0 {
+        let on_grid = until_row == 0;
+        if on_grid {
             until_row = stride;
         }
-        if (until_row == stride || n == total || below) && !recorder.push(sim, t, &y, &sample) {
+        if (on_grid || n == total || below) && !recorder.push(sim, t, &y, &sample) {
             recorder.warn(watch.non_finite_note(sim, t));
             return (StopReason::Unstable, stats);
         }
@@ -652,7 +653,9 @@ impl Recorder {
             self.grow();
         }
         // the row, in layout order: `put!` checks each column against the layout (constants
-        // once unrolled, so the check costs nothing; a closure here was not inlined)
+        // once unrolled, so the check costs nothing; a closure here was not inlined). Collected
+        // first and stored in one loop below: storing each value as it is computed cost ~190
+        // more instructions a row (callgrind, part 1).
         let mut row = [0.0; Column::COUNT];
         let (mut k, mut finite) = (0, s.residual.is_finite());
         macro_rules! put {
