@@ -618,7 +618,23 @@ makes cost 17–25 µs at best for part 1's 152 KB and far more in the medians o
 itself, whose native time with no boundary at all is above the budget. The JS baseline also does less than our run
 (see `tools/course-plain.js`). Even a bare Rust loop with only the plain JS's arithmetic took 31–35 µs for part 1 in
 wasm (2026-12-12, above): about twice the speed of the JS's own compute, and already above the 3× budget (27–44 µs
-when the JS takes 80–130 µs) before the result buffer and the way in and out are counted."""
+when the JS takes 80–130 µs) before the result buffer and the way in and out are counted.
+
+**2026-12-17, third session (by hand): why the suspended elastic runs cost what they cost.** A prototype driver (the
+same Dormand–Prince 5(4) tableau and error norm, outside the crate) logged every step of the suspended damped run and
+took finite-difference Jacobians of its four dynamic states along it. The fast mode is real: −5522 s⁻¹ at t = 0
+(a = 0.01), −886 at 20 ms, −745 at 0.1 s, −350 to −375 after 0.35 s; then the activation mode (−50) and the mass on the
+tendon (−1.8 to −3.9 ± 7–9 j s⁻¹). Dormand–Prince is stable to h·|λ| ≈ 3.3, so 4.4–9.4 ms steps: the run is limited by
+stability, not by accuracy. At tolerance 1e-5 it takes 92 steps (559 evaluations) and at the matched 5.62e-8 125 steps
+(769), so at most ~27 % of the evaluations buy accuracy; a more accurate explicit pair with the same stability per
+evaluation could save part of that and nothing more. In 125 of its 128 step attempts the muscle-work quadrature sets
+the step; leaving the quadratures out takes 110 steps but buys nothing per evaluation (F_T error at the step ends
+against a 1e-13 run: 2.07e-5 N for 769 evaluations with them, 3.18e-5 N for 721 without). A PI step controller
+(Hairer's β = 0.04) gave 1.19e-5 N for 811 evaluations at 5.62e-8: the same cost for the same error. In the right-hand
+side, skipping the division by cos φ = 1 of an unpennated fiber: +0.4 % instructions and 1.012× the time (minimum of 15
+interleaved rounds); inlining the sample's construction into the right-hand side: 886.0k → 898.6k instructions a run.
+None was kept. What would change the cost is a method that is stable past h·|λ| ≈ 3.3 (a stiff or a stabilized
+explicit one), with a dense output good to 1e-6 relative over its longer steps: not attempted."""
 
 METHOD = """- **Interleaving.** Every comparison runs its contenders round-robin (A B C A B C …), each round ~60 ms of calls, and
   reports the median over rounds; native rounds are separate processes of the bench binary started between the wasm
