@@ -308,23 +308,11 @@ fn differences_from_native(tolerance: f64) -> Vec<String> {
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_reference_to_1e_12() {
-    // FAILS for now: in the two millard-suspended dopri45 cases a few figures (peak muscle
-    // power, a sampled tendon force) differ by 1e-12 to 2.3e-12 relative, the rest by less;
-    // fixed-step runs differ by ≤ 2e-16 (libm's exp). The cause is
-    // `error.powf(-0.2)` in the dopri45 step controller (src/integrate.rs): wasm's libm and the
-    // native libm round pow differently in the last bit, so the step sizes differ by an ulp,
-    // and the velocity solve's 1e-13 tolerance turns that into ~1e-12 in velocity-derived
-    // figures. Checked: with a pow-free controller factor (sqrt/Newton only) every dopri45 case
-    // here agrees bit for bit. Fix: compute error^(−1/5) with basic IEEE operations, e.g.
-    // r = 1/√√e, then a few Newton steps r ← 0.8·r + 0.2/(e·r⁴); then regenerate the table.
+    // Not 0: wasm's libm and the native one may round exp/ln in the last bit (the course
+    // activation). The adaptive runs take the same steps on both: dopri45's step factor
+    // error^(−1/5) is computed with basic IEEE operations only (src/integrate.rs, `step_factor`),
+    // where a libm `powf` once made the steps differ by an ulp and velocity figures by ~1e-12.
     let differences = differences_from_native(1e-12);
-    assert!(differences.is_empty(), "{}", differences.join("\n"));
-}
-
-#[wasm_bindgen_test]
-fn wasm_matches_the_native_reference_to_1e_10() {
-    // the guard that holds today (see the test above for why not 1e-12 yet)
-    let differences = differences_from_native(1e-10);
     assert!(differences.is_empty(), "{}", differences.join("\n"));
 }
 
