@@ -100,7 +100,9 @@ pub enum Initialization {
     Equilibrium(Equilibrium),
 }
 
-/// Scalar results of a run.
+/// Scalar results of a run. Peaks and extremes are taken over every step of a fixed-step run
+/// (whatever its output_dt) and over the output rows of an adaptive one (its dense output,
+/// every 0.5 ms by default; a coarser output_dt than 5 ms adds a warning).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
     pub stop_reason: StopReason,
@@ -111,7 +113,9 @@ pub struct Summary {
     pub peak_muscle_force: f64,
     pub peak_tendon_force: f64,
     pub time_of_peak_force: f64,
-    /// First time the tendon force reaches 90 % of its peak (interpolated) [s].
+    /// First time the tendon force covers 90 % of its rise from the start to its peak,
+    /// F(0) + 0.9·(F_peak − F(0)) (interpolated between output rows; F(0) = 0 unless a
+    /// weight hangs on it) [s].
     pub time_to_90_percent_force: Option<f64>,
     pub peak_muscle_power: f64,
     pub time_of_peak_muscle_power: f64,

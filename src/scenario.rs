@@ -6,7 +6,7 @@
 use crate::activation::Excitation;
 use crate::error::{Error, Result};
 use crate::musculotendon::MillardParams;
-use crate::schema::{format_number, ObjectReader, Range};
+use crate::schema::{format_number, round_to_digits, ObjectReader, Range};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -248,6 +248,17 @@ impl Scenario {
         };
         let t_end = root.number("t_end", default_t_end, "s", Range::above(0.0, 1e4))?;
         let output_dt = root.optional_number("output_dt", "s", Range::above(0.0, 1e4))?;
+        // a fixed-step run writes every k-th step: an interval between multiples would be rounded
+        if let (Some(interval), Integrator::Euler { dt } | Integrator::Rk4 { dt }) = (output_dt, integrator) {
+            let steps = interval / dt;
+            if steps < 1.0 - 1e-9 || (steps - steps.round()).abs() > 1e-9 * steps {
+                let below = (steps.floor().max(1.0) * dt, (steps.floor() + 1.0).max(2.0) * dt);
+                return Err(root.error("output_dt", interval, "s", format!(
+                    "must be a whole multiple of integrator.dt = {} s (a row every k-th step), such as {} or {} s",
+                    format_number(dt), format_number(round_to_digits(below.0, 12)), format_number(round_to_digits(below.1, 12))
+                )));
+            }
+        }
         // absent means the model's default; an explicit null means never stop on length
         let stop_present = root.has_key("stop_norm_muscle_length");
         let stop_value = root.optional_number("stop_norm_muscle_length", "× optimal length", Range::below(0.0, 10.0))?;
@@ -317,7 +328,7 @@ impl Scenario {
                     allowed: "must have the form key=value with a key such as k_se or model.k_se, e.g. k_se=10000".into(),
                 });
             };
-            let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
+            let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| text_or_overflow(raw.trim()));
             set_override(&mut value, key.trim(), parsed, || assignment.to_string())?;
         }
         Scenario::from_value(&value)
@@ -334,6 +345,15 @@ impl Scenario {
     }
 }
 
+/// A `--set` value that is not JSON: text, except a number too large for f64 (`1e400`), which is
+/// the infinity it rounds to, so that the validator reports it as out of range and not as text.
+fn text_or_overflow(raw: &str) -> Value {
+    match raw.parse::<f64>() {
+        Ok(x) if x.is_infinite() && raw.bytes().any(|b| b.is_ascii_digit()) => Value::String(if x > 0.0 { "Infinity" } else { "-Infinity" }.into()),
+        _ => Value::String(raw.to_string()),
+    }
+}
+
 /// Set the field `key` (an alias or a dotted path) of a scenario's JSON; `assignment` gives
 /// the `key=value` text for the message if it cannot be set.
 fn set_override(value: &mut Value, key: &str, new: Value, assignment: impl Fn() -> String) -> Result<()> {
@@ -343,7 +363,25 @@ fn set_override(value: &mut Value, key: &str, new: Value, assignment: impl Fn() 
         value: format!("\"{}\"", assignment()),
         unit: "",
         allowed: format!("cannot set {path}: {reason}"),
-    })
+    })?;
+    if path == "integrator.method" {
+        keep_only_the_methods_fields(value);
+    }
+    Ok(())
+}
+
+/// The fields each integrator method takes besides `method`.
+const METHOD_FIELDS: [(&str, &[&str]); 3] = [("euler", &["dt"]), ("rk4", &["dt"]), ("dopri45", &["tolerance", "max_step"])];
+
+/// After `--set method=…`: drop the integrator fields the new method does not take, so that
+/// switching a fixed-step preset to dopri45 does not leave it a `dt` that dopri45 rejects (and
+/// the new method's defaults apply). An unknown method is left for the validator to name.
+fn keep_only_the_methods_fields(scenario: &mut Value) {
+    let Some(Value::Object(integrator)) = scenario.get_mut("integrator") else { return };
+    let method = integrator.get("method").and_then(Value::as_str).unwrap_or_default().to_string();
+    if let Some((_, fields)) = METHOD_FIELDS.iter().find(|(name, _)| *name == method) {
+        integrator.retain(|key, _| key == "method" || fields.contains(&key.as_str()));
+    }
 }
 
 /// Short `--set` keys and the field each one sets.
@@ -408,7 +446,7 @@ fn read_model(reader: &mut ObjectReader) -> Result<Model> {
         "course" => {
             let d = CourseParams::default();
             Model::Course(CourseParams {
-                max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::above(0.0, 1e6))?,
+                max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::closed(1e-3, 1e6))?,
                 optimal_length: reader.number("optimal_length", d.optimal_length, "m", Range::closed(1e-4, 10.0))?,
                 tendon_slack_length: reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(0.0, 10.0))?,
                 k_se: reader.number("k_se", d.k_se, "N/m", Range::above(0.0, 1e9))?,
@@ -427,7 +465,7 @@ fn read_model(reader: &mut ObjectReader) -> Result<Model> {
 fn read_millard(reader: &mut ObjectReader) -> Result<MillardModel> {
     let d = MillardParams::default();
     let params = MillardParams {
-        max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::above(0.0, 1e6))?,
+        max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::closed(1e-3, 1e6))?,
         optimal_fiber_length: reader.number("optimal_fiber_length", d.optimal_fiber_length, "m", Range::closed(1e-4, 10.0))?,
         tendon_slack_length: reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(1e-4, 10.0))?,
         pennation_angle_at_optimal: reader.number("pennation_angle_at_optimal", d.pennation_angle_at_optimal, "rad", Range::below(0.0, crate::musculotendon::MAXIMUM_PENNATION_ANGLE))?,
@@ -521,6 +559,34 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
             gravity: reader.number("gravity", 9.81, "m/s²", Range::closed(0.0, 100.0))?,
         },
     };
+    // the course muscle starts at its optimal length: a shorter path would give the tendon a negative length
+    if let (System::Isometric { musculotendon_length: Some(l) } | System::Mass { initial_musculotendon_length: Some(l), .. }, Model::Course(p)) = (system, model) {
+        let key = if matches!(system, System::Isometric { .. }) { "musculotendon_length" } else { "initial_musculotendon_length" };
+        if l <= p.optimal_length {
+            return Err(reader.error(key, l, "m", format!(
+                "must be greater than model.optimal_length = {} m (the muscle starts at its optimal length, so a shorter path leaves the tendon a negative length)",
+                format_number(p.optimal_length)
+            )));
+        }
+    }
+    // the force state (tendon force) cannot represent a slack tendon: the muscle length would
+    // be tied to the path (l_MT − l_slack − F/K) instead of starting at Lo
+    if let (System::Isometric { musculotendon_length: Some(l) } | System::Mass { initial_musculotendon_length: Some(l), .. }, Model::Course(p)) = (system, model) {
+        let taut_length = p.optimal_length + p.tendon_slack_length;
+        if p.force_state && l < taut_length * (1.0 - 1e-12) {
+            let key = if matches!(system, System::Isometric { .. }) { "musculotendon_length" } else { "initial_musculotendon_length" };
+            return Err(Error::InvalidField {
+                field: "model.force_state".into(),
+                value: "true".into(),
+                unit: "",
+                allowed: format!(
+                    "must be false when the tendon starts slack (system.{key} = {} m is below optimal_length + tendon_slack_length = {} m): the force-state formulation cannot represent a slack tendon; use the length state",
+                    format_number(l),
+                    format_number(round_to_digits(taut_length, 12))
+                ),
+            });
+        }
+    }
     // a fixed length must leave room for the fiber
     if let (System::Isometric { musculotendon_length: Some(l) } | System::Mass { initial_musculotendon_length: Some(l), .. }, Model::Millard(m)) = (system, model) {
         let p = &m.params;

@@ -58,6 +58,15 @@ pub fn format_number(x: f64) -> String {
     }
 }
 
+/// `x` rounded to `digits` significant digits, for messages.
+pub fn round_to_digits(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
+}
+
 /// The value as the user wrote it, for messages (strings quoted, long text cut).
 fn show(value: &Value) -> String {
     let text = match value {

@@ -75,7 +75,7 @@ fn cases() -> Vec<Case> {
         // ---- zero or negative where a positive value is needed ----
         Case { name: "k_se zero", input: Input::Set("assignment-part1", &["k_se=0"]), expect: &["model.k_se = 0 N/m", "(0, 1e9] N/m"] },
         Case { name: "k_se negative", input: Input::Set("assignment-part2", &["k_se=-500"]), expect: &["model.k_se = -500 N/m", "(0, 1e9] N/m"] },
-        Case { name: "F0 negative", input: Input::Set("assignment-part1", &["f0=-20"]), expect: &["model.max_isometric_force = -20 N", "(0, 1e6] N"] },
+        Case { name: "F0 negative", input: Input::Set("assignment-part1", &["f0=-20"]), expect: &["model.max_isometric_force = -20 N", "[0.001, 1e6] N"] },
         Case { name: "Lo zero (course)", input: Input::Set("assignment-part1", &["lo=0"]), expect: &["model.optimal_length = 0 m", "[0.0001, 10] m"] },
         Case { name: "Lo negative (Millard)", input: Input::Set("millard-isometric", &["lo=-0.1"]), expect: &["model.optimal_fiber_length = -0.1 m", "[0.0001, 10] m"] },
         Case { name: "mass zero", input: Input::Set("assignment-part2", &["mass=0"]), expect: &["system.mass = 0 kg", "[0.001, 100000] kg"] },
@@ -110,7 +110,7 @@ fn cases() -> Vec<Case> {
         Case { name: "tendon strain 2", input: millard_with(j!({"model": {"tendon_strain_at_one_norm_force": 2}})), expect: &["model.tendon_strain_at_one_norm_force = 2", "[0.001, 1]"] },
         Case { name: "eccentric multiplier 1", input: millard_with(j!({"model": {"max_eccentric_force_multiplier": 1}})), expect: &["model.max_eccentric_force_multiplier = 1", "[1.05, 3]"] },
         Case { name: "mass 1e6 kg", input: Input::Set("assignment-part2", &["mass=1e6"]), expect: &["system.mass = 1e6 kg", "[0.001, 100000] kg"] },
-        Case { name: "F0 above 1e6", input: Input::Set("millard-isometric", &["f0=2e6"]), expect: &["model.max_isometric_force = 2e6 N", "(0, 1e6] N"] },
+        Case { name: "F0 above 1e6", input: Input::Set("millard-isometric", &["f0=2e6"]), expect: &["model.max_isometric_force = 2e6 N", "[0.001, 1e6] N"] },
         // ---- wrong types ----
         Case { name: "k_se a string", input: course_with(j!({"model": {"k_se": "stiff"}})), expect: &["model.k_se = \"stiff\" N/m", "finite number in (0, 1e9] N/m, not a string"] },
         Case { name: "k_se a numeric string", input: course_with(j!({"model": {"k_se": "500"}})), expect: &["model.k_se = \"500\" N/m", "not a string"] },
@@ -154,7 +154,14 @@ fn cases() -> Vec<Case> {
         // ---- absurd sizes ----
         Case { name: "1e8 Euler steps", input: Input::Set("assignment-part1", &["dt=1e-7", "t_end=10"]), expect: &["integrator.dt = 1e-7 s", "t_end = 10 s would need 1e8 steps; at most 1e7 are allowed"] },
         Case { name: "1e11 RK4 steps", input: Input::Set("assignment-part1", &["method=rk4", "dt=1e-7", "t_end=10000"]), expect: &["integrator.dt = 1e-7 s", "1e11 steps; at most 1e7"] },
-        Case { name: "1e12 output rows", input: Input::Set("assignment-part1", &["output_dt=1e-12"]), expect: &["output_dt = 1e-12 s", "t_end = 1 s would need 1e12 output rows; at most 1e6 are allowed", "set output_dt to at least 1e-6 s"] },
+        Case { name: "output_dt between steps", input: Input::Set("assignment-part1", &["output_dt=0.0015"]), expect: &["output_dt = 0.0015 s", "whole multiple of integrator.dt = 0.001 s", "such as 0.001 or 0.002 s"] },
+        Case { name: "output_dt below dt", input: Input::Set("assignment-part1", &["method=rk4", "dt=0.01", "output_dt=0.004"]), expect: &["output_dt = 0.004 s", "whole multiple of integrator.dt = 0.01 s", "such as 0.01 or 0.02 s"] },
+        Case { name: "course path shorter than the muscle", input: Input::Set("assignment-part1", &["system.musculotendon_length=0.01"]), expect: &["system.musculotendon_length = 0.01 m", "greater than model.optimal_length = 0.2 m"] },
+        Case { name: "course mass path at the muscle length", input: Input::Set("assignment-part2", &["system.initial_musculotendon_length=0.2"]), expect: &["system.initial_musculotendon_length = 0.2 m", "greater than model.optimal_length = 0.2 m"] },
+        Case { name: "F0 subnormal", input: Input::Set("millard-suspended", &["f0=5e-324"]), expect: &["model.max_isometric_force = 5e-324 N", "[0.001, 1e6] N"] },
+        Case { name: "t_end past the largest f64", input: Input::Set("assignment-part1", &["t_end=1e400"]), expect: &["t_end = Infinity s", "finite number in (0, 10000] s"] },
+        Case { name: "a dopri45 field after switching to rk4", input: Input::Set("millard-isometric", &["method=rk4", "tolerance=1e-8"]), expect: &["integrator.tolerance is not a known field", "dt, method"] },
+        Case { name: "5e11 output rows", input: Input::Set("millard-isometric", &["output_dt=1e-12"]), expect: &["output_dt = 1e-12 s", "t_end = 0.5 s would need 5e11 output rows; at most 1e6 are allowed", "set output_dt to at least 5e-7 s"] },
         Case { name: "dopri45 output over 1e4 s", input: Input::Set("millard-isometric", &["t_end=10000"]), expect: &["output_dt = 0.0005 s", "2e7 output rows; at most 1e6 are allowed", "at least 0.01 s"] },
         Case { name: "dopri45 default output over 1e4 s", input: Input::Set("millard-isometric", &["t_end=10000", "output_dt=null"]), expect: &["output_dt = null", "2e7 output rows; at most 1e6 are allowed", "at least 0.01 s"] },
         Case { name: "every Euler step of 1e7", input: Input::Set("assignment-part1", &["dt=1e-7"]), expect: &["output_dt = null", "1e7 output rows; at most 1e6", "at least 1e-6 s"] },

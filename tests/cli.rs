@@ -102,4 +102,35 @@ fn errors_exit_with_code_2_and_name_the_problem() {
     let (_, err, code) = hillsim(&["curve", "nope", "1.0"]);
     assert_eq!(code, 2);
     assert!(err.contains("tendon_force_length"), "{err}");
+    // on its linear extension the tendon curve would overflow to inf at 1e308
+    let (out, err, code) = hillsim(&["curve", "tendon_force_length", "1.02", "1e308"]);
+    assert_eq!(code, 2, "{out}");
+    assert!(err.contains("x = 1e308") && err.contains("[-1e6, 1e6]"), "{err}");
+    let (out, _, code) = hillsim(&["curve", "tendon_force_length", "1e6"]);
+    assert_eq!(code, 0);
+    let value: f64 = out.lines().nth(1).unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    assert!(value.is_finite() && value > 1e6, "{out}");
+}
+
+#[test]
+fn set_method_switches_the_integrator_and_drops_the_old_methods_fields() {
+    // a fixed-step preset to the adaptive method: its dt goes, dopri45's defaults apply
+    let (out, err, code) = hillsim(&["scenario", "assignment-part1", "--set", "method=dopri45"]);
+    assert_eq!(code, 0, "{err}");
+    let scenario: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(scenario["integrator"], serde_json::json!({"method": "dopri45", "tolerance": 1e-7, "max_step": null}));
+    // and back, in either order of the keys
+    for sets in [["method=rk4", "dt=1e-4"], ["dt=1e-4", "method=rk4"]] {
+        let mut args = vec!["scenario", "millard-isometric"];
+        for set in sets {
+            args.extend(["--set", set]);
+        }
+        let (out, err, code) = hillsim(&args);
+        assert_eq!(code, 0, "{sets:?}: {err}");
+        let scenario: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(scenario["integrator"], serde_json::json!({"method": "rk4", "dt": 1e-4}), "{sets:?}");
+    }
+    // the run itself
+    let (_, err, code) = hillsim(&["run", "assignment-part1", "--set", "method=dopri45", "--set", "t_end=0.05"]);
+    assert_eq!(code, 0, "{err}");
 }

@@ -206,3 +206,53 @@ fn a_run_that_outgrows_its_first_row_buffer_records_every_row_intact() {
         assert!((t - 0.001 * i as f64).abs() < 1e-12, "row {i} at t = {t}");
     }
 }
+
+#[test]
+fn the_summary_does_not_depend_on_the_output_interval() {
+    // rows every 100 steps: the peaks between rows still count (before, the peak muscle power
+    // of Part 2 read 2.300 W instead of 2.476 W and the amplification 1.476 instead of 1.386)
+    let every_step = part("assignment-part2", &[]);
+    let sparse = part("assignment-part2", &["output_dt=0.1"]);
+    assert_eq!(sparse.rows(), 4);
+    let (a, b) = (&every_step.summary, &sparse.summary);
+    assert_eq!(a.peak_muscle_power, b.peak_muscle_power);
+    assert_eq!(a.time_of_peak_muscle_power, b.time_of_peak_muscle_power);
+    assert_eq!(a.peak_tendon_force, b.peak_tendon_force);
+    assert_eq!(a.time_of_peak_force, b.time_of_peak_force);
+    assert_eq!(a.peak_muscle_force, b.peak_muscle_force);
+    assert_eq!(a.peak_muscle_velocity, b.peak_muscle_velocity);
+    assert_eq!(a.min_muscle_length, b.min_muscle_length);
+    assert_eq!(a.peak_mass_power, b.peak_mass_power);
+    assert_eq!(a.peak_mass_velocity, b.peak_mass_velocity);
+    assert_eq!(a.power_amplification, b.power_amplification);
+    assert_eq!(a.max_force_residual, b.max_force_residual);
+    // the final state is a row either way
+    assert_eq!((a.stop_time, a.final_tendon_force, a.muscle_work), (b.stop_time, b.final_tendon_force, b.muscle_work));
+    // t90 is interpolated between rows: within one output interval
+    let (t90, t90_sparse) = (a.time_to_90_percent_force.unwrap(), b.time_to_90_percent_force.unwrap());
+    assert!((t90 - t90_sparse).abs() <= 0.1, "{t90} vs {t90_sparse}");
+}
+
+#[test]
+fn a_run_cut_by_its_step_cap_ends_on_the_state_it_reached() {
+    let run = part("assignment-part1", &["max_steps=3", "output_dt=0.01"]);
+    assert_eq!(run.summary.stop_reason, StopReason::StepCap);
+    assert_eq!(run.summary.stop_time, 0.003);
+    assert_eq!(col(&run, "time"), &[0.0, 0.003]);
+}
+
+#[test]
+fn t90_of_a_hanging_mass_is_the_time_to_cover_90_percent_of_the_rise_from_its_weight() {
+    // the Millard preset starts at static equilibrium under the 2 kg weight; 90 % of the peak
+    // itself is less than that
+    let run = part("millard-suspended", &[]);
+    let (time, force) = (col(&run, "time"), col(&run, "tendon_force"));
+    let s = &run.summary;
+    let (start, peak) = (force[0], s.peak_tendon_force);
+    assert!(start > 0.9 * peak, "the premise: {start} N at the start, peak {peak} N");
+    let t90 = s.time_to_90_percent_force.unwrap();
+    assert!(t90 > 0.0);
+    let level = start + 0.9 * (peak - start);
+    let i = time.iter().position(|&t| t >= t90).unwrap();
+    assert!(force[i - 1] < level && force[i] >= level, "t90 = {t90} s brackets the level {level} N");
+}

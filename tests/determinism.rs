@@ -175,17 +175,14 @@ fn scenario_json_round_trip_is_exact_for_every_float() {
         if parsed.to_bits() != x.to_bits() {
             wrong.push(format!("{text} → {parsed:?}"));
         }
-        // and through a whole scenario (a length, where the range allows it)
-        if x > 100.0 {
-            continue;
-        }
+        // and through a whole scenario (as the tendon stiffness, whose range takes them all)
         let mut s = scenario("assignment-part2", &[]);
-        if let hillsim::scenario::System::Mass { initial_musculotendon_length, .. } = &mut s.system {
-            *initial_musculotendon_length = Some(x);
+        if let hillsim::scenario::Model::Course(params) = &mut s.model {
+            params.k_se = x;
         }
         let back = Scenario::from_json(&s.to_json()).unwrap();
         if back != s {
-            wrong.push(format!("a scenario with initial_musculotendon_length = {x:?} reads back changed"));
+            wrong.push(format!("a scenario with model.k_se = {x:?} reads back changed"));
         }
     }
     assert!(wrong.is_empty(), "JSON does not round-trip: {wrong:?}");

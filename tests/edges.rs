@@ -112,12 +112,9 @@ fn damped_model_at_zero_activation_and_the_smallest_damping_converges() {
 
 #[test]
 fn hanging_equilibrium_at_the_clamp_reports_a_musculotendon_length() {
-    // A weight below what the shortest (clamped) fiber pulls: `hanging_equilibrium` returns
-    // status AtFiberLengthBound with musculotendon_length = 0.0 (src/musculotendon.rs), which
-    // would start the mass at l_MT = 0. The run driver works around it (see the next test);
-    // this checks the solver itself. Fix: in `hanging_equilibrium`, when `first_root` finds the
-    // residual positive at the minimum fiber length, solve the tendon length for the weight and
-    // return l_T + l_min·cos φ(l_min) as the musculotendon length.
+    // A weight below what the shortest (clamped) fiber pulls: `hanging_equilibrium` reports
+    // status AtFiberLengthBound, and the musculotendon length must still be a real one (the
+    // tendon length for the weight plus the clamped fiber along it), not 0.
     let params = MillardParams { fiber_damping: 0.0, max_isometric_force: 20.0, optimal_fiber_length: 0.2, tendon_slack_length: 0.1, ..MillardParams::default() };
     let muscle = Millard::new(params);
     let eq = muscle.hanging_equilibrium(0.01, 0.001 * 0.1);
@@ -180,11 +177,8 @@ fn rigid_tendon_pulling_a_mass_to_the_minimum_fiber_length_stops_there() {
 #[test]
 fn rigid_tendon_below_the_minimum_path_is_flagged_clamped() {
     // `Millard::evaluate` with a rigid tendon and a path shorter than slack + minimum fiber
-    // length reports the fiber at its minimum length but keeps its velocity and force, and
-    // `clamped` is false (src/musculotendon.rs: `clamped` requires an elastic tendon), so
-    // l_MT ≠ l_M·cos φ + l_T. The run driver now stops before this state (previous test).
-    // Fix: in `evaluate`, for a rigid tendon set `clamped` when l_MT − l_ts < l_min·cos φ(l_min)
-    // and the path is shortening, with zero fiber velocity.
+    // length holds the fiber at its minimum length and must say so (`clamped`), with no fiber
+    // velocity while the path shortens. (The run driver stops before this state: previous test.)
     let params = MillardParams { rigid_tendon: true, max_isometric_force: 20.0, optimal_fiber_length: 0.2, tendon_slack_length: 0.1, ..MillardParams::default() };
     let muscle = Millard::new(params);
     let short = params.tendon_slack_length + 0.9 * muscle.min_fiber_length;
@@ -284,22 +278,30 @@ fn coarse_euler_steps_get_an_energy_warning() {
 
 #[test]
 fn slack_tendon_carries_no_force() {
-    // course: musculotendon shorter than 0.5 Lo + slack, so the tendon never tightens; the
-    // muscle shortens freely until fL = 0 at 0.5 Lo
-    let run = run("assignment-part1", &["system.musculotendon_length=0.15", "stop_norm_muscle_length=null"]);
-    assert!(col(&run, "tendon_force").iter().all(|&f| f == 0.0));
-    assert!(col(&run, "norm_muscle_length").iter().all(|&l| l >= 0.5 - 1e-12));
-    assert!(col(&run, "muscle_work").iter().all(|&w| w == 0.0));
-    // the same with the force state
-    let run = self::run("assignment-part1", &["system.musculotendon_length=0.15", "stop_norm_muscle_length=null", "model.force_state=true"]);
-    assert!(col(&run, "tendon_force").iter().all(|&f| f == 0.0));
+    // course: a path of 0.25 m leaves the 0.1 m tendon 5 cm slack with the muscle at Lo = 0.2 m;
+    // the muscle shortens unloaded, and the tendon carries force only once it is past its slack
+    // length (muscle below 0.15 m)
+    let run = run("assignment-part1", &["system.musculotendon_length=0.25", "stop_norm_muscle_length=null"]);
+    let (force, tendon, work) = (col(&run, "tendon_force"), col(&run, "tendon_length"), col(&run, "muscle_work"));
+    let taut = force.iter().position(|&f| f > 0.0).expect("the tendon tightens");
+    assert!(taut > 1 && tendon[0] < 0.1 - 1e-9, "starts slack: {}", tendon[0]);
+    for i in 0..force.len() {
+        assert_eq!(force[i] > 0.0, tendon[i] > 0.1, "row {i}: force {} at tendon length {}", force[i], tendon[i]);
+    }
+    assert!(work[..taut].iter().all(|&w| w == 0.0), "no work while slack");
+    // the force state cannot represent a slack tendon (the muscle length would follow the path)
+    let message = Scenario::preset("assignment-part1").unwrap().with_overrides(&["system.musculotendon_length=0.25", "model.force_state=true"]).unwrap_err().to_string();
+    assert!(message.contains("model.force_state = true") && message.contains("slack"), "{message}");
     // Millard: the shortest path allowed leaves the tendon slack and the fiber at its clamp
     let run = self::run("millard-isometric", &["system.musculotendon_length=0.1445"]);
     assert!(col(&run, "tendon_force").iter().all(|&f| f == 0.0));
     assert!(col(&run, "tendon_length").iter().all(|&l| l < 0.1));
-    // a slack mass system: the horizontal mass never moves
-    let run = self::run("assignment-part2", &["system.initial_musculotendon_length=0.15", "stop_norm_muscle_length=null"]);
-    assert!(col(&run, "mass_position").iter().all(|&x| x == 0.0));
+    // a slack mass system: the horizontal mass stays put until the tendon is taut
+    let run = self::run("assignment-part2", &["system.initial_musculotendon_length=0.25", "stop_norm_muscle_length=null"]);
+    let (force, position) = (col(&run, "tendon_force"), col(&run, "mass_position"));
+    let taut = force.iter().position(|&f| f > 0.0).expect("the tendon tightens");
+    assert!(taut > 1 && position[..=taut].iter().all(|&x| x == 0.0));
+    assert!(position.last().unwrap() > &0.0, "then the mass is pulled");
 }
 
 // ---- masses too heavy ------------------------------------------------------------------------

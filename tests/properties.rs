@@ -126,6 +126,7 @@ fn system(model: Value) -> impl Strategy<Value = (Value, Value)> {
     let slack = model["tendon_slack_length"].as_f64().unwrap();
     let rigid = model["rigid_tendon"].as_bool().unwrap_or(false);
     let pennation = model["pennation_angle_at_optimal"].as_f64().unwrap_or(0.0);
+    let force_state = model["force_state"].as_bool().unwrap_or(false);
     // musculotendon length: fiber length along the tendon from ~0.5 to 1.5 Lo, tendon from slack to +3 %
     let length = (0.5f64..1.5, 0.0f64..0.03).prop_map(move |(fiber, strain)| {
         let along = (fiber * lo).powi(2) - (lo * pennation.sin()).powi(2);
@@ -140,8 +141,12 @@ fn system(model: Value) -> impl Strategy<Value = (Value, Value)> {
             };
             let min_along = minimum_fiber_length(&p) * 1.01;
             if rigid { l.max(slack + min_along + 1e-6) } else { l.max(slack + 0.6 * min_along).max(0.5 * slack + min_along) }
+        } else if force_state {
+            // the force state cannot start slack (validated)
+            l.max(lo + slack)
         } else {
-            l
+            // the course muscle starts at Lo: the path must be longer (validated)
+            l.max(lo * (1.0 + 1e-6))
         }
     });
     let isometric = length.clone().prop_map(|l| json!({"type": "isometric", "musculotendon_length": l}));
@@ -161,9 +166,14 @@ fn sampling() -> impl Strategy<Value = (Option<f64>, Option<Option<f64>>)> {
 }
 
 fn scenario_value(model: Value, system: Value, integrator: Value, t_end: f64, (output_dt, stop): (Option<f64>, Option<Option<f64>>)) -> Value {
-    let mut value = json!({"model": model, "system": system, "integrator": integrator, "t_end": t_end, "max_steps": 400_000});
+    let mut value = json!({"model": model, "system": system, "integrator": integrator.clone(), "t_end": t_end, "max_steps": 400_000});
     if let Some(output_dt) = output_dt {
-        value["output_dt"] = json!(output_dt);
+        // a fixed-step run writes every k-th step, so its interval is a whole number of steps
+        let interval = match integrator["dt"].as_f64() {
+            Some(dt) => (output_dt / dt).round().max(1.0) * dt,
+            None => output_dt,
+        };
+        value["output_dt"] = json!(interval);
     }
     if let Some(stop) = stop {
         value["stop_norm_muscle_length"] = json!(stop);

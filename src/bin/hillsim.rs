@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use hillsim::curves::millard::{CurveMode, MillardCurves, CURVE_NAMES};
 use hillsim::scenario::{Scenario, PRESET_NAMES, SET_ALIASES};
+use hillsim::schema::format_number;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -105,8 +106,9 @@ fn run(cli: Cli) -> Result<String, String> {
             let curve = curves.by_name(&name).ok_or_else(|| format!("curve = \"{name}\" is not allowed: must be one of {}", CURVE_NAMES.join(", ")))?;
             let mut out = String::from("x,value,derivative\n");
             for v in x {
-                if !v.is_finite() {
-                    return Err(format!("x = {v} is not allowed: must be a finite number"));
+                // (beyond its Bézier part a curve is a line: a huge x would print an infinite value)
+                if !(v.abs() <= CURVE_ARGUMENT_LIMIT) {
+                    return Err(format!("x = {} is not allowed: must be a finite number in [-1e6, 1e6]", format_number(v)));
                 }
                 let (value, derivative) = curve.value_and_derivative(v);
                 out.push_str(&format!("{v:?},{value:?},{derivative:?}\n"));
@@ -126,6 +128,9 @@ fn run(cli: Cli) -> Result<String, String> {
         }
     }
 }
+
+/// Largest |X| `hillsim curve` takes (the curves' own domains are within [-10, 10]).
+const CURVE_ARGUMENT_LIMIT: f64 = 1e6;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -17,7 +17,7 @@ use crate::musculotendon::{EquilibriumStatus, Millard};
 use crate::output::{Column, Initialization, Run, StopReason, Summary};
 use crate::scenario::{Integrator, Model, Scenario, System};
 use crate::math::{larger, smaller};
-use crate::schema::format_number;
+use crate::schema::{format_number, round_to_digits};
 use crate::curves::bezier::AffineWarmStart;
 use muscle::{MuscleModel, MuscleSample};
 
@@ -110,8 +110,8 @@ impl Simulation {
         };
         format!(
             "the fiber reached its minimum length ({} m) with a rigid tendon at t = {} s: the musculotendon cannot shorten further, so the run stops there",
-            format_number(round_to(min, 6)),
-            format_number(round_to(t, 6))
+            format_number(round_to_digits(min, 6)),
+            format_number(round_to_digits(t, 6))
         )
     }
 
@@ -253,36 +253,27 @@ fn holding_note(muscle: &Millard, activation: f64, mass: f64, gravity: f64, eq: 
     let capacity_text = format!(
         "at the initial activation {} the muscle holds at most {} N within that range, a mass of {} kg",
         format_number(activation),
-        format_number(round_to(capacity, 4)),
-        format_number(round_to(if gravity > 0.0 { capacity / gravity } else { f64::INFINITY }, 4))
+        format_number(round_to_digits(capacity, 4)),
+        format_number(round_to_digits(if gravity > 0.0 { capacity / gravity } else { f64::INFINITY }, 4))
     );
     if eq.fiber_length > 2.0 * longest {
         Some((true, format!(
             "the muscle cannot hold the {} kg mass under g = {} m/s²: its weight {} N would stretch the fiber to {} optimal lengths, more than twice the end of the active force-length curve ({} optimal lengths); {capacity_text}. Use a lighter mass or a higher initial_activation",
             format_number(mass),
             format_number(gravity),
-            format_number(round_to(weight, 4)),
-            format_number(round_to(stretch, 4)),
-            format_number(round_to(end, 4)),
+            format_number(round_to_digits(weight, 4)),
+            format_number(round_to_digits(stretch, 4)),
+            format_number(round_to_digits(end, 4)),
         )))
     } else {
         Some((false, format!(
             "the muscle cannot lift the {} kg mass: its weight {} N stretches the fiber to {} optimal lengths, past the end of the active force-length curve ({} optimal lengths), so only the passive fiber holds it; {capacity_text}",
             format_number(mass),
-            format_number(round_to(weight, 4)),
-            format_number(round_to(stretch, 4)),
-            format_number(round_to(end, 4)),
+            format_number(round_to_digits(weight, 4)),
+            format_number(round_to_digits(stretch, 4)),
+            format_number(round_to_digits(end, 4)),
         )))
     }
-}
-
-/// `x` rounded to `digits` significant digits, for messages.
-fn round_to(x: f64, digits: i32) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
-    (x * scale).round() / scale
 }
 
 fn initial_activation(scenario: &Scenario) -> f64 {
@@ -353,6 +344,10 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
     let (mut t, mut y, mut sample) = (0.0, y0, *first);
     for n in 1..=total {
         if n > scenario.max_steps {
+            // the state reached is the run's last row, on the output grid or not
+            if recorder.last_time() < t {
+                recorder.push(sim, t, &y, &sample);
+            }
             return (StopReason::StepCap, stats);
         }
         // the last step is shortened to land on t_end
@@ -403,9 +398,13 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         if on_grid {
             until_row = stride;
         }
-        if (on_grid || n == total || below) && !recorder.push(sim, t, &y, &sample) {
-            recorder.warn(watch.non_finite_note(sim, t));
-            return (StopReason::Unstable, stats);
+        if on_grid || n == total || below {
+            if !recorder.push(sim, t, &y, &sample) {
+                recorder.warn(watch.non_finite_note(sim, t));
+                return (StopReason::Unstable, stats);
+            }
+        } else {
+            recorder.observe_between_rows(sim, t, &y, &sample);
         }
         if below {
             return (StopReason::MinMuscleLength, stats);
@@ -418,7 +417,7 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
 /// breakpoint, with rows on the uniform `output_dt` grid from the dense output.
 fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenario, y0: State, tolerance: f64, max_step: f64) -> (StopReason, StepStats) {
     let t_end = scenario.t_end;
-    let non_finite = |t: f64| format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to(t, 6)));
+    let non_finite = |t: f64| format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to_digits(t, 6)));
     let mut integrator = Dopri45::new(tolerance, max_step);
     // only the stop-length check below asks for a point twice
     sim.cache_samples = scenario.stop_norm_muscle_length.is_some();
@@ -547,7 +546,60 @@ struct Recorder {
     /// |force-balance residual| and clamp flag of each recorded row (for truncation).
     residuals: Vec<f64>,
     clamps: Vec<bool>,
+    /// Peaks of the steps between output rows (fixed steps with output_dt > dt).
+    between_rows: BetweenRows,
     warnings: Vec<String>,
+}
+
+/// The summary's peaks over the steps that write no row (a fixed-step run writing every k-th
+/// step), so that the summary does not depend on output_dt. (time, value) pairs where the
+/// summary reports when.
+#[derive(Clone, Copy, Debug)]
+struct BetweenRows {
+    tendon_force: (f64, f64),
+    muscle_force: f64,
+    muscle_power: (f64, f64),
+    muscle_velocity: f64,
+    min_muscle_length: f64,
+    mass_power: f64,
+    mass_velocity: f64,
+    residual: f64,
+}
+
+impl Default for BetweenRows {
+    fn default() -> Self {
+        let low = f64::NEG_INFINITY;
+        BetweenRows {
+            tendon_force: (0.0, low),
+            muscle_force: low,
+            muscle_power: (0.0, low),
+            muscle_velocity: low,
+            min_muscle_length: f64::INFINITY,
+            mass_power: low,
+            mass_velocity: low,
+            residual: 0.0,
+        }
+    }
+}
+
+impl BetweenRows {
+    fn observe(&mut self, t: f64, s: &MuscleSample, mass_velocity: Option<f64>) {
+        if s.tendon_force > self.tendon_force.1 {
+            self.tendon_force = (t, s.tendon_force);
+        }
+        let power = s.muscle_force * s.muscle_velocity;
+        if power > self.muscle_power.1 {
+            self.muscle_power = (t, power);
+        }
+        self.muscle_force = larger(s.muscle_force, self.muscle_force);
+        self.muscle_velocity = larger(s.muscle_velocity, self.muscle_velocity);
+        self.min_muscle_length = smaller(s.muscle_length, self.min_muscle_length);
+        if let Some(v) = mass_velocity {
+            self.mass_power = larger(s.tendon_force * v, self.mass_power);
+            self.mass_velocity = larger(v, self.mass_velocity);
+        }
+        self.residual = larger(s.residual.abs(), self.residual);
+    }
 }
 
 impl Recorder {
@@ -593,6 +645,7 @@ impl Recorder {
             initial_length: l_mt0,
             residuals: Vec::with_capacity(capacity),
             clamps: Vec::with_capacity(capacity),
+            between_rows: BetweenRows::default(),
             warnings: Vec::new(),
         }
     }
@@ -609,6 +662,13 @@ impl Recorder {
         self.rows = time.iter().position(|&time| time > t).unwrap_or(self.rows).max(1);
         self.residuals.truncate(self.rows);
         self.clamps.truncate(self.rows);
+    }
+
+    /// A step that writes no row: only its peaks are kept (non-finite values are the stability
+    /// watch's and the next row's business).
+    fn observe_between_rows(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) {
+        let mass_velocity = self.has_mass.then(|| -sim.path(y).1);
+        self.between_rows.observe(t, s, mass_velocity);
     }
 
     fn last_time(&self) -> f64 {
@@ -769,15 +829,37 @@ impl Recorder {
         let mass_velocity = get(Column::MassVelocity);
         let mass_position = get(Column::MassPosition);
 
-        let (peak_force_index, peak_tendon_force) = argmax(tendon_force);
-        let (peak_power_index, peak_muscle_power) = argmax(power);
-        let peak_mass_power = mass_power.as_ref().map(|p| argmax(p).1);
+        // the rows' peaks, and those of the steps between rows where they are larger
+        let between = self.between_rows;
+        let at_peak = |(index, value): (usize, f64), (t, between): (f64, f64)| {
+            if between > value { (t, between) } else { (time.get(index).copied().unwrap_or(0.0), value) }
+        };
+        let (time_of_peak_force, peak_tendon_force) = at_peak(argmax(tendon_force), between.tendon_force);
+        let (time_of_peak_muscle_power, peak_muscle_power) = at_peak(argmax(power), between.muscle_power);
+        let peak_mass_power = mass_power.as_ref().map(|p| larger(argmax(p).1, between.mass_power));
         let lo = self.optimal_length;
         let f0 = self.max_isometric_force;
 
         let clamped = self.clamps.iter().filter(|&&c| c).count();
         if clamped > 0 {
             self.warn(format!("the fiber reached its minimum length in {clamped} samples and was held there"));
+        }
+        // dense output between the adaptive steps is not watched: say when the rows are sparse
+        if let (Integrator::Dopri45 { .. }, Some(interval)) = (scenario.integrator, scenario.output_dt) {
+            if interval > COARSE_ADAPTIVE_OUTPUT_DT && time.len() > 1 {
+                self.warn(format!(
+                    "the summary's peaks and t90 are taken over the output rows, every {} s here; a smaller output_dt (e.g. 0.0005 s) resolves them better",
+                    format_number(interval)
+                ));
+            }
+        }
+        if let MuscleModel::Course(p) = &sim.muscle {
+            if let Some(t) = p.force_state.then(|| time_it_went_slack(time, tendon_force)).flatten() {
+                self.warn(format!(
+                    "the tendon went slack at t = {} s: the force-state formulation cannot represent a slack tendon (its muscle length then follows the path); use the length state (model.force_state = false)",
+                    format_number(round_to_digits(t, 6))
+                ));
+            }
         }
         if let Initialization::Equilibrium(eq) = init {
             if eq.status == EquilibriumStatus::AtFiberLengthBound {
@@ -792,38 +874,39 @@ impl Recorder {
                 self.warn(format!(
                     "the muscle cannot lift the {} kg mass: its weight {} N exceeds the maximum isometric force {} N, so the mass falls{}",
                     format_number(mass),
-                    format_number(round_to(weight, 4)),
+                    format_number(round_to_digits(weight, 4)),
                     format_number(f0),
-                    if falls { format!(" ({} m by the end)", format_number(round_to(-position.last().copied().unwrap_or(0.0), 3))) } else { String::new() }
+                    if falls { format!(" ({} m by the end)", format_number(round_to_digits(-position.last().copied().unwrap_or(0.0), 3))) } else { String::new() }
                 ));
             } else if gravity > 0.0 && falls && peak_tendon_force < weight {
                 self.warn(format!("the muscle cannot lift the {mass} kg mass: peak tendon force {peak_tendon_force:.3} N is below its weight {weight:.3} N"));
             }
         }
 
+        let peak_muscle_velocity = larger(velocity.iter().copied().fold(f64::NEG_INFINITY, larger), between.muscle_velocity);
         let summary = Summary {
             stop_reason: stop,
             stop_reason_text: stop.describe(),
             stop_time: time.last().copied().unwrap_or(0.0),
             rows: time.len(),
-            peak_muscle_force: muscle_force.iter().copied().fold(0.0, larger),
+            peak_muscle_force: larger(muscle_force.iter().copied().fold(0.0, larger), between.muscle_force),
             peak_tendon_force,
-            time_of_peak_force: time.get(peak_force_index).copied().unwrap_or(0.0),
-            time_to_90_percent_force: first_crossing(time, tendon_force, 0.9 * peak_tendon_force),
+            time_of_peak_force,
+            time_to_90_percent_force: time_to_90_percent_of_the_rise(time, tendon_force, peak_tendon_force),
             peak_muscle_power,
-            time_of_peak_muscle_power: time.get(peak_power_index).copied().unwrap_or(0.0),
+            time_of_peak_muscle_power,
             norm_peak_muscle_power: peak_muscle_power / (f0 * lo),
             muscle_work: work.last().copied().unwrap_or(0.0),
-            peak_muscle_velocity: velocity.iter().copied().fold(f64::NEG_INFINITY, larger),
-            norm_peak_muscle_velocity: velocity.iter().copied().fold(f64::NEG_INFINITY, larger) / lo,
-            min_muscle_length: length.iter().copied().fold(f64::INFINITY, smaller),
+            peak_muscle_velocity,
+            norm_peak_muscle_velocity: peak_muscle_velocity / lo,
+            min_muscle_length: smaller(length.iter().copied().fold(f64::INFINITY, smaller), between.min_muscle_length),
             final_muscle_length: length.last().copied().unwrap_or(0.0),
             final_tendon_force: tendon_force.last().copied().unwrap_or(0.0),
             peak_mass_power,
             power_amplification: peak_mass_power.map(|p| if peak_muscle_power > 0.0 { p / peak_muscle_power } else { 0.0 }),
-            peak_mass_velocity: mass_velocity.map(|v| argmax(v).1),
+            peak_mass_velocity: mass_velocity.map(|v| larger(argmax(v).1, between.mass_velocity)),
             final_mass_position: mass_position.and_then(|p| p.last().copied()),
-            max_force_residual: self.residuals.iter().copied().fold(0.0, larger),
+            max_force_residual: larger(self.residuals.iter().copied().fold(0.0, larger), between.residual),
             velocity_solver_iterations: sim.solver_iterations,
             velocity_solver_max_iterations: sim.solver_max_iterations,
             clamped_samples: clamped,
@@ -836,10 +919,32 @@ impl Recorder {
     }
 }
 
+/// An adaptive run's output interval above which its summary warns that its peaks are taken
+/// over sparse rows [s].
+const COARSE_ADAPTIVE_OUTPUT_DT: f64 = 0.005;
+
+/// The first time the tendon force returns to zero after it was positive.
+fn time_it_went_slack(time: &[f64], tendon_force: &[f64]) -> Option<f64> {
+    let loaded = tendon_force.iter().position(|&f| f > 0.0)?;
+    let slack = tendon_force[loaded..].iter().position(|&f| f <= 0.0)?;
+    time.get(loaded + slack).copied()
+}
+
 /// (index, value) of the largest finite entry.
 fn argmax(values: &[f64]) -> (usize, f64) {
     let best = values.iter().copied().enumerate().fold((0, f64::NEG_INFINITY), |best, (i, v)| if v > best.1 { (i, v) } else { best });
     if best.1.is_finite() { best } else { (0, 0.0) }
+}
+
+/// First time the tendon force covers 90 % of its rise from the starting force to its peak (a
+/// suspended mass starts loaded with its weight: 90 % of the peak itself would be met at t = 0).
+/// None when the force never rises above its start.
+fn time_to_90_percent_of_the_rise(time: &[f64], tendon_force: &[f64], peak: f64) -> Option<f64> {
+    let start = *tendon_force.first()?;
+    if !(peak > start) {
+        return None;
+    }
+    first_crossing(time, tendon_force, start + 0.9 * (peak - start))
 }
 
 /// First time `values` reaches `level`, linearly interpolated between samples.
@@ -984,13 +1089,13 @@ impl StabilityWatch {
         };
         let limit = if self.euler { 2.0 } else { 2.785 };
         let (scale, suggested) = if rho.is_finite() && rho * self.dt > 0.5 * limit {
-            (format!(" (its fastest time scale is about {} s)", format_number(round_to(1.0 / rho, 2))), round_down(0.5 * limit / rho))
+            (format!(" (its fastest time scale is about {} s)", format_number(round_to_digits(1.0 / rho, 2))), round_down(0.5 * limit / rho))
         } else {
             (String::new(), round_down(0.1 * self.dt))
         };
         format!(
             "{what} at t = {} s: {} is unstable with dt = {} s for this system{scale}; use dt ≤ {} s or the dopri45 integrator",
-            format_number(round_to(t, 6)),
+            format_number(round_to_digits(t, 6)),
             self.method(),
             format_number(self.dt),
             format_number(suggested.min(round_down(0.5 * self.dt)))
@@ -1098,8 +1203,8 @@ impl Recorder {
         };
         Some(format!(
             "the results are inaccurate: the energy balance (muscle work = Δ tendon energy + kinetic + potential energy) is off by {} % of the energy exchanged at t = {} s; {advice}",
-            format_number(round_to(100.0 * relative, 2)),
-            format_number(round_to(at, 4))
+            format_number(round_to_digits(100.0 * relative, 2)),
+            format_number(round_to_digits(at, 4))
         ))
     }
 }

@@ -5,6 +5,8 @@
 // Screenshots go to tests/e2e/screenshots/ (gitignored).
 //
 //   node tests/e2e/run.mjs            (after `make build`)
+//   HILLSIM_E2E_NO_BUILD=1 node tests/e2e/run.mjs   (test www/pkg and target/release/hillsim as they
+//                                                    are: no `make build`, no `cargo build`)
 
 import fs from 'node:fs';
 import os from 'node:os';
@@ -21,6 +23,8 @@ const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
   '--disable-sync', '--no-first-run', '--disable-quic'];
 const started = Date.now();
+// set when someone else owns the build (e.g. src/ is being edited): test the artefacts as they are
+const NO_BUILD = Boolean(process.env.HILLSIM_E2E_NO_BUILD);
 
 // ---- reporting -------------------------------------------------------------------------------
 
@@ -62,6 +66,7 @@ function newestSource() {
 /** The page and the CLI must come from the same sources, or their numbers differ. */
 function ensureFreshWasm() {
   const wasm = path.join(ROOT, 'www', 'pkg', 'hillsim_bg.wasm');
+  if (NO_BUILD) return;
   if (fs.existsSync(wasm) && fs.statSync(wasm).mtimeMs >= newestSource()) return;
   console.log('note: www/pkg is older than src/: running `make build`');
   try {
@@ -74,6 +79,10 @@ ensureFreshWasm();
 
 function cliBinary() {
   const bin = path.join(ROOT, 'target', 'release', 'hillsim');
+  if (NO_BUILD) {
+    if (!fs.existsSync(bin)) throw new Error(`${bin} is missing (HILLSIM_E2E_NO_BUILD is set)`);
+    return bin;
+  }
   try {
     // cheap when up to date; keeps the CLI in step with the wasm built from the same sources
     execFileSync('cargo', ['build', '--release', '-q', '--bin', 'hillsim'], { cwd: ROOT, stdio: ['ignore', 'ignore', 'pipe'] });
