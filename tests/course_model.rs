@@ -256,3 +256,17 @@ fn t90_of_a_hanging_mass_is_the_time_to_cover_90_percent_of_the_rise_from_its_we
     let i = time.iter().position(|&t| t >= t90).unwrap();
     assert!(force[i - 1] < level && force[i] >= level, "t90 = {t90} s brackets the level {level} N");
 }
+
+#[test]
+fn the_force_state_muscle_shortens_at_the_velocity_it_reports() {
+    // L = l_MT − l_slack − F/K and dF/dt = K·(dl_MT/dt + v) give dL/dt = −v: under forward Euler
+    // on a fixed path, L(t + Δt) − L(t) = −v(t)·Δt to round-off, while the tendon is taut
+    let run = part("assignment-part1", &["model.force_state=true"]);
+    assert!(run.summary.warnings.is_empty(), "{:?}", run.summary.warnings);
+    let (length, velocity) = (col(&run, "muscle_length"), col(&run, "muscle_velocity"));
+    let scale = velocity.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    for i in 0..length.len() - 1 {
+        let rate = -(length[i + 1] - length[i]) / 0.001;
+        assert!((rate - velocity[i]).abs() <= 1e-9 * scale, "row {i}: −ΔL/Δt = {rate}, v = {}", velocity[i]);
+    }
+}
