@@ -302,9 +302,18 @@ impl Scenario {
             Integrator::Dopri45 { .. } => self.t_end / self.output_dt.unwrap_or(DEFAULT_ADAPTIVE_OUTPUT_DT),
         };
         if rows > MAX_OUTPUT_ROWS as f64 {
-            let (value, unit) = self.output_dt.map_or(("null".to_string(), ""), |o| (format_number(o), "s"));
             let at_least = format_number(self.t_end / MAX_OUTPUT_ROWS as f64);
-            return Err(too_many("output_dt", value, unit, rows, "output rows", MAX_OUTPUT_ROWS, format!("set output_dt to at least {at_least} s or use a shorter t_end")));
+            return Err(match (self.output_dt, self.integrator) {
+                // a row every fixed step: the step is what the user chose (the page has no output_dt)
+                (None, Integrator::Euler { dt } | Integrator::Rk4 { dt }) => too_many(
+                    "integrator.dt", format_number(dt), "s", rows, "output rows (one a step)", MAX_OUTPUT_ROWS,
+                    format!("use a dt of at least {at_least} s, a shorter t_end, or an output_dt of at least {at_least} s (a row every k-th step)"),
+                ),
+                _ => {
+                    let (value, unit) = self.output_dt.map_or(("null".to_string(), ""), |o| (format_number(o), "s"));
+                    too_many("output_dt", value, unit, rows, "output rows", MAX_OUTPUT_ROWS, format!("set output_dt to at least {at_least} s or use a shorter t_end"))
+                }
+            });
         }
         Ok(())
     }

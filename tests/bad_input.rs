@@ -164,7 +164,7 @@ fn cases() -> Vec<Case> {
         Case { name: "5e11 output rows", input: Input::Set("millard-isometric", &["output_dt=1e-12"]), expect: &["output_dt = 1e-12 s", "t_end = 0.5 s would need 5e11 output rows; at most 1e6 are allowed", "set output_dt to at least 5e-7 s"] },
         Case { name: "dopri45 output over 1e4 s", input: Input::Set("millard-isometric", &["t_end=10000"]), expect: &["output_dt = 0.0005 s", "2e7 output rows; at most 1e6 are allowed", "at least 0.01 s"] },
         Case { name: "dopri45 default output over 1e4 s", input: Input::Set("millard-isometric", &["t_end=10000", "output_dt=null"]), expect: &["output_dt = null", "2e7 output rows; at most 1e6 are allowed", "at least 0.01 s"] },
-        Case { name: "every Euler step of 1e7", input: Input::Set("assignment-part1", &["dt=1e-7"]), expect: &["output_dt = null", "1e7 output rows; at most 1e6", "at least 1e-6 s"] },
+        Case { name: "every Euler step of 1e7", input: Input::Set("assignment-part1", &["dt=1e-7"]), expect: &["integrator.dt = 1e-7 s", "1e7 output rows (one a step); at most 1e6", "a dt of at least 1e-6 s"] },
         Case { name: "t_end 1e5 s", input: Input::Set("assignment-part1", &["t_end=1e5"]), expect: &["t_end = 100000 s", "(0, 10000] s"] },
         Case { name: "max_steps above the cap", input: course_with(j!({"max_steps": 1e8})), expect: &["max_steps = 1e8", "whole number in [1, 1e7]"] },
         // ---- malformed JSON ----

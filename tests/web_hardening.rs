@@ -157,7 +157,7 @@ fn cases() -> Vec<(&'static str, JsValue, &'static [&'static str])> {
         ("1e8 steps", modified("assignment-part1", vec![("integrator.dt", to(1e-7)), ("t_end", to(10.0))]), &["integrator.dt = 1e-7 s", "1e8 steps; at most 1e7"]),
         ("5e11 output rows", modified("millard-isometric", vec![("output_dt", to(1e-12))]), &["output_dt = 1e-12 s", "5e11 output rows; at most 1e6"]),
         ("output_dt between steps", modified("assignment-part1", vec![("output_dt", to(0.0015))]), &["output_dt = 0.0015 s", "whole multiple of integrator.dt = 0.001 s"]),
-        ("1e7 rows of every step", modified("assignment-part1", vec![("integrator.dt", to(1e-7))]), &["output_dt = null", "1e7 output rows; at most 1e6", "at least 1e-6 s"]),
+        ("1e7 rows of every step", modified("assignment-part1", vec![("integrator.dt", to(1e-7))]), &["integrator.dt = 1e-7 s", "1e7 output rows (one a step); at most 1e6", "a dt of at least 1e-6 s"]),
         ("t_end 1e5 s", modified("millard-isometric", vec![("t_end", to(1e5))]), &["t_end = 100000 s", "(0, 10000] s"]),
         ("max_steps 1e9", modified("assignment-part1", vec![("max_steps", to(1e9))]), &["max_steps = 1e9", "whole number in [1, 1e7]"]),
         // malformed and oversized JSON text
