@@ -82,12 +82,13 @@ fn invalid_input_throws_an_error_naming_field_value_unit_and_range() {
 
 #[wasm_bindgen_test]
 fn millard_isometric_matches_opensim_steady_force() {
-    // OpenSim 4.6 tight run: steady tendon force 19.995531 N, t90 = 43.05 ms (β = 0.1)
+    // OpenSim 4.6 tight run: steady tendon force 19.995531 N; 90 % of the rise from its 0.2 N
+    // start, interpolated on its 0.5 ms samples, at 43.25 ms (β = 0.1)
     let run = wasm::simulate(&preset("millard-isometric")).map_err(JsValue::from).unwrap();
     let force = column(&run, "tendon_force");
     assert!((force.last().unwrap() - 19.995531444973146).abs() < 2e-3);
     let t90 = get(&get(&run, "summary"), "time_to_90_percent_force").as_f64().unwrap();
-    assert!((t90 - 0.04305).abs() < 1e-4, "t90 = {t90}");
+    assert!((t90 - 0.04325).abs() < 1e-4, "t90 = {t90}");
 }
 
 #[wasm_bindgen_test]

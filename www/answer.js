@@ -1,8 +1,10 @@
 // "How does the series elasticity help the muscle generate power?" — a plain-language
 // answer written from the numbers of the runs on screen. Each claim is only made when the
-// numbers support it, so the text stays true whatever the sliders say.
+// numbers support it, so the text stays true whatever the sliders say. Runs the core flags
+// as unstable or unable to lift their mass are named and left out: no conclusion rests on them.
 
 import { fmt } from './format.js';
+import { runProblem, amplification } from './validity.js';
 
 const W = (x) => `${fmt(x)} W`;
 const J = (x) => `${fmt(x)} J`;
@@ -12,9 +14,47 @@ const K = (r) => {
   return r.scenario.model.type === 'course' ? `K_SE = ${fmt(r.stiffness)} N/m` : `tendon stiffness ≈ ${fmt(r.stiffness)} N/m`;
 };
 
+const X = (ratio) => `${fmt(ratio)} ×`;
+
+// why a flagged case is left out, for one case or several
+const LEFT_OUT = {
+  unstable: (one) => `the core flags ${one ? 'it' : 'them'} as numerically unstable`,
+  'cannot-lift': () => 'the core warns', // its warning says the muscle cannot lift the mass
+};
+const WHAT_IT_MEANS = {
+  unstable: 'Such numbers are an artefact of the integrator, not physics; a smaller Δt or the adaptive integrator (Numerics) gives a valid run.',
+  'cannot-lift': 'A mass the muscle cannot lift is moved by gravity (or hangs on passive tissue), not launched by the muscle, so its power says nothing about the tendon; a lighter mass (Load) or a larger F0max (Muscle) gives a valid run.',
+};
+
+/** One paragraph per problem: the cases it rules out, the core's words, and what to change. */
+function exclusionNotes(flagged) {
+  const groups = new Map(); // cases with the same warning share a paragraph
+  for (const { run, problem } of flagged) {
+    const key = `${problem.kind}|${problem.warning}`;
+    if (!groups.has(key)) groups.set(key, { problem, runs: [] });
+    groups.get(key).runs.push(run);
+  }
+  return [...groups.values()].map(({ problem, runs }) => {
+    const one = runs.length === 1;
+    const who = one ? `Case ${runs[0].letter} (${K(runs[0])}) is` : `Cases ${runs.map((r) => r.letter).join(' and ')} are`;
+    return `${who} left out of this answer because ${LEFT_OUT[problem.kind](one)}: "${problem.warning}". ${WHAT_IT_MEANS[problem.kind]}`;
+  });
+}
+
 /** Paragraphs (strings) answering the question for the current (non-pinned) runs. */
 export function composeAnswer(runs) {
   if (!runs.length) return [];
+  const checked = runs.map((run) => ({ run, problem: runProblem(run.summary) }));
+  const valid = checked.filter((c) => !c.problem).map((c) => c.run);
+  const notes = exclusionNotes(checked.filter((c) => c.problem));
+  if (!valid.length) {
+    return [...notes, 'No conclusion can be drawn from the runs on screen: none of them is a valid case. Change the settings named above.'];
+  }
+  return [...notes, ...answerFrom(valid, notes.length > 0)];
+}
+
+/** The answer from valid runs only; `someLeftOut` changes the advice when one run remains. */
+function answerFrom(runs, someLeftOut) {
   const sorted = [...runs].sort((a, b) => a.stiffness - b.stiffness);
   const soft = sorted[0];
   const stiff = sorted[sorted.length - 1];
@@ -37,20 +77,26 @@ export function composeAnswer(runs) {
     return out;
   }
 
-  const amplifies = s.power_amplification > 1;
-  out.push(`In case ${soft.letter} (${K(soft)}) the muscle's peak power is ${W(s.peak_muscle_power)}, and the mass receives up to ${W(s.peak_mass_power)}: ${fmt(s.power_amplification)} × the muscle's peak.`);
-  if (amplifies) {
+  const ampSoft = amplification(s);
+  out.push(`In case ${soft.letter} (${K(soft)}) the muscle's peak power is ${W(s.peak_muscle_power)}, and the mass receives up to ${W(s.peak_mass_power)}${
+    ampSoft == null ? '.' : `: ${X(ampSoft)} the muscle's peak.`}`);
+  if (ampSoft == null) {
+    out.push('With no muscle power there is no ratio to give, and nothing for the tendon to amplify.');
+  } else if (ampSoft > 1) {
     out.push(`The mass can only get more power than the muscle makes at any instant because the tendon adds power of its own: while force builds, the muscle stretches the tendon and stores up to ${J(soft.derived.peakTendonEnergy)} in it; later the tendon recoils and returns that energy at up to ${W(soft.derived.peakTendonPower)} while the muscle keeps pulling. The tendon works like a catapult: it takes the muscle's work slowly and releases it quickly.`);
   } else {
     out.push(`Here the mass gets no more than the muscle's own peak power, so in this case the tendon does not amplify power (it stores at most ${J(soft.derived.peakTendonEnergy)}).`);
   }
   if (two) {
     const t = stiff.summary;
-    out.push(`With the stiffer tendon (case ${stiff.letter}, ${K(stiff)}) the tendon stores at most ${J(stiff.derived.peakTendonEnergy)}, and the mass receives up to ${W(t.peak_mass_power)}, ${fmt(t.power_amplification)} × the muscle's peak of ${W(t.peak_muscle_power)}.`);
-    if (s.power_amplification > t.power_amplification && soft.derived.peakTendonEnergy > stiff.derived.peakTendonEnergy) {
-      out.push(`So in these runs more series elasticity means more stored energy and more power amplification (${fmt(s.power_amplification)} × against ${fmt(t.power_amplification)} ×).`);
-    } else if (s.power_amplification < t.power_amplification) {
-      out.push(`In these runs the stiffer tendon amplifies more (${fmt(t.power_amplification)} × against ${fmt(s.power_amplification)} ×): with these settings extra compliance does not help. Try a lighter or heavier mass, or another τ.`);
+    const ampStiff = amplification(t);
+    out.push(`With the stiffer tendon (case ${stiff.letter}, ${K(stiff)}) the tendon stores at most ${J(stiff.derived.peakTendonEnergy)}, and the mass receives up to ${W(t.peak_mass_power)}${
+      ampStiff == null ? ', with no muscle power to compare it with.' : `, ${X(ampStiff)} the muscle's peak of ${W(t.peak_muscle_power)}.`}`);
+    const both = ampSoft != null && ampStiff != null;
+    if (both && ampSoft > ampStiff && soft.derived.peakTendonEnergy > stiff.derived.peakTendonEnergy) {
+      out.push(`So in these runs more series elasticity means more stored energy and more power amplification (${X(ampSoft)} against ${X(ampStiff)}).`);
+    } else if (both && ampSoft < ampStiff) {
+      out.push(`In these runs the stiffer tendon amplifies more (${X(ampStiff)} against ${X(ampSoft)}): with these settings extra compliance does not help. Try a lighter or heavier mass, or another τ.`);
     }
     if (s.peak_mass_power > t.peak_mass_power) {
       out.push(`The mass also gets more peak power with the compliant tendon (${W(s.peak_mass_power)} against ${W(t.peak_mass_power)}).`);
@@ -61,7 +107,9 @@ export function composeAnswer(runs) {
       out.push(`The price of compliance is a slower force rise: t90 = ${S(s.time_to_90_percent_force)} against ${S(t.time_to_90_percent_force)}.`);
     }
   } else {
-    out.push('Add a second case with another stiffness to compare.');
+    out.push(someLeftOut
+      ? 'No other valid case is on screen to compare with.'
+      : 'Add a second case with another stiffness to compare.');
   }
   return out;
 }

@@ -6,8 +6,9 @@ import { h, clear, uniqueId } from './dom.js';
 import { fmt } from './format.js';
 import {
   PRESETS, DEFAULT_PRESET, MAX_CASES, CASE_LETTERS, clone, defaultState, presetCases, withModel, withSystem,
-  stiffnessOf, setStiffness, isCourse, isMillard, encodeHash, decodeHash,
+  stiffnessOf, setStiffness, isCourse, isMillard, hasMass, encodeHash, decodeHash, loadPreset, presetLabel, unknownPresetMessage,
 } from './state.js';
+import { allowedRange, badTextMessage, messageForControl } from './messages.js';
 import { PARAMS, CASE_PARAMS, setExcitationType } from './params.js';
 import { createSlider, createSelect, createCheckbox } from './controls.js';
 import { Chart, alignRuns, CASE_COLORS, DASH, fade, INK } from './charts.js';
@@ -46,6 +47,7 @@ export class App {
     this.pointerInChart = false;
     this.errorControls = new Set();
     this.lastGravity = 9.81;
+    this.massBySystem = {}; // the last mass used with each load, so switching back restores it
     this.hashTimer = 0;
     this.lastHash = '';
 
@@ -56,7 +58,12 @@ export class App {
       if (decoded.error) banner = decoded.error;
       state = decoded.state;
     }
-    const preset = PRESETS.some((p) => p.name === options.preset) ? options.preset : DEFAULT_PRESET;
+    const known = PRESETS.some((p) => p.name === options.preset);
+    const preset = known ? options.preset : DEFAULT_PRESET;
+    if (options.preset && !known) {
+      // a mistyped ?preset= must not pass for the default one
+      banner = [unknownPresetMessage(options.preset, state ? '' : preset), banner].filter(Boolean).join(' ');
+    }
     this.state = state ?? defaultState(core, preset);
 
     this.buildDom();
@@ -78,6 +85,8 @@ export class App {
       this.runs = this.simulateCases(this.state.cases);
     }
     this.state.cases = this.runs.map((r) => r.scenario);
+    this.clearControlErrors();
+    this.massBySystem = {};
     try {
       this.pinRuns = this.state.pins.map((s, i) => this.makeRun(this.core.simulate(s), i, true));
     } catch {
@@ -96,7 +105,7 @@ export class App {
       return;
     }
     this.installState(decoded.state);
-    this.render({ sweep: true });
+    this.render({ sweep: true, resetControls: true });
   }
 
   // ---- runs ------------------------------------------------------------------------------
@@ -163,11 +172,14 @@ export class App {
     const source = changes[changes.length - 1];
     const target = source.control ?? this.bannerTarget;
     if (error) {
-      // keep the last valid run on screen; say what is wrong next to the control
+      // keep the last valid run on screen; say what is wrong next to the control, in its units
       const prefix = cases.length > 1 && error.caseIndex > 0 && source.caseIndex == null ? `Case ${CASE_LETTERS[error.caseIndex]}: ` : '';
-      target.setError(prefix + error.message);
+      const message = source.control?.def ? messageForControl(source.control.def, error.message) : error.message;
+      target.setError(prefix + message);
       if (source.control) this.errorControls.add(source.control);
     } else {
+      const resetControls = changes.some((c) => c.resetsControls);
+      if (resetControls) this.clearControlErrors();
       for (const c of changes) {
         if (c.control) { c.control.setError(null); this.errorControls.delete(c.control); }
         c.after?.();
@@ -175,7 +187,7 @@ export class App {
       this.bannerTarget.setError(null);
       this.runs = runs;
       this.state.cases = runs.map((r) => r.scenario);
-      this.render({ sweep: changes.some((c) => c.caseIndex == null) });
+      this.render({ sweep: changes.some((c) => c.caseIndex == null), resetControls });
     }
     performance.mark('hillsim:update-end');
     performance.measure('hillsim:update', 'hillsim:update-start', 'hillsim:update-end');
@@ -207,6 +219,26 @@ export class App {
     this.buildMain(main);
   }
 
+  /** A preset, model or system switch replaces the values: no message about old text may stay. */
+  clearControlErrors() {
+    for (const ctl of this.errorControls) ctl.setError(null);
+    this.errorControls.clear();
+    for (const { ctl } of this.sliders ?? []) ctl.setHint(null);
+  }
+
+  /** What a slider does with typed text that is not a number, and with a revert (Escape, empty box). */
+  textHandlers(getControl, def, caseIndex = 0) {
+    return {
+      onBadText: (problem, text) => {
+        const scenario = clone(this.state.cases[caseIndex] ?? this.state.cases[0]);
+        const ctl = getControl();
+        ctl.setError(badTextMessage(def, text, problem, allowedRange(this.core, def, scenario)));
+        this.errorControls.add(ctl);
+      },
+      onRevert: () => this.errorControls.delete(getControl()),
+    };
+  }
+
   showBanner(message) {
     this.banner.textContent = message || '';
     this.banner.hidden = !message;
@@ -235,18 +267,19 @@ export class App {
     const scen = this.group(side, 'Scenario', 'hs-scenario');
     this.presetSelect = createSelect('Preset', [...PRESETS.map((p) => ({ value: p.name, label: p.label })), { value: '', label: 'Custom' }], (name) => {
       if (!name) return;
-      this.request({ control: this.presetSelect, structural: true, apply: () => presetCases(this.core, name), after: () => { this.state.preset = name; } });
+      this.request({
+        control: this.presetSelect, structural: true, resetsControls: true, apply: () => presetCases(this.core, name),
+        after: () => { this.state.preset = name; this.massBySystem = {}; },
+      });
     });
     this.modelSelect = createSelect('Model', [{ value: 'course', label: 'Course Hill model' }, { value: 'millard', label: 'Millard 2013 (OpenSim)' }], (type) => {
-      this.request({ control: this.modelSelect, structural: true, apply: (cases) => cases.map((s) => withModel(this.core, s, type)), after: () => { this.state.preset = ''; } });
+      this.request({ control: this.modelSelect, structural: true, resetsControls: true, apply: (cases) => cases.map((s) => withModel(this.core, s, type)), after: () => { this.state.preset = ''; } });
     });
     this.systemSelect = createSelect('System', [
       { value: 'isometric', label: 'Isometric (both ends fixed)' },
       { value: 'mass', label: 'Horizontal mass' },
       { value: 'suspended', label: 'Suspended mass' },
-    ], (type) => {
-      this.request({ control: this.systemSelect, structural: true, apply: (cases) => cases.map((s) => withSystem(s, type)), after: () => { this.state.preset = ''; } });
-    });
+    ], (type) => this.switchSystem(type));
     scen.append(this.presetSelect.el, this.modelSelect.el, this.systemSelect.el);
 
     // compared cases
@@ -280,7 +313,8 @@ export class App {
     groups.Load.append(this.isometricNote, this.gravityCheck.el);
     for (const def of PARAMS) {
       if (!groups[def.group]) continue;
-      const ctl = createSlider(def, (v) => this.request({ control: ctl, apply: (cases) => { cases.forEach((s) => def.set(s, v)); return cases; } }));
+      const ctl = createSlider(def, (v) => this.request({ control: ctl, apply: (cases) => { cases.forEach((s) => def.set(s, v)); return cases; } }),
+        this.textHandlers(() => ctl, def));
       this.sliders.push({ def, ctl });
       groups[def.group].append(ctl.el);
     }
@@ -385,6 +419,30 @@ export class App {
     }
   }
 
+  /**
+   * Switch every case to another load. Each load keeps its own mass: one never used yet starts
+   * with its preset's mass, which the muscle can lift (the horizontal track's 5 kg is too heavy
+   * to hang from the course muscle), and a note under the mass says so.
+   */
+  switchSystem(type) {
+    const s0 = this.state.cases[0];
+    if (hasMass(s0)) this.massBySystem[s0.system.type] = s0.system.mass;
+    const remembered = this.massBySystem[type];
+    const preset = loadPreset(type, s0.model.type);
+    const mass = remembered ?? (preset ? this.core.presetScenario(preset).system.mass : undefined);
+    const left = hasMass(s0) ? ` The ${s0.system.type === 'mass' ? 'horizontal' : 'suspended'} mass keeps its ${fmt(s0.system.mass)} kg.` : '';
+    this.request({
+      control: this.systemSelect, structural: true, resetsControls: true,
+      apply: (cases) => cases.map((s) => withSystem(s, type, mass)),
+      after: () => {
+        this.state.preset = '';
+        if (remembered == null && mass != null) {
+          this.sliders.find((x) => x.def.id === 'mass')?.ctl.setHint(`${fmt(mass)} kg, as in the preset “${presetLabel(preset)}”.${left}`);
+        }
+      },
+    });
+  }
+
   // ---- cases -----------------------------------------------------------------------------
 
   rebuildCaseRows() {
@@ -406,7 +464,8 @@ export class App {
       let ctl = null;
       if (base) {
         const def = { ...base, context: `case ${letter}` };
-        ctl = createSlider(def, (v) => this.request({ control: ctl, caseIndex: i, apply: (all) => { def.set(all[i], v); return all; } }));
+        ctl = createSlider(def, (v) => this.request({ control: ctl, caseIndex: i, apply: (all) => { def.set(all[i], v); return all; } }),
+          this.textHandlers(() => ctl, def, i));
       }
       const row = h('div', { class: 'hs-case', dataset: { case: letter }, style: { borderLeftColor: CASE_COLORS[i] } }, head, ctl ? ctl.el : h('p', { class: 'hs-note', text: 'Rigid tendon: no stiffness to set.' }));
       this.caseBox.append(row);
@@ -449,8 +508,9 @@ export class App {
 
   // ---- rendering ---------------------------------------------------------------------------
 
-  render({ sweep }) {
-    this.syncControls();
+  /** Show the runs. `resetControls`: every box shows the value in use, even the one being typed in. */
+  render({ sweep, resetControls = false }) {
+    this.syncControls({ keepNumber: !resetControls });
     this.updateTimeCharts();
     this.updateCurves();
     renderResults(this.resultsBox, [...this.runs, ...this.pinRuns]);
@@ -471,7 +531,7 @@ export class App {
     this.scheduleHash();
   }
 
-  syncControls() {
+  syncControls({ keepNumber }) {
     const s0 = this.state.cases[0];
     this.rebuildCaseRows();
     this.presetSelect.set(this.state.preset || '');
@@ -481,7 +541,7 @@ export class App {
     for (const { def, ctl } of this.sliders) {
       const visible = def.when(s0);
       ctl.setVisible(visible);
-      if (visible && !this.errorControls.has(ctl)) ctl.set(def.get(s0), { keepNumber: true });
+      if (visible && !this.errorControls.has(ctl)) ctl.set(def.get(s0), { keepNumber });
     }
     const suspended = s0.system.type === 'suspended';
     this.gravityCheck.setVisible(suspended);
@@ -502,7 +562,7 @@ export class App {
     this.state.cases.forEach((s, i) => {
       const row = this.caseRows[i];
       if (!row.ctl || this.errorControls.has(row.ctl)) return;
-      row.ctl.set(row.def.get(s), { keepNumber: true });
+      row.ctl.set(row.def.get(s), { keepNumber });
       const k = this.runs[i].stiffness;
       row.ctl.setExtra(isMillard(s) ? `≈ ${fmt(k)} N/m at F0max (slope of the core's tendon curve)` : '');
     });
@@ -546,6 +606,15 @@ export class App {
   }
 
   showSweep(data, done, info) {
+    const empty = info.total === 0;
+    this.sweepChart.setEmpty(empty);
+    if (empty) {
+      this.sweepChart.setNote(Number.isFinite(this.runs[0].stiffness)
+        ? 'No stiffness could be swept with these settings.'
+        : 'A rigid tendon has no stiffness to sweep. Untick “Rigid tendon” (Muscle) to see peak power and work against tendon stiffness.');
+      this.sweepChart.card.dataset.done = 'true';
+      return;
+    }
     const withMass = this.state.cases[0].system.type !== 'isometric';
     const series = [
       { label: 'peak muscle power [W]', stroke: INK, dash: DASH.solid },

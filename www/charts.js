@@ -19,11 +19,29 @@ export function fade(hex, alpha) {
   return `rgba(${(n >> 16) & 255},${(n >> 8) & 255},${n & 255},${alpha})`;
 }
 
-/** The CSS border style closest to a dash pattern (legend swatches are CSS borders). */
-function markerStyle(dash) {
-  if (!dash || !dash.length) return 'solid';
-  if (dash.length > 2) return 'double'; // dash-dot has no CSS border; 'double' keeps it distinct
-  return dash[0] <= 2 ? 'dotted' : 'dashed';
+const SVG = 'http://www.w3.org/2000/svg';
+const SWATCH = { width: 28, height: 8 }; // legend line sample [css px]
+
+/**
+ * A legend swatch: a short line drawn with the series' own colour, width and dash pattern,
+ * so every line style on the chart (dash, long dash, dash-dot, …) is told apart in the legend.
+ * SVG attributes, not inline styles: allowed by the page's CSP.
+ */
+function lineSwatch(series) {
+  const { width, height } = SWATCH;
+  const svg = svgElement('svg', { width, height, viewBox: `0 0 ${width} ${height}`, 'aria-hidden': 'true', class: 'hs-swatch-line' });
+  svg.append(svgElement('line', {
+    x1: 0, y1: height / 2, x2: width, y2: height / 2,
+    stroke: series.stroke, 'stroke-width': Math.max(2, series.width ?? 2),
+    'stroke-dasharray': series.dash?.length ? series.dash.join(' ') : null,
+  }));
+  return svg;
+}
+
+function svgElement(tag, attrs) {
+  const el = document.createElementNS(SVG, tag);
+  for (const [name, value] of Object.entries(attrs)) if (value != null) el.setAttribute(name, String(value));
+  return el;
 }
 
 // differences of nearly equal lengths leave ~1e-17 m of rounding: show that as 0
@@ -86,6 +104,24 @@ export class Chart {
     this.layoutKey = layoutKey;
     if (this.u) this.u.destroy();
     this.u = new uPlot(this.options(series), data, this.plot);
+    this.drawSwatches(series);
+  }
+
+  /** Replace uPlot's legend markers (CSS boxes, which cannot show a long dash) by line samples. */
+  drawSwatches(series) {
+    const markers = this.plot.querySelectorAll('.u-legend .u-series .u-marker');
+    // the first legend row is the x value, which has no line
+    series.forEach((sr, i) => {
+      const marker = markers[i + 1];
+      if (marker) marker.replaceChildren(lineSwatch(sr));
+    });
+  }
+
+  /** Hide the plot when there is nothing to draw (the note says why). */
+  setEmpty(empty) {
+    this.plot.hidden = empty;
+    this.pngButton.disabled = empty;
+    this.card.classList.toggle('hs-card-empty', empty);
   }
 
   options(series) {
@@ -131,8 +167,8 @@ export class Chart {
       },
       legend: {
         live: true,
-        // legend swatches repeat the line style, so series never differ by colour alone
-        markers: { dash: (u, i) => markerStyle(u.series[i].dash) },
+        // no CSS border: drawSwatches puts a sample of each line in its marker, so series never differ by colour alone
+        markers: { width: 0, fill: 'transparent' },
       },
       hooks,
     };

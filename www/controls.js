@@ -1,16 +1,20 @@
 // Form controls: a slider (<input type=range> + <label> + numeric entry + unit + inline
-// error), a select and a checkbox. Controls only report values; the app decides what to do.
+// error and hint), a select and a checkbox. Controls only report values; the app decides what to do.
 
 import { h, uniqueId } from './dom.js';
-import { fmt, inputText } from './format.js';
+import { fmt, fmtUnit, inputText, parseNumberText, looksUnfinished } from './format.js';
 
 const STEPS = 1000; // log sliders: integer positions 0..STEPS
+const TYPING_PAUSE_MS = 400; // typed text is run after this pause, so "1e400" is not run as 1, 1e4, …
 
 /**
- * A slider for one parameter definition (see params.js). `onValue(si)` is called with the
- * new value in SI units on every movement or typed number. Returns an object to update it.
+ * A slider for one parameter definition (see params.js). The slider is live: `onValue(si)`
+ * is called with the new value in SI units on every movement. Typed text is committed on
+ * Enter, on leaving the box, or after a pause in typing; text that is not a finite number
+ * goes to `onBadText(problem, text)` instead and stays in the box, and Escape (or clearing
+ * the box) restores the value in use and calls `onRevert()`. Returns an object to update it.
  */
-export function createSlider(def, onValue) {
+export function createSlider(def, onValue, { onBadText = () => {}, onRevert = () => {} } = {}) {
   const id = uniqueId(`hs-${def.id}`);
   const uiMin = def.min;
   const uiMax = def.max;
@@ -21,12 +25,17 @@ export function createSlider(def, onValue) {
     range.min = String(uiMin); range.max = String(uiMax); range.step = String((uiMax - uiMin) / STEPS);
   }
   const unitText = def.unit || '';
+  // type=text: a number box would hide what was typed ("abc" reads as "", "1,5" as 15)
   const number = h('input', {
-    type: 'number', class: 'hs-number', step: 'any', inputMode: 'decimal',
+    type: 'text', class: 'hs-number', inputMode: 'decimal', autocomplete: 'off', spellcheck: false,
     attrs: { 'aria-label': `${def.label} ${def.sym}${def.context ? ` (${def.context})` : ''}${unitText ? ` in ${unitText}` : ''}`, 'aria-describedby': `${id}-err` },
   });
-  const error = h('div', { class: 'hs-error', id: `${id}-err`, attrs: { role: 'alert' } });
+  const errorText = h('span', { class: 'hs-error-text' });
+  const inUseText = h('span', { class: 'hs-in-use' });
+  const error = h('div', { class: 'hs-error', id: `${id}-err`, attrs: { role: 'alert' } }, errorText, inUseText);
   error.hidden = true;
+  const hint = h('div', { class: 'hs-hint', attrs: { role: 'status' } });
+  hint.hidden = true;
   const extra = h('div', { class: 'hs-extra' });
   extra.hidden = true;
   const label = h('label', { htmlFor: id, class: 'hs-label' }, def.label, ' ', h('span', { class: 'hs-sym' }, def.sym),
@@ -34,54 +43,99 @@ export function createSlider(def, onValue) {
   const el = h('div', { class: 'hs-control', dataset: { param: def.id } },
     label,
     h('div', { class: 'hs-control-row' }, range, number, h('span', { class: 'hs-unit' }, unitText || '–')),
-    extra, error);
+    extra, hint, error);
 
   const toPos = (ui) => (def.log
     ? Math.round((Math.log(ui / uiMin) / Math.log(uiMax / uiMin)) * STEPS)
     : ui);
   // 4 significant digits: values read well and can be retyped on the CLI with --set
   const fromPos = (pos) => Number((def.log ? uiMin * (uiMax / uiMin) ** (pos / STEPS) : pos).toPrecision(4));
+  const withUnit = (ui) => (unitText === '°' ? `${fmt(ui)}°` : fmtUnit(ui, unitText));
 
-  let lastValid = NaN; // UI units
+  let lastValid = NaN; // the value in use, UI units
+  let committedText = ''; // the box's text when last shown or committed: unchanged text is not re-run
+  let pauseTimer = 0;
 
   function show(ui, { skipNumber = false } = {}) {
     const clamped = Math.min(uiMax, Math.max(uiMin, ui));
     range.value = String(def.log ? Math.max(0, Math.min(STEPS, toPos(clamped))) : clamped);
-    range.setAttribute('aria-valuetext', `${fmt(ui)}${unitText ? ' ' + unitText : ''}`);
-    if (!skipNumber) number.value = inputText(ui);
+    range.setAttribute('aria-valuetext', withUnit(ui));
+    if (!skipNumber) {
+      number.value = inputText(ui);
+      committedText = number.value;
+    }
+  }
+
+  function setHint(text) {
+    hint.textContent = text || '';
+    hint.hidden = !text;
+  }
+
+  function commit() {
+    clearTimeout(pauseTimer);
+    const text = number.value;
+    if (text === committedText) return;
+    committedText = text;
+    const parsed = parseNumberText(text);
+    if (parsed.empty) {
+      revert();
+      setHint(`The box was left empty: back to ${withUnit(lastValid)}, the value in use.`);
+    } else if (parsed.problem) {
+      onBadText(parsed.problem, text);
+    } else {
+      // a decimal comma is shown as the number now in use, and said so
+      show(parsed.value, { skipNumber: !parsed.note });
+      setHint(parsed.note ? `${parsed.note}.` : null);
+      onValue(def.fromUi(parsed.value));
+    }
+  }
+
+  function revert() {
+    clearTimeout(pauseTimer);
+    if (Number.isFinite(lastValid)) show(lastValid);
+    api.setError(null);
+    onRevert();
   }
 
   range.addEventListener('input', () => {
+    clearTimeout(pauseTimer);
+    setHint(null);
     const ui = fromPos(Number(range.value));
     show(ui);
     onValue(def.fromUi(ui));
   });
   number.addEventListener('input', () => {
-    const ui = number.valueAsNumber;
-    if (!Number.isFinite(ui)) return; // half-typed ("-", "1e"): wait for more
-    show(ui, { skipNumber: true });
-    onValue(def.fromUi(ui));
+    clearTimeout(pauseTimer);
+    setHint(null);
+    // half-typed text ("-", "1e") waits for more typing, Enter or leaving the box
+    if (!looksUnfinished(number.value)) pauseTimer = setTimeout(commit, TYPING_PAUSE_MS);
   });
-  number.addEventListener('change', () => {
-    // leaving the box with nothing usable in it restores the last valid value
-    if (!Number.isFinite(number.valueAsNumber) && Number.isFinite(lastValid)) show(lastValid);
+  number.addEventListener('keydown', (e) => {
+    if (e.key === 'Enter') commit();
+    else if (e.key === 'Escape') revert();
   });
+  number.addEventListener('blur', commit);
 
-  return {
+  const api = {
     el,
     def,
-    /** Show a valid value (SI) and clear any error. */
+    /** Show the value in use (SI); the box keeps its text while the user is typing in it. */
     set(si, { keepNumber = false } = {}) {
       lastValid = def.toUi(si);
       show(lastValid, { skipNumber: keepNumber && document.activeElement === number });
       this.setError(null);
     },
+    /** Show (or clear, with null) a message about the box's text; it says which value is still in use. */
     setError(message) {
-      error.textContent = message || '';
+      errorText.textContent = message && !/[.!?]$/.test(message) ? `${message}.` : message || '';
+      inUseText.textContent = message && Number.isFinite(lastValid) ? ` Still using ${withUnit(lastValid)}; Esc or clearing the box restores it.` : '';
       error.hidden = !message;
+      if (message) setHint(null);
       el.classList.toggle('hs-invalid', Boolean(message));
       number.setAttribute('aria-invalid', message ? 'true' : 'false');
     },
+    /** A short note under the control (e.g. why its value changed); cleared by the next edit. */
+    setHint,
     setExtra(text) {
       extra.textContent = text || '';
       extra.hidden = !text;
@@ -91,6 +145,7 @@ export function createSlider(def, onValue) {
     range,
     number,
   };
+  return api;
 }
 
 /** A labelled <select>; `options` are [{value, label}]. */

@@ -25,8 +25,37 @@ export function fmtUnit(x, unit, digits = 4) {
   return unit && unit !== '-' && text !== '—' ? `${text} ${unit}` : text;
 }
 
-/** A value for an <input type=number>: plain JS number text, no thin spaces or minus signs. */
+/** A value for a number box: plain JS number text, no thin spaces or minus signs. */
 export function inputText(x) {
   if (!Number.isFinite(x)) return '';
   return String(Number(x.toPrecision(6)));
+}
+
+// what a number box accepts: an optional sign, digits with at most one decimal point, an exponent
+const NUMBER_TEXT = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
+
+/**
+ * Read what a user typed into a number box. Returns { value } (with a `note` when the text
+ * was read in a way worth telling: a decimal comma), { empty: true } for blank text, or
+ * { problem } saying why the text is not a finite number (to follow the quoted text).
+ */
+export function parseNumberText(raw) {
+  let text = raw.trim().replace(/^\u2212/, '-'); // the page's own readouts use U+2212 for minus
+  if (!text) return { empty: true };
+  const comma = text.includes(',');
+  if (comma) {
+    // phone keypads in many locales only offer a comma: one comma and no point is a decimal comma
+    if (/,.*,/.test(text) || text.includes('.')) return { problem: 'is not a number: use one decimal point (or one decimal comma) and no thousands separators' };
+    text = text.replace(',', '.');
+  }
+  if (!NUMBER_TEXT.test(text)) return { problem: 'is not a number' };
+  const value = Number(text);
+  if (!Number.isFinite(value)) return { problem: 'is too large to be a finite number' };
+  if (value === 0 && /[1-9]/.test(text.split(/e/i)[0])) return { problem: 'is too small: it rounds to 0' };
+  return { value, note: comma ? `"${raw.trim()}" was read as ${value} (the comma taken as the decimal point)` : null };
+}
+
+/** Text that may still become a number with more typing ("-", "1e", "2e-", "1." or "1,"). */
+export function looksUnfinished(raw) {
+  return /^\s*[+\-\u2212]?\.?\s*$|e[+-]?\s*$|[.,]\s*$/i.test(raw);
 }

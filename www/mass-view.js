@@ -92,7 +92,8 @@ export class MassView {
       if (this.vertical) this.drawVertical(k, n, run, lm, lmt, act, scale, hasMass);
       else this.drawHorizontal(k, n, run, lm, lmt, act, scale, hasMass);
       let text = `${run.letter}: F_T ${fmt(force)} N, L_M ${fmt(lm)} m`;
-      if (c.mass_position) text += `, mass ${fmt(lerp(c.mass_position, i, f))} m`;
+      // the mass's displacement from its start (up when suspended), not a mass
+      if (c.mass_position) text += `, mass position ${fmt(lerp(c.mass_position, i, f))} m`;
       if (ended) text += ' (run ended)';
       parts.push(text);
     }

@@ -1,6 +1,7 @@
 // What each control edits. A definition reads and writes one scenario field; `scope`
 // says whether it applies to every case ('shared') or to one case ('case').
-// `toUi`/`fromUi` convert only for display (e.g. radians shown as degrees).
+// `toUi`/`fromUi` convert only for display (e.g. radians shown as degrees); `coreUnit` names
+// the unit the core's error messages use when it differs from the control's.
 
 import { isCourse, isMillard, hasMass } from './state.js';
 
@@ -29,7 +30,8 @@ export const PARAMS = [
     when: isMillard, field: 'model.excitation',
     get: (s) => ({ step: exc(s).value, ramp: exc(s).to, pulse_train: exc(s).high })[exc(s).type],
     set: (s, v) => { const e = exc(s); if (e.type === 'step') e.value = v; else if (e.type === 'ramp') e.to = v; else e.high = v; } },
-  { id: 'exc_ramp', group: 'Activation', label: 'Ramp duration', sym: 'Δt_ramp', unit: 's', min: 0.005, max: 0.5, log: true,
+  // derived: the value is t_stop − t_start, so the core's range for t_stop is not its range
+  { id: 'exc_ramp', group: 'Activation', label: 'Ramp duration', sym: 'Δt_ramp', unit: 's', min: 0.005, max: 0.5, log: true, derived: true,
     when: (s) => isMillard(s) && exc(s).type === 'ramp', field: 'model.excitation.t_stop',
     get: (s) => exc(s).t_stop - exc(s).t_start, set: (s, v) => { exc(s).t_stop = exc(s).t_start + v; } },
   { id: 'exc_period', group: 'Activation', label: 'Pulse period', sym: 'T', unit: 's', min: 0.01, max: 0.5, log: true,
@@ -61,7 +63,7 @@ export const PARAMS = [
   { id: 'damping', group: 'Muscle', label: 'Fiber damping', sym: 'β', unit: '', min: 0, max: 1,
     when: isMillard, field: 'model.fiber_damping', get: (s) => s.model.fiber_damping, set: (s, v) => { s.model.fiber_damping = v; } },
   { id: 'pennation', group: 'Muscle', label: 'Pennation at Lo', sym: 'φ0', unit: '°', min: 0, max: 60,
-    toUi: (rad) => rad * DEG, fromUi: (deg) => deg / DEG,
+    toUi: (rad) => rad * DEG, fromUi: (deg) => deg / DEG, coreUnit: 'rad', // the core's messages are in radians
     when: isMillard, field: 'model.pennation_angle_at_optimal', get: (s) => s.model.pennation_angle_at_optimal, set: (s, v) => { s.model.pennation_angle_at_optimal = v; } },
 
   // numerics

@@ -1,21 +1,31 @@
 // The results table: one column per run, every number straight from the wasm summary
 // (or, for the stiffness, from the core's tendon curve). Cells carry data-value with the
-// unrounded number so tests can compare against the CLI.
+// unrounded number so tests can compare against the CLI. A figure that means nothing (a run
+// that went numerically unstable, a ratio 0/0) is shown as "—", not as a number.
 
 import { h, clear } from './dom.js';
 import { fmt } from './format.js';
+import { amplification, isUnstable } from './validity.js';
+
+const NOT_SHOWN = 'Not shown: the core flagged this run as numerically unstable (see the stop reason), so its figures are not results.';
 
 const METRICS = [
-  { key: 'stiffness', label: 'Tendon stiffness', unit: 'N/m', get: (r) => r.stiffness },
+  { key: 'stiffness', label: 'Tendon stiffness', unit: 'N/m', input: true, get: (r) => r.stiffness },
   { key: 'peak_muscle_force', label: 'Peak muscle force', unit: 'N' },
   { key: 'time_to_90_percent_force', label: 'Time to 90 % of peak force, t90', unit: 's' },
   { key: 'peak_muscle_power', label: 'Peak muscle power', unit: 'W' },
   { key: 'muscle_work', label: 'Muscle work', unit: 'J' },
   { key: 'peak_mass_power', label: 'Peak mass power', unit: 'W', mass: true },
-  { key: 'power_amplification', label: 'Power amplification (peak mass ÷ peak muscle power)', unit: '×', mass: true },
+  { key: 'power_amplification', label: 'Power amplification (peak mass ÷ peak muscle power)', unit: '×', mass: true, get: (r) => amplification(r.summary) },
   { key: 'peak_mass_velocity', label: 'Peak mass velocity', unit: 'm/s', mass: true },
   { key: 'peak_tendon_energy', label: 'Peak tendon elastic energy', unit: 'J', get: (r) => r.derived.peakTendonEnergy },
 ];
+
+/** The figure of `metric` for `run`, or null when it is not meaningful. */
+function figure(run, metric) {
+  if (!metric.input && isUnstable(run.summary)) return null;
+  return metric.get ? metric.get(run) : run.summary[metric.key];
+}
 
 export function renderResults(container, runs) {
   clear(container);
@@ -27,8 +37,9 @@ export function renderResults(container, runs) {
   const rows = METRICS.filter((m) => !m.mass || anyMass).map((m) => h('tr', {},
     h('th', { attrs: { scope: 'row' } }, m.label, m.unit ? h('span', { class: 'hs-unit', text: ` [${m.unit}]` }) : null),
     runs.map((r) => {
-      const v = m.get ? m.get(r) : r.summary[m.key];
-      return h('td', { dataset: { metric: m.key, case: r.key, value: v == null ? '' : String(v) }, text: fmt(v) });
+      const v = figure(r, m);
+      const title = !m.input && isUnstable(r.summary) ? NOT_SHOWN : null;
+      return h('td', { dataset: { metric: m.key, case: r.key, value: v == null ? '' : String(v) }, text: fmt(v), attrs: { title } });
     })));
   const stop = h('tr', {}, h('th', { attrs: { scope: 'row' }, text: 'Stop reason' }),
     runs.map((r) => h('td', { class: 'hs-stop', dataset: { metric: 'stop_reason', case: r.key, value: r.summary.stop_reason },

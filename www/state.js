@@ -64,19 +64,38 @@ export function defaultState(core, preset = DEFAULT_PRESET) {
   return { preset, cases: presetCases(core, preset), pins: [], ui: { speed: 0.25 } };
 }
 
-/** A system object of `type` that keeps the mass and gravity already chosen. */
-function systemOfType(type, previous) {
-  const mass = previous.mass ?? (type === 'suspended' ? 2 : 5);
+/** A system object of `type` with `mass` (by default the mass already chosen) and the gravity already chosen. */
+function systemOfType(type, previous, mass = previous.mass ?? (type === 'suspended' ? 2 : 5)) {
   if (type === 'isometric') return { type, musculotendon_length: null };
   if (type === 'mass') return { type, mass, initial_musculotendon_length: null };
   return { type, mass, gravity: previous.gravity ?? 9.81 };
 }
 
-/** Switch a case to another system, keeping the model and the mass. */
-export function withSystem(s, type) {
+/** Switch a case to another system, keeping the model and (unless `mass` is given) the mass. */
+export function withSystem(s, type, mass) {
   const next = clone(s);
-  if (next.system.type !== type) next.system = systemOfType(type, s.system);
+  if (next.system.type !== type) next.system = systemOfType(type, s.system, mass ?? s.system.mass);
   return next;
+}
+
+// The preset a load starts from when it is first chosen: its mass is one the model's muscle
+// can lift (the horizontal track has no Millard preset; its 5 kg suits both models).
+const LOAD_PRESETS = {
+  mass: { course: 'assignment-part2', millard: 'assignment-part2' },
+  suspended: { course: 'course-suspended', millard: 'millard-suspended' },
+};
+
+/** The preset whose mass a load of `systemType` starts with for `modelType`; null for isometric. */
+export function loadPreset(systemType, modelType) {
+  return LOAD_PRESETS[systemType]?.[modelType] ?? null;
+}
+
+export const presetLabel = (name) => PRESETS.find((p) => p.name === name)?.label ?? name;
+
+/** The banner for a preset name that does not exist, listing the ones that do. */
+export function unknownPresetMessage(name, fallback) {
+  const list = PRESETS.map((p) => p.name).join(', ');
+  return `There is no preset "${name}"; the presets are ${list}.${fallback ? ` Showing ${fallback}.` : ''}`;
 }
 
 /** Switch a case to another model, keeping F0, Lo, slack length, system and stiffness [N/m]. */

@@ -3,6 +3,7 @@
 // a new start() abandons the sweep in progress.
 
 import { clone, isCourse, setStiffness, stiffnessOf } from './state.js';
+import { isUnstable } from './validity.js';
 
 export const SWEEP_POINTS = 48;
 export const SWEEP_RANGE = [100, 100000];
@@ -43,7 +44,7 @@ export class Sweep {
         try {
           // summary only: no columns cross the wasm boundary
           const sum = this.core.summarize(pairs[next].s);
-          if (sum.stop_reason === 'unstable' || sum.warnings.some((w) => /unstable/i.test(w))) {
+          if (isUnstable(sum)) {
             // the core says this run is a numerical artefact: do not plot it as physics
             flagged.push(data[0][next]);
           } else {

@@ -140,6 +140,60 @@ const readResults = (page, scope = '') => page.$$eval(`${scope} td[data-metric]`
   tds.map((td) => [`${td.dataset.case}:${td.dataset.metric}`, { value: td.dataset.value, text: td.textContent }])));
 const chartPixels = (page, id, scope = '') => page.$eval(`${scope} [data-chart=${id}] canvas`, (c) => c.toDataURL());
 const inputValue = (page, sel) => page.$eval(sel, (el) => el.value);
+const SCENARIO_SELECT = { preset: 0, model: 1, system: 2 };
+/** Choose Preset, Model or System as a user does and wait for the re-run. */
+async function choose(page, which, value) {
+  const n = await updateCount(page);
+  await page.selectOption(`.hs-scenario select >> nth=${SCENARIO_SELECT[which]}`, value);
+  await waitUpdate(page, n);
+}
+/** Type `text` into a number box key by key (replacing what is there), then press `key` unless null. */
+async function typeInto(page, sel, text, key = 'Enter') {
+  const box = page.locator(sel);
+  await box.click();
+  await box.press('Control+A');
+  if (text) await box.pressSequentially(text, { delay: 30 });
+  else await box.press('Delete');
+  if (key) await box.press(key);
+  await settle(page);
+}
+/**
+ * The dash pattern a user sees in a legend swatch (a PNG screenshot): the lengths of the
+ * alternating inked and blank runs across its width, starting with ink. The browser decodes the PNG.
+ */
+function dashPattern(page, png) {
+  return page.evaluate(async (b64) => {
+    // createImageBitmap, not an <img>: the page's CSP does not allow data: images
+    const img = await createImageBitmap(new Blob([Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0))], { type: 'image/png' }));
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const { data } = ctx.getImageData(0, 0, c.width, c.height);
+    const inked = (x) => {
+      for (let y = 0; y < c.height; y += 1) {
+        const k = 4 * (y * c.width + x);
+        if (Math.min(data[k], data[k + 1], data[k + 2]) < 200) return true;
+      }
+      return false;
+    };
+    // from the first to the last inked column: the swatch's sub-pixel offset adds blank edges
+    const columns = Array.from({ length: c.width }, (_, x) => inked(x));
+    const runs = [];
+    let last = null;
+    for (let x = columns.indexOf(true); x >= 0 && x <= columns.lastIndexOf(true); x += 1) {
+      if (columns[x] === last) runs[runs.length - 1] += 1; else { runs.push(1); last = columns[x]; }
+    }
+    return runs;
+  }, png.toString('base64'));
+}
+/** Two swatches look alike when their runs have the same count and lengths within a pixel. */
+const samePattern = (a, b) => a.length === b.length && a.every((n, i) => Math.abs(n - b[i]) <= 1);
+const visibleErrors = (page) => page.$$eval('.hs-error:not([hidden])', (els) => els.map((e) => e.textContent));
+const answerText = (page) => page.textContent('.hs-answer');
+const K_A = '.hs-case[data-case=A] input.hs-number';
+const K_B = '.hs-case[data-case=B] input.hs-number';
+const MASS = '[data-param=mass] input.hs-number';
 
 const METRICS = ['peak_muscle_force', 'time_to_90_percent_force', 'peak_muscle_power', 'muscle_work', 'peak_mass_power', 'power_amplification'];
 
@@ -206,6 +260,7 @@ async function main() {
     const inlineStyles = await page.evaluate(() => document.querySelectorAll('style').length);
     assert(inlineStyles === 0, `${inlineStyles} <style> elements in the served page`);
     assert((await cspViolations(page)).length === 0, `CSP violations: ${(await cspViolations(page)).join(', ')}`);
+    assert(!(await page.$('.hs-loading')), 'the loading message is still shown on the served page');
     expectClean(page, origin);
   });
 
@@ -217,7 +272,7 @@ async function main() {
     }
     const axes = await page.$eval('[data-chart=force]', (c) => c.dataset.axes);
     assert(/\[N\]/.test(axes) && /\[s\]/.test(axes), `force axes lack units: ${axes}`);
-    const kValues = [await inputValue(page, '.hs-case[data-case=A] input[type=number]'), await inputValue(page, '.hs-case[data-case=B] input[type=number]')];
+    const kValues = [await inputValue(page, '.hs-case[data-case=A] input.hs-number'), await inputValue(page, '.hs-case[data-case=B] input.hs-number')];
     assert(kValues[0] === '500' && kValues[1] === '10000', `default K_SE ${kValues}`);
   });
 
@@ -233,7 +288,7 @@ async function main() {
     const box = await page.locator('[data-param=tau] input[type=range]').boundingBox();
     await page.mouse.click(box.x + box.width * 0.7, box.y + box.height / 2);
     await waitUpdate(page, n);
-    tau = await inputValue(page, '[data-param=tau] input[type=number]');
+    tau = await inputValue(page, '[data-param=tau] input.hs-number');
     assert(tau !== '0.02', `τ did not change (${tau})`);
     assert((await chartPixels(page, 'force')) !== before, 'force chart unchanged');
     shown = await readResults(page);
@@ -250,7 +305,7 @@ async function main() {
     await waitUpdate(page, n);
     await page.waitForTimeout(50);
     await settle(page);
-    kB = await inputValue(page, '.hs-case[data-case=B] input[type=number]');
+    kB = await inputValue(page, '.hs-case[data-case=B] input.hs-number');
     assert(Number(kB) < 10000, `K_SE B did not go down (${kB})`);
     assert((await chartPixels(page, 'power')) !== before, 'power chart unchanged');
     shown = await readResults(page);
@@ -260,7 +315,7 @@ async function main() {
 
   await check('typed number (mass 2.5 kg) re-simulates; results equal the CLI', async () => {
     const n = await updateCount(page);
-    await page.fill('[data-param=mass] input[type=number]', '2.5');
+    await page.fill('[data-param=mass] input.hs-number', '2.5');
     await waitUpdate(page, n);
     mass = '2.5';
     const range = await inputValue(page, '[data-param=mass] input[type=range]');
@@ -273,7 +328,7 @@ async function main() {
   await check('invalid input (mass −5) shows the core\'s message inline and keeps the last valid run', async () => {
     const before = await chartPixels(page, 'force');
     const n = await updateCount(page);
-    await page.fill('[data-param=mass] input[type=number]', '-5');
+    await page.fill('[data-param=mass] input.hs-number', '-5');
     await waitUpdate(page, n);
     const err = page.locator('[data-param=mass] .hs-error');
     assert(await err.isVisible(), 'no inline error');
@@ -282,7 +337,7 @@ async function main() {
     assert(JSON.stringify(await readResults(page)) === JSON.stringify(shown), 'results changed');
     assert((await chartPixels(page, 'force')) === before, 'charts changed');
     const n2 = await updateCount(page);
-    await page.fill('[data-param=mass] input[type=number]', '2.5');
+    await page.fill('[data-param=mass] input.hs-number', '2.5');
     await waitUpdate(page, n2);
     assert(!(await err.isVisible()), 'error stays after a valid value');
     assert(page.errors.length === 0, page.errors.join(' | '));
@@ -301,7 +356,7 @@ async function main() {
     await play.click();
     assert((await play.textContent()) === 'Play', 'label is not Play after pausing');
     const readout1 = await page.textContent('.hs-readout');
-    const massA = (s) => Number(/A:.*?mass (−?[\d.]+)/.exec(s)[1].replace('−', '-'));
+    const massA = (s) => Number(/A:.*?mass position (−?[\d.]+)/.exec(s)[1].replace('−', '-'));
     assert(massA(readout1) > massA(readout0), `mass did not move: ${readout0} → ${readout1}`);
     assert((await page.$eval('canvas.hs-anim', (c) => c.toDataURL())) !== anim0, 'animation canvas unchanged');
     assert((await chartPixels(page, 'force_length')) !== fl0, 'FL operating point did not move');
@@ -313,7 +368,7 @@ async function main() {
     await page.keyboard.press('End');
     await settle(page);
     const readout = await page.textContent('.hs-readout');
-    const m = /A:.*?mass (−?[\d.]+) m/.exec(readout);
+    const m = /A:.*?mass position (−?[\d.]+) m/.exec(readout);
     const want = cliRun('assignment-part2', [`tau=${tau}`, 'k_se=500', 'mass=2.5']).summary.final_mass_position;
     assert(m && rel(Number(m[1]), want) < 5e-4, `readout "${readout}" vs CLI final_mass_position ${want}`);
     const time = await page.textContent('.hs-time');
@@ -347,7 +402,7 @@ async function main() {
     const copy = await openPage(url);
     const again = await readResults(copy);
     assert(JSON.stringify(again) === JSON.stringify(await readResults(page)), 'results differ after reload');
-    for (const sel of ['[data-param=tau] input[type=number]', '[data-param=mass] input[type=number]', '.hs-case[data-case=B] input[type=number]']) {
+    for (const sel of ['[data-param=tau] input.hs-number', '[data-param=mass] input.hs-number', '.hs-case[data-case=B] input.hs-number']) {
       assert((await inputValue(copy, sel)) === (await inputValue(page, sel)), `${sel} differs`);
     }
     expectClean(copy, origin);
@@ -404,7 +459,7 @@ async function main() {
     const legend = await page.$$eval('[data-chart=force] .u-legend .u-label', (ls) => ls.map((l) => l.textContent));
     assert(legend.some((l) => l.startsWith('A pinned')), `legend ${legend}`);
     const n = await updateCount(page);
-    await page.fill('[data-param=mass] input[type=number]', '4');
+    await page.fill('[data-param=mass] input.hs-number', '4');
     await waitUpdate(page, n);
     const r = await readResults(page);
     assert(r['A-pin:peak_muscle_power'].value === shown['A:peak_muscle_power'].value, 'pinned column does not keep the old run');
@@ -421,7 +476,7 @@ async function main() {
     const legend = await page.$$eval('[data-chart=force] .u-legend .u-label', (ls) => ls.map((l) => l.textContent));
     assert(legend.some((l) => l.startsWith('C ·')), `legend ${legend}`);
     const r = await readResults(page);
-    const kC = await inputValue(page, '.hs-case[data-case=C] input[type=number]');
+    const kC = await inputValue(page, '.hs-case[data-case=C] input.hs-number');
     expectMatches(r, 'C', cliRun('assignment-part2', [`tau=${tau}`, `k_se=${kC}`, 'mass=4']).summary);
     await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin });
     await page.click('text=Copy link');
@@ -443,7 +498,7 @@ async function main() {
     await page.waitForSelector('[data-chart=sweep][data-done=true]', { timeout: 15000 });
     const before = await chartPixels(page, 'sweep');
     const n = await updateCount(page);
-    await page.fill('[data-param=mass] input[type=number]', '1');
+    await page.fill('[data-param=mass] input.hs-number', '1');
     await waitUpdate(page, n);
     await page.waitForSelector('[data-chart=sweep][data-done=true]', { timeout: 15000 });
     await settle(page);
@@ -482,9 +537,230 @@ async function main() {
 
   await check('no console errors, no CSP violations, no requests outside the local server (main page)', async () => {
     assert((await cspViolations(page)).length === 0, `CSP violations: ${(await cspViolations(page)).join(', ')}`);
+    // www/file-check.js speaks up 8 s after load if the simulator has not started: it must stay quiet here
+    assert(!(await page.$('.hs-loading, .hs-loading-failed')), 'a loading message is shown on the served page');
     expectClean(page, origin);
   });
   await closePage(page);
+
+  // ---- defects found by the page review, numbered as in its fix list; each on a fresh page --------
+
+  await check('defect 1: an unstable case (K_SE B = 100000) is left out of the answer, quoted; its figures show —', async () => {
+    const p = await openPage(INDEX);
+    const n = await updateCount(p);
+    await typeInto(p, K_B, '100000');
+    await waitUpdate(p, n);
+    const r = await readResults(p);
+    assert(r['B:stop_reason'].value === 'unstable', `B stop reason ${r['B:stop_reason'].value}`);
+    for (const m of ['peak_muscle_force', 'peak_muscle_power', 'peak_mass_power', 'power_amplification', 'peak_tendon_energy']) {
+      assert(r[`B:${m}`].text === '—', `B ${m} shows "${r[`B:${m}`].text}", not —`);
+    }
+    assert(r['B:stiffness'].text === '100000', `B stiffness ${r['B:stiffness'].text}`);
+    expectMatches(r, 'A', part2.A);
+    const warning = (await p.textContent('.hs-warnings li')).replace(/^B: /, '');
+    const text = await answerText(p);
+    assert(text.includes('Case B (K_SE = 100000 N/m) is left out') && text.includes(`"${warning}"`), `answer does not leave B out, quoting "${warning}": ${text}`);
+    assert(!/against|stiffer tendon/.test(text), `answer still compares with B: ${text}`);
+    assert(!/\b0 ×/.test(text), `answer shows 0 ×: ${text}`);
+    await closePage(p);
+  });
+
+  await check('defect 1+2: System → Suspended starts with 1 kg (course-suspended preset); a typed 5 kg is kept and left out of the answer', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'system', 'suspended');
+    assert((await inputValue(p, MASS)) === String(cliRun('course-suspended').scenario.system.mass), `mass ${await inputValue(p, MASS)}`);
+    const hint = await p.textContent('[data-param=mass] .hs-hint');
+    assert(/1 kg, as in the preset “Course model — suspended mass”.*horizontal mass keeps its 5 kg/.test(hint), `hint: ${hint}`);
+    const warned = await p.$$eval('.hs-warnings li', (lis) => lis.map((li) => li.textContent));
+    assert(!warned.length, `warnings: ${warned}`);
+    assert(!/left out/.test(await answerText(p)), 'a valid case is left out');
+    const n = await updateCount(p);
+    await typeInto(p, MASS, '5');
+    await waitUpdate(p, n);
+    const text = await answerText(p);
+    const warnings = await p.$$eval('.hs-warnings li', (lis) => lis.map((li) => li.textContent.replace(/^[AB]: /, '')));
+    assert(warnings.length === 2 && warnings.every((w) => /cannot lift the 5 kg mass/.test(w)), `warnings ${warnings}`);
+    for (const w of warnings) assert(text.includes(`"${w}"`), `answer does not quote "${w}"`);
+    assert(/No conclusion can be drawn/.test(text) && !/catapult|amplification \(/.test(text), `answer draws a conclusion: ${text}`);
+    await choose(p, 'system', 'mass');
+    assert((await inputValue(p, MASS)) === '5', `horizontal mass ${await inputValue(p, MASS)}`);
+    await choose(p, 'system', 'suspended');
+    assert((await inputValue(p, MASS)) === '5', `the typed suspended mass was not kept: ${await inputValue(p, MASS)}`);
+    await closePage(p);
+  });
+
+  await check('defect 1+2: Millard + Suspended starts with 2 kg; with 5 kg amplification shows — and the answer has no "0 ×"', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'model', 'millard');
+    await choose(p, 'system', 'suspended');
+    assert((await inputValue(p, MASS)) === String(cliRun('millard-suspended').scenario.system.mass), `mass ${await inputValue(p, MASS)}`);
+    assert(!/left out|\b0 ×/.test(await answerText(p)), await answerText(p));
+    const n = await updateCount(p);
+    await typeInto(p, MASS, '5');
+    await waitUpdate(p, n);
+    const r = await readResults(p);
+    assert(r['A:peak_muscle_power'].text === '0', `A peak muscle power ${r['A:peak_muscle_power'].text}`);
+    assert(r['A:power_amplification'].text === '—' && r['B:power_amplification'].text === '—', `amplification ${r['A:power_amplification'].text} / ${r['B:power_amplification'].text}`);
+    const text = await answerText(p);
+    assert(/Cases A and B are left out.*cannot lift the 5 kg mass/.test(text) && /No conclusion/.test(text), text);
+    assert(!/\b0 ×|receives up to 0 W/.test(text), `answer: ${text}`);
+    await closePage(p);
+  });
+
+  await check('defect 3a: a revert (box cleared, Tab) clears the error and shows the value in use', async () => {
+    const p = await openPage(INDEX);
+    await typeInto(p, K_A, '0');
+    await p.waitForSelector('.hs-case[data-case=A] .hs-error:not([hidden])');
+    const err = await p.textContent('.hs-case[data-case=A] .hs-error');
+    assert(/model\.k_se = 0 N\/m is not allowed/.test(err) && /Still using 500 N\/m/.test(err), `error: ${err}`);
+    await typeInto(p, K_A, '', 'Tab');
+    assert((await inputValue(p, K_A)) === '500', `box shows ${await inputValue(p, K_A)}`);
+    assert((await visibleErrors(p)).length === 0, `errors stay: ${await visibleErrors(p)}`);
+    assert(/back to 500 N\/m/.test(await p.textContent('.hs-case[data-case=A] .hs-hint')), 'no note about the restored value');
+    await typeInto(p, K_A, '-3');
+    await p.waitForSelector('.hs-case[data-case=A] .hs-error:not([hidden])');
+    await p.keyboard.press('Escape');
+    await settle(p);
+    assert((await inputValue(p, K_A)) === '500' && (await visibleErrors(p)).length === 0, 'Escape did not restore 500 and clear the error');
+    expectMatches(await readResults(p), 'A', part2.A);
+    await closePage(p);
+  });
+
+  await check('defect 3b: choosing a preset clears the errors of bad values and shows the preset\'s values', async () => {
+    const p = await openPage(INDEX);
+    await typeInto(p, '[data-param=tau] input.hs-number', '-1');
+    await typeInto(p, K_A, '-5');
+    await p.waitForFunction(() => document.querySelectorAll('.hs-error:not([hidden])').length === 2);
+    await choose(p, 'preset', 'assignment-part1');
+    assert((await visibleErrors(p)).length === 0, `errors stay: ${await visibleErrors(p)}`);
+    assert((await inputValue(p, '[data-param=tau] input.hs-number')) === '0.02', `τ box ${await inputValue(p, '[data-param=tau] input.hs-number')}`);
+    assert((await inputValue(p, K_A)) === '500', `K_SE A box ${await inputValue(p, K_A)}`);
+    const r = await readResults(p);
+    expectMatches(r, 'A', cliRun('assignment-part1', ['k_se=500']).summary);
+    await closePage(p);
+  });
+
+  await check('defect 4: typed text runs once after Enter or a pause, not per keystroke; bad text keeps the box and names field, text and range; a decimal comma is read as a point, visibly', async () => {
+    const p = await openPage(INDEX);
+    const before = await readResults(p);
+    let n = await updateCount(p);
+    await typeInto(p, K_A, '1e400', null); // no Enter: the pause commits it
+    await p.waitForSelector('.hs-case[data-case=A] .hs-error:not([hidden])', { timeout: 3000 });
+    assert((await updateCount(p)) === n, 'a prefix of 1e400 (1, 1e4, 1e40) was run');
+    const err = await p.textContent('.hs-case[data-case=A] .hs-error');
+    assert(/Tendon stiffness K_SE \(case A\): "1e400" is too large to be a finite number\. Allowed: \(0, 1e9\] N\/m\. Still using 500 N\/m/.test(err), `error: ${err}`);
+    await p.keyboard.press('Tab');
+    await settle(p);
+    assert((await inputValue(p, K_A)) === '1e400', `the typed text was replaced by ${await inputValue(p, K_A)}`);
+    assert(JSON.stringify(await readResults(p)) === JSON.stringify(before), 'results changed');
+    for (const [text, why] of [['abc', /"abc" is not a number\. Allowed: \(0, 1e9\] N\/m/], ['1,000.5', /"1,000\.5" is not a number: use one decimal point/]]) {
+      await typeInto(p, K_A, text);
+      const e = await p.textContent('.hs-case[data-case=A] .hs-error');
+      assert(why.test(e) && (await inputValue(p, K_A)) === text, `${text}: box "${await inputValue(p, K_A)}", error: ${e}`);
+    }
+    assert((await updateCount(p)) === n, 'bad text was run');
+    await p.keyboard.press('Escape');
+    await settle(p);
+    n = await updateCount(p);
+    await typeInto(p, K_A, '1500', null);
+    await waitUpdate(p, n);
+    await p.waitForTimeout(500);
+    assert((await updateCount(p)) === n + 1, `${(await updateCount(p)) - n} runs for one typed number`);
+    assert((await visibleErrors(p)).length === 0, `errors: ${await visibleErrors(p)}`);
+    expectMatches(await readResults(p), 'A', cliRun('assignment-part2', ['k_se=1500']).summary);
+    // a decimal comma (what many phone keypads offer) is read as a point, and the page says so
+    n = await updateCount(p);
+    await typeInto(p, MASS, '2,5');
+    await waitUpdate(p, n);
+    assert((await inputValue(p, MASS)) === '2.5', `mass box ${await inputValue(p, MASS)}`);
+    const hint = await p.textContent('[data-param=mass] .hs-hint');
+    assert(/"2,5" was read as 2\.5/.test(hint), `hint: ${hint}`);
+    expectMatches(await readResults(p), 'A', cliRun('assignment-part2', ['k_se=1500', 'mass=2.5']).summary);
+    await closePage(p);
+  });
+
+  await check('defect 5: pennation errors are in degrees, rounded', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'preset', 'millard-isometric');
+    for (const v of ['-5', '90']) {
+      await typeInto(p, '[data-param=pennation] input.hs-number', v);
+      await p.waitForSelector('[data-param=pennation] .hs-error:not([hidden])');
+      const err = await p.textContent('[data-param=pennation] .hs-error');
+      assert(err.startsWith(`Pennation at Lo φ0 = ${v.replace('-', '−')}° is not allowed: must be in [0°, 84.26°).`), `error: ${err}`);
+      assert(!/rad|\d{6}/.test(err), `radians or long digits: ${err}`);
+    }
+    await closePage(p);
+  });
+
+  await check('defect 6: index.html and embed.html opened from file:// say at once how to run the page', async () => {
+    for (const file of ['index.html', 'embed.html']) {
+      const p = await openPage(pathToFileURL(path.join(ROOT, file)).href, { ready: false });
+      await p.waitForSelector('.hs-loading-failed', { timeout: 2000 });
+      const text = await p.textContent('.hs-loading-failed');
+      assert(/make run/.test(text) && /dist\/hillsim\.html/.test(text), `${file}: ${text}`);
+      if (file === 'index.html') await p.screenshot({ path: path.join(SHOTS, 'file-index.png') });
+      await closePage(p);
+    }
+  });
+
+  await check('defect 7: every legend swatch of a chart differs from the other swatches of its case (work and energy)', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'preset', 'millard-suspended');
+    const rows = p.locator('[data-chart=energy] .u-legend .u-series');
+    const patterns = {};
+    for (let i = 1; i < await rows.count(); i += 1) {
+      const label = await rows.nth(i).locator('.u-label').textContent();
+      patterns[label] = await dashPattern(p, await rows.nth(i).locator('.u-marker').screenshot());
+    }
+    assert(patterns['A · tendon elastic'] && patterns['A · mass potential'], `legend: ${Object.keys(patterns)}`);
+    for (const c of ['A', 'B']) {
+      const mine = Object.entries(patterns).filter(([l]) => l.startsWith(`${c} ·`));
+      for (let i = 0; i < mine.length; i += 1) {
+        for (let j = i + 1; j < mine.length; j += 1) {
+          assert(!samePattern(mine[i][1], mine[j][1]), `"${mine[i][0]}" and "${mine[j][0]}" have the same swatch (${mine[i][1]})`);
+        }
+      }
+    }
+    await p.locator('[data-chart=energy]').screenshot({ path: path.join(SHOTS, 'energy-legend.png') });
+    await closePage(p);
+  });
+
+  await check('defect 8: with a rigid tendon the sweep says there is no stiffness to sweep and hides the empty chart', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'preset', 'millard-isometric');
+    const n = await updateCount(p);
+    await p.check('.hs-control-check:has-text("Rigid tendon") input');
+    await waitUpdate(p, n);
+    await p.waitForSelector('[data-chart=sweep][data-done=true]');
+    const note = await p.textContent('[data-chart=sweep] .hs-note');
+    assert(/rigid tendon has no stiffness to sweep/i.test(note) && !/runs of the core/.test(note), `note: ${note}`);
+    assert(!(await p.isVisible('[data-chart=sweep] .hs-plot')), 'the empty chart is shown');
+    const n2 = await updateCount(p);
+    await p.uncheck('.hs-control-check:has-text("Rigid tendon") input');
+    await waitUpdate(p, n2);
+    await p.waitForFunction(() => /runs of the core/.test(document.querySelector('[data-chart=sweep] .hs-note').textContent), null, { timeout: 15000 });
+    assert(await p.isVisible('[data-chart=sweep] .hs-plot'), 'the chart did not come back');
+    await closePage(p);
+  });
+
+  await check('defect 9: embed.html with an unknown preset shows a banner listing the presets', async () => {
+    const p = await openPage(`${origin}/embed.html?preset=assignment-part3`, { width: 900, height: 800 });
+    assert(await p.isVisible('.hs-banner'), 'no banner');
+    const banner = await p.textContent('.hs-banner');
+    // the CLI's list: the lines between "presets:" and "--set keys:"
+    const names = cli(['presets']).split('--set keys:')[0].split('\n').slice(1).map((l) => l.trim()).filter(Boolean);
+    assert(names.length >= 5, `CLI presets: ${names}`);
+    for (const name of ['assignment-part3', ...names]) assert(banner.includes(name), `banner lacks ${name}: ${banner}`);
+    expectMatches(await readResults(p), 'A', part2.A);
+    await closePage(p);
+  });
+
+  await check('defect 10: the animation readout calls the mass\'s displacement "mass position"', async () => {
+    const p = await openPage(INDEX);
+    const readout = await p.textContent('.hs-readout');
+    assert(/A: .*mass position −?[\d.]+ m/.test(readout) && !/mass −?\d/.test(readout), `readout: ${readout}`);
+    await closePage(p);
+  });
 
   await check('screenshots at 1280×900 and 375×800; no horizontal overflow at 375 px', async () => {
     const wide = await openPage(INDEX, { width: 1280, height: 900 });
@@ -508,6 +784,7 @@ async function main() {
     const p = await openPage(`${origin}/embed.html?preset=assignment-part1`, { width: 900, height: 800 });
     const charts = await p.$$eval('[data-chart]', (cs) => cs.map((c) => c.dataset.chart));
     assert(charts.length === 5, `charts ${charts}`);
+    assert(!(await p.isVisible('.hs-banner')), `banner for a known preset: ${await p.textContent('.hs-banner')}`);
     const r = await readResults(p);
     expectMatches(r, 'A', cliRun('assignment-part1', ['k_se=500']).summary);
     expectMatches(r, 'B', cliRun('assignment-part1', ['k_se=10000']).summary);
@@ -521,7 +798,7 @@ async function main() {
     await p.waitForFunction(() => window.hillsimInstances && document.querySelectorAll('#second td[data-metric]').length > 0, null, { timeout: 15000 });
     const second = await readResults(p, '#second');
     const n = await updateCount(p);
-    await p.fill('#first [data-param=tau] input[type=number]', '0.05');
+    await p.fill('#first [data-param=tau] input.hs-number', '0.05');
     await waitUpdate(p, n);
     assert(JSON.stringify(await readResults(p, '#second')) === JSON.stringify(second), 'the second instance changed');
     const r1 = await readResults(p, '#first');
@@ -545,7 +822,7 @@ async function main() {
     expectMatches(r, 'A', part2.A);
     expectMatches(r, 'B', part2.B);
     const n = await updateCount(p);
-    await p.fill('[data-param=tau] input[type=number]', '0.03');
+    await p.fill('[data-param=tau] input.hs-number', '0.03');
     await waitUpdate(p, n);
     expectMatches(await readResults(p), 'A', cliRun('assignment-part2', ['k_se=500', 'tau=0.03']).summary);
     await p.screenshot({ path: path.join(SHOTS, 'dist-file-1280.png') });
