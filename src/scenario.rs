@@ -305,10 +305,14 @@ impl Scenario {
             let at_least = format_number(self.t_end / MAX_OUTPUT_ROWS as f64);
             return Err(match (self.output_dt, self.integrator) {
                 // a row every fixed step: the step is what the user chose (the page has no output_dt)
-                (None, Integrator::Euler { dt } | Integrator::Rk4 { dt }) => too_many(
-                    "integrator.dt", format_number(dt), "s", rows, "output rows (one a step)", MAX_OUTPUT_ROWS,
-                    format!("use a dt of at least {at_least} s, a shorter t_end, or an output_dt of at least {at_least} s (a row every k-th step)"),
-                ),
+                (None, Integrator::Euler { dt } | Integrator::Rk4 { dt }) => {
+                    // output_dt must be a whole number of steps
+                    let interval = format_number(round_to_digits((self.t_end / MAX_OUTPUT_ROWS as f64 / dt).ceil() * dt, 12));
+                    too_many(
+                        "integrator.dt", format_number(dt), "s", rows, "output rows (one a step)", MAX_OUTPUT_ROWS,
+                        format!("use a dt of at least {at_least} s, a shorter t_end, or an output_dt of at least {interval} s (a row every k-th step)"),
+                    )
+                }
                 _ => {
                     let (value, unit) = self.output_dt.map_or(("null".to_string(), ""), |o| (format_number(o), "s"));
                     too_many("output_dt", value, unit, rows, "output rows", MAX_OUTPUT_ROWS, format!("set output_dt to at least {at_least} s or use a shorter t_end"))
@@ -337,7 +341,8 @@ impl Scenario {
                     allowed: "must have the form key=value with a key such as k_se or model.k_se, e.g. k_se=10000".into(),
                 });
             };
-            let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| text_or_overflow(raw.trim()));
+            let numeric = is_numeric_field(&value, &resolve_alias(key.trim(), &value));
+            let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| if numeric { text_or_overflow(raw.trim()) } else { Value::String(raw.trim().to_string()) });
             set_override(&mut value, key.trim(), parsed, || assignment.to_string())?;
         }
         Scenario::from_value(&value)
@@ -354,8 +359,16 @@ impl Scenario {
     }
 }
 
-/// A `--set` value that is not JSON: text, except a number too large for f64 (`1e400`), which is
-/// the infinity it rounds to, so that the validator reports it as out of range and not as text.
+/// Whether the field at dotted `path` holds a number (or null, or nothing yet) rather than text
+/// or an object: only there is `1e400` a number too large rather than text.
+fn is_numeric_field(scenario: &Value, path: &str) -> bool {
+    let pointer = format!("/{}", path.replace('.', "/"));
+    matches!(scenario.pointer(&pointer), None | Some(Value::Null | Value::Number(_)))
+}
+
+/// A `--set` value that is not JSON, for a numeric field: text, except a number too large for
+/// f64 (`1e400`), which is the infinity it rounds to, so that the validator reports it as out of
+/// range and not as text.
 fn text_or_overflow(raw: &str) -> Value {
     match raw.parse::<f64>() {
         Ok(x) if x.is_infinite() && raw.bytes().any(|b| b.is_ascii_digit()) => Value::String(if x > 0.0 { "Infinity" } else { "-Infinity" }.into()),
@@ -389,7 +402,19 @@ fn keep_only_the_methods_fields(scenario: &mut Value) {
     let Some(Value::Object(integrator)) = scenario.get_mut("integrator") else { return };
     let method = integrator.get("method").and_then(Value::as_str).unwrap_or_default().to_string();
     if let Some((_, fields)) = METHOD_FIELDS.iter().find(|(name, _)| *name == method) {
-        integrator.retain(|key, _| key == "method" || fields.contains(&key.as_str()));
+        // (rebuilt by inserts rather than `retain`ed: removal from serde_json's map costs the wasm ~5 KB)
+        for (key, value) in std::mem::take(integrator) {
+            if key == "method" || fields.contains(&key.as_str()) {
+                integrator.insert(key, value);
+            }
+        }
+        // a fixed step writes every step unless output_dt is set after the method (an adaptive
+        // preset's 0.5 ms grid is no whole multiple of the default 1 ms step)
+        if fields.contains(&"dt") {
+            if let Value::Object(root) = scenario {
+                root.insert("output_dt".into(), Value::Null);
+            }
+        }
     }
 }
 

@@ -129,6 +129,8 @@ fn set_method_switches_the_integrator_and_drops_the_old_methods_fields() {
         assert_eq!(code, 0, "{sets:?}: {err}");
         let scenario: serde_json::Value = serde_json::from_str(&out).unwrap();
         assert_eq!(scenario["integrator"], serde_json::json!({"method": "rk4", "dt": 1e-4}), "{sets:?}");
+        // the adaptive preset's 0.5 ms output grid is no multiple of a step: a row every step
+        assert_eq!(scenario["output_dt"], serde_json::Value::Null, "{sets:?}");
     }
     // the run itself
     let (_, err, code) = hillsim(&["run", "assignment-part1", "--set", "method=dopri45", "--set", "t_end=0.05"]);

@@ -270,3 +270,21 @@ fn the_force_state_muscle_shortens_at_the_velocity_it_reports() {
         assert!((rate - velocity[i]).abs() <= 1e-9 * scale, "row {i}: −ΔL/Δt = {rate}, v = {}", velocity[i]);
     }
 }
+
+#[test]
+fn sparse_rows_keep_the_summary_of_an_unstable_run_and_a_t90_between_rows() {
+    // Euler at 1 ms on K_SE = 1e5 zig-zags: the steps the stability watch discards must not
+    // set the peaks, with rows every step or every 10
+    let every_step = part("assignment-part2", &["k_se=100000"]);
+    let sparse = part("assignment-part2", &["k_se=100000", "output_dt=0.01"]);
+    assert_eq!(every_step.summary.stop_reason, StopReason::Unstable);
+    let (a, b) = (&every_step.summary, &sparse.summary);
+    assert_eq!((a.peak_tendon_force, a.peak_muscle_power, a.max_force_residual), (b.peak_tendon_force, b.peak_muscle_power, b.max_force_residual));
+    assert!(b.time_of_peak_force <= b.stop_time);
+    // two rows (the start and the stop at 0.216 s) around a peak of 13 N at 43 ms: t90 still
+    // exists, between the start and the peak
+    let two_rows = part("assignment-part2", &["k_se=2000", "mass=2.5", "tau=0.01", "output_dt=1"]);
+    assert_eq!(two_rows.rows(), 2);
+    let t90 = two_rows.summary.time_to_90_percent_force.expect("t90 through the peak between the rows");
+    assert!(t90 > 0.0 && t90 <= two_rows.summary.time_of_peak_force, "t90 = {t90}");
+}

@@ -22,7 +22,8 @@ const KIB = 1024;
 const TARGET = { wasmRaw: 150 * KIB, wasmGzip: 60 * KIB };
 // measured 303 KiB / 131 KiB on 2026-12-12 (BENCHMARKS.md, "Size"), then 351 / 146 KiB after the
 // hardening checks and the power-basis curve evaluation (2.5× faster curves) landed, and 318 / 127
-// KiB on 2026-12-17 (the schema reader's sorts and core's float parser gone); lower these as the
+// KiB on 2026-12-17 (the schema reader's sorts and core's float parser gone), 328 / 131 KiB later
+// that day (+10 KiB: summary peaks over every fixed step, more validations); lower these as the
 // size falls, never raise them without saying why here
 const BUDGET = { wasmRaw: 330 * KIB, wasmGzip: 135 * KIB, html: 500 * KIB };
 const wasmPath = path.join(root, 'www', 'pkg', 'hillsim_bg.wasm');

@@ -331,6 +331,9 @@ export class App {
           cases.forEach((s) => {
             const dt = s.integrator.dt ?? 0.001;
             s.integrator = method === 'dopri45' ? { method, tolerance: 1e-7, max_step: null } : { method, dt };
+            // a fixed step writes a row every step (the core takes only whole multiples of dt,
+            // and the Millard presets' 0.5 ms grid is not one of 1 ms); dopri45 reads null as 0.5 ms
+            s.output_dt = null;
           });
           return cases;
         },

@@ -73,6 +73,9 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
 
   function commit() {
     clearTimeout(pauseTimer);
+    // a typing pause that ends after the control was rebuilt away (a new case list, a link)
+    // must not write into whatever case now has its index
+    if (!number.isConnected) return;
     const text = number.value;
     if (text === committedText) return;
     committedText = text;

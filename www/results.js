@@ -12,7 +12,7 @@ const NOT_SHOWN = 'Not shown: the core flagged this run as numerically unstable 
 const METRICS = [
   { key: 'stiffness', label: 'Tendon stiffness', unit: 'N/m', input: true, get: (r) => r.stiffness },
   { key: 'peak_muscle_force', label: 'Peak muscle force', unit: 'N' },
-  { key: 'time_to_90_percent_force', label: 'Time to 90 % of peak force, t90', unit: 's' },
+  { key: 'time_to_90_percent_force', label: 'Time to 90 % of the force rise, t90', unit: 's' },
   { key: 'peak_muscle_power', label: 'Peak muscle power', unit: 'W' },
   { key: 'muscle_work', label: 'Muscle work', unit: 'J' },
   { key: 'peak_mass_power', label: 'Peak mass power', unit: 'W', mass: true },

@@ -548,8 +548,20 @@ struct Recorder {
     clamps: Vec<bool>,
     /// Peaks of the steps between output rows (fixed steps with output_dt > dt).
     between_rows: BetweenRows,
+    /// `between_rows` after each of the last between-row steps, with the step's time: an
+    /// unstable stretch the stability watch discards (a dozen steps at most) is undone from it.
+    between_history: [(f64, BetweenRows); BETWEEN_HISTORY],
+    between_steps: usize,
+    /// The largest tendon force (time, value) between each pair of rows that has steps between
+    /// them, in time order; the last entry is the interval still open (its row count when opened
+    /// in `interval_rows`). t90 interpolates through these as well as the rows.
+    interval_peaks: Vec<(f64, f64)>,
+    interval_rows: usize,
     warnings: Vec<String>,
 }
+
+/// Between-row steps whose peaks can be undone (more than the stability watch's window).
+const BETWEEN_HISTORY: usize = 16;
 
 /// The summary's peaks over the steps that write no row (a fixed-step run writing every k-th
 /// step), so that the summary does not depend on output_dt. (time, value) pairs where the
@@ -646,6 +658,10 @@ impl Recorder {
             residuals: Vec::with_capacity(capacity),
             clamps: Vec::with_capacity(capacity),
             between_rows: BetweenRows::default(),
+            between_history: [(f64::NEG_INFINITY, BetweenRows::default()); BETWEEN_HISTORY],
+            between_steps: 0,
+            interval_peaks: Vec::new(),
+            interval_rows: usize::MAX,
             warnings: Vec::new(),
         }
     }
@@ -662,6 +678,9 @@ impl Recorder {
         self.rows = time.iter().position(|&time| time > t).unwrap_or(self.rows).max(1);
         self.residuals.truncate(self.rows);
         self.clamps.truncate(self.rows);
+        if self.between_steps > 0 {
+            self.forget_between_rows_after(t);
+        }
     }
 
     /// A step that writes no row: only its peaks are kept (non-finite values are the stability
@@ -669,6 +688,29 @@ impl Recorder {
     fn observe_between_rows(&mut self, sim: &Simulation, t: f64, y: &State, s: &MuscleSample) {
         let mass_velocity = self.has_mass.then(|| -sim.path(y).1);
         self.between_rows.observe(t, s, mass_velocity);
+        self.between_history[self.between_steps % BETWEEN_HISTORY] = (t, self.between_rows);
+        self.between_steps += 1;
+        // a row was written since the open interval began: this step opens the next one
+        if self.interval_rows != self.rows {
+            self.interval_rows = self.rows;
+            self.interval_peaks.push((t, s.tendon_force));
+        } else if let Some(peak) = self.interval_peaks.last_mut() {
+            if s.tendon_force > peak.1 {
+                *peak = (t, s.tendon_force);
+            }
+        }
+    }
+
+    /// Forget the between-row steps after `t` (see [`Recorder::truncate_after`]).
+    fn forget_between_rows_after(&mut self, t: f64) {
+        let kept = (0..self.between_steps.min(BETWEEN_HISTORY))
+            .map(|back| self.between_history[(self.between_steps - 1 - back) % BETWEEN_HISTORY])
+            .find(|&(time, _)| time <= t);
+        // (none kept in the history: no between-row step came before t, as the watch's window
+        // is shorter than the history)
+        self.between_rows = kept.map_or_else(BetweenRows::default, |(_, peaks)| peaks);
+        self.interval_peaks.retain(|&(time, _)| time <= t);
+        self.interval_rows = usize::MAX;
     }
 
     fn last_time(&self) -> f64 {
@@ -892,7 +934,7 @@ impl Recorder {
             peak_muscle_force: larger(muscle_force.iter().copied().fold(0.0, larger), between.muscle_force),
             peak_tendon_force,
             time_of_peak_force,
-            time_to_90_percent_force: time_to_90_percent_of_the_rise(time, tendon_force, peak_tendon_force),
+            time_to_90_percent_force: self.time_to_90_percent_of_the_rise(time, tendon_force, peak_tendon_force),
             peak_muscle_power,
             time_of_peak_muscle_power,
             norm_peak_muscle_power: peak_muscle_power / (f0 * lo),
@@ -936,15 +978,34 @@ fn argmax(values: &[f64]) -> (usize, f64) {
     if best.1.is_finite() { best } else { (0, 0.0) }
 }
 
-/// First time the tendon force covers 90 % of its rise from the starting force to its peak (a
-/// suspended mass starts loaded with its weight: 90 % of the peak itself would be met at t = 0).
-/// None when the force never rises above its start.
-fn time_to_90_percent_of_the_rise(time: &[f64], tendon_force: &[f64], peak: f64) -> Option<f64> {
-    let start = *tendon_force.first()?;
-    if !(peak > start) {
-        return None;
+impl Recorder {
+    /// First time the tendon force covers 90 % of its rise from the starting force to its peak
+    /// (a suspended mass starts loaded with its weight: 90 % of the peak itself would be met at
+    /// t = 0), through the rows and the largest force between each pair of them. None when the
+    /// force never rises above its start.
+    fn time_to_90_percent_of_the_rise(&self, time: &[f64], tendon_force: &[f64], peak: f64) -> Option<f64> {
+        let start = *tendon_force.first()?;
+        if !(peak > start) {
+            return None;
+        }
+        let level = start + 0.9 * (peak - start);
+        if self.interval_peaks.is_empty() {
+            return first_crossing(time, tendon_force, level);
+        }
+        // both in time order: merged, not sorted (a sort costs the wasm ~10 KB)
+        let (mut times, mut forces) = (Vec::with_capacity(time.len() + self.interval_peaks.len()), Vec::new());
+        let mut peaks = self.interval_peaks.iter().peekable();
+        for (&t, &f) in time.iter().zip(tendon_force) {
+            while let Some(&&(tp, fp)) = peaks.peek().filter(|&&&(tp, _)| tp < t) {
+                times.push(tp);
+                forces.push(fp);
+                peaks.next();
+            }
+            times.push(t);
+            forces.push(f);
+        }
+        first_crossing(&times, &forces, level)
     }
-    first_crossing(time, tendon_force, start + 0.9 * (peak - start))
 }
 
 /// First time `values` reaches `level`, linearly interpolated between samples.

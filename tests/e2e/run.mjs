@@ -527,6 +527,24 @@ async function main() {
     assert(await page.isVisible('[data-param=tau_act]') && !(await page.isVisible('[data-param=tau]')), 'Millard controls not shown');
   });
 
+  await check('Millard preset switched to RK4: runs (no output_dt error) and equals the CLI', async () => {
+    const integrator = 'select:has(option[value=dopri45])';
+    // open the Numerics group as a user would, then choose RK4
+    await page.$eval(integrator, (el) => { const group = el.closest('details'); if (group) group.open = true; });
+    const n = await updateCount(page);
+    await page.selectOption(integrator, 'rk4');
+    await waitUpdate(page, n);
+    const shown = await page.$eval(integrator, (el) => { const e = el.closest('.hs-control').querySelector('.hs-error'); return e.hidden ? '' : e.textContent; });
+    assert(shown === '', `integrator error: ${shown}`);
+    const r = await readResults(page);
+    expectMatches(r, 'A', cliRun('millard-suspended', ['tendon_strain=0.55', 'method=rk4']).summary);
+    // and back to the adaptive method
+    const m = await updateCount(page);
+    await page.selectOption(integrator, 'dopri45');
+    await waitUpdate(page, m);
+    expectMatches(await readResults(page), 'A', cliRun('millard-suspended', ['tendon_strain=0.55']).summary);
+  });
+
   await check('updates are measured (performance.measure hillsim:update) and fit a frame', async () => {
     const d = await page.evaluate(() => performance.getEntriesByName('hillsim:update').map((m) => m.duration).sort((a, b) => a - b));
     assert(d.length >= 5, `${d.length} measures`);
