@@ -252,10 +252,10 @@ impl Scenario {
         if let (Some(interval), Integrator::Euler { dt } | Integrator::Rk4 { dt }) = (output_dt, integrator) {
             let steps = interval / dt;
             if steps < 1.0 - 1e-9 || (steps - steps.round()).abs() > 1e-9 * steps {
-                let below = (steps.floor().max(1.0) * dt, (steps.floor() + 1.0).max(2.0) * dt);
+                let nearest = (steps.floor().max(1.0) * dt, (steps.floor() + 1.0).max(2.0) * dt);
                 return Err(root.error("output_dt", interval, "s", format!(
                     "must be a whole multiple of integrator.dt = {} s (a row every k-th step), such as {} or {} s",
-                    format_number(dt), format_number(round_to_digits(below.0, 12)), format_number(round_to_digits(below.1, 12))
+                    format_number(dt), format_number(round_to_digits(nearest.0, 12)), format_number(round_to_digits(nearest.1, 12))
                 )));
             }
         }
@@ -593,22 +593,24 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
             gravity: reader.number("gravity", 9.81, "m/s²", Range::closed(0.0, 100.0))?,
         },
     };
-    // the course muscle starts at its optimal length: a shorter path would give the tendon a negative length
-    if let (System::Isometric { musculotendon_length: Some(l) } | System::Mass { initial_musculotendon_length: Some(l), .. }, Model::Course(p)) = (system, model) {
-        let key = if matches!(system, System::Isometric { .. }) { "musculotendon_length" } else { "initial_musculotendon_length" };
+    // a fixed path length, checked against the model: the field and the length
+    let fixed_length = match system {
+        System::Isometric { musculotendon_length: Some(l) } => Some(("musculotendon_length", l)),
+        System::Mass { initial_musculotendon_length: Some(l), .. } => Some(("initial_musculotendon_length", l)),
+        _ => None,
+    };
+    if let (Some((key, l)), Model::Course(p)) = (fixed_length, model) {
+        // the course muscle starts at its optimal length: a shorter path would give the tendon a negative length
         if l <= p.optimal_length {
             return Err(reader.error(key, l, "m", format!(
                 "must be greater than model.optimal_length = {} m (the muscle starts at its optimal length, so a shorter path leaves the tendon a negative length)",
                 format_number(p.optimal_length)
             )));
         }
-    }
-    // the force state (tendon force) cannot represent a slack tendon: the muscle length would
-    // be tied to the path (l_MT − l_slack − F/K) instead of starting at Lo
-    if let (System::Isometric { musculotendon_length: Some(l) } | System::Mass { initial_musculotendon_length: Some(l), .. }, Model::Course(p)) = (system, model) {
+        // the force state (tendon force) cannot represent a slack tendon: the muscle length would
+        // be tied to the path (l_MT − l_slack − F/K) instead of starting at Lo
         let taut_length = p.optimal_length + p.tendon_slack_length;
         if p.force_state && l < taut_length * (1.0 - 1e-12) {
-            let key = if matches!(system, System::Isometric { .. }) { "musculotendon_length" } else { "initial_musculotendon_length" };
             return Err(Error::InvalidField {
                 field: "model.force_state".into(),
                 value: "true".into(),
@@ -622,9 +624,8 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
         }
     }
     // a fixed length must leave room for the fiber
-    if let (System::Isometric { musculotendon_length: Some(l) } | System::Mass { initial_musculotendon_length: Some(l), .. }, Model::Millard(m)) = (system, model) {
+    if let (Some((key, l)), Model::Millard(m)) = (fixed_length, model) {
         let p = &m.params;
-        let key = if matches!(system, System::Isometric { .. }) { "musculotendon_length" } else { "initial_musculotendon_length" };
         let min_length = p.tendon_slack_length * 0.5 + crate::musculotendon::minimum_fiber_length(p) * 1.0001;
         if p.rigid_tendon && l <= p.tendon_slack_length + crate::musculotendon::minimum_fiber_length(p) {
             return Err(reader.error(key, l, "m", format!(

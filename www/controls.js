@@ -2,7 +2,8 @@
 // error and hint), a select and a checkbox. Controls only report values; the app decides what to do.
 
 import { h, uniqueId } from './dom.js';
-import { fmt, fmtUnit, inputText, parseNumberText, looksUnfinished } from './format.js';
+import { inputText, parseNumberText, looksUnfinished } from './format.js';
+import { fieldName, uiValueText } from './messages.js';
 
 const STEPS = 1000; // log sliders: integer positions 0..STEPS
 const TYPING_PAUSE_MS = 400; // typed text is run after this pause, so "1e400" is not run as 1, 1e4, …
@@ -28,7 +29,7 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
   // type=text: a number box would hide what was typed ("abc" reads as "", "1,5" as 15)
   const number = h('input', {
     type: 'text', class: 'hs-number', inputMode: 'decimal', autocomplete: 'off', spellcheck: false,
-    attrs: { 'aria-label': `${def.label} ${def.sym}${def.context ? ` (${def.context})` : ''}${unitText ? ` in ${unitText}` : ''}`, 'aria-describedby': `${id}-err` },
+    attrs: { 'aria-label': `${fieldName(def)}${unitText ? ` in ${unitText}` : ''}`, 'aria-describedby': `${id}-err` },
   });
   const errorText = h('span', { class: 'hs-error-text' });
   const inUseText = h('span', { class: 'hs-in-use' });
@@ -50,7 +51,7 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
     : ui);
   // 4 significant digits: values read well and can be retyped on the CLI with --set
   const fromPos = (pos) => Number((def.log ? uiMin * (uiMax / uiMin) ** (pos / STEPS) : pos).toPrecision(4));
-  const withUnit = (ui) => (unitText === '°' ? `${fmt(ui)}°` : fmtUnit(ui, unitText));
+  const withUnit = (ui) => uiValueText(def, ui);
 
   let lastValid = NaN; // the value in use, UI units
   let committedText = ''; // the box's text when last shown or committed: unchanged text is not re-run

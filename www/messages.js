@@ -4,7 +4,7 @@
 // (degrees) gets the same message converted, and typed text that is not a number gets
 // the range the core allows, read from the core itself.
 
-import { fmt } from './format.js';
+import { fmt, fmtUnit } from './format.js';
 
 // the core's wording for a field out of range (src/error.rs, InvalidField)
 const OUT_OF_RANGE = /^(\S+) = (\S+)(?: (.+?))? is not allowed: must be (?:a finite number )?in ([[(])([^,\s]+), ([^\])\s]+)([\])])(?: (.+))?$/;
@@ -16,9 +16,7 @@ export function fieldName(def) {
 
 /** A value in the control's units: "500 N/m", "84.26°", "0.5". */
 export function uiValueText(def, ui) {
-  const unit = def.unit && def.unit !== '-' ? def.unit : '';
-  if (unit === '°') return `${fmt(ui)}°`;
-  return unit ? `${fmt(ui)} ${unit}` : fmt(ui);
+  return def.unit === '°' ? `${fmt(ui)}°` : fmtUnit(ui, def.unit);
 }
 
 function parseOutOfRange(message) {

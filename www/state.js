@@ -74,7 +74,7 @@ function systemOfType(type, previous, mass = previous.mass ?? (type === 'suspend
 /** Switch a case to another system, keeping the model and (unless `mass` is given) the mass. */
 export function withSystem(s, type, mass) {
   const next = clone(s);
-  if (next.system.type !== type) next.system = systemOfType(type, s.system, mass ?? s.system.mass);
+  if (next.system.type !== type) next.system = systemOfType(type, s.system, mass);
   return next;
 }
 

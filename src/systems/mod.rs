@@ -603,14 +603,15 @@ impl BetweenRows {
         if power > self.muscle_power.1 {
             self.muscle_power = (t, power);
         }
-        self.muscle_force = larger(s.muscle_force, self.muscle_force);
-        self.muscle_velocity = larger(s.muscle_velocity, self.muscle_velocity);
-        self.min_muscle_length = smaller(s.muscle_length, self.min_muscle_length);
+        // (the peak so far first, as in the rows' folds: a NaN sample cannot replace it)
+        self.muscle_force = larger(self.muscle_force, s.muscle_force);
+        self.muscle_velocity = larger(self.muscle_velocity, s.muscle_velocity);
+        self.min_muscle_length = smaller(self.min_muscle_length, s.muscle_length);
         if let Some(v) = mass_velocity {
-            self.mass_power = larger(s.tendon_force * v, self.mass_power);
-            self.mass_velocity = larger(v, self.mass_velocity);
+            self.mass_power = larger(self.mass_power, s.tendon_force * v);
+            self.mass_velocity = larger(self.mass_velocity, v);
         }
-        self.residual = larger(s.residual.abs(), self.residual);
+        self.residual = larger(self.residual, s.residual.abs());
     }
 }
 
@@ -993,7 +994,8 @@ impl Recorder {
             return first_crossing(time, tendon_force, level);
         }
         // both in time order: merged, not sorted (a sort costs the wasm ~10 KB)
-        let (mut times, mut forces) = (Vec::with_capacity(time.len() + self.interval_peaks.len()), Vec::new());
+        let samples = time.len() + self.interval_peaks.len();
+        let (mut times, mut forces) = (Vec::with_capacity(samples), Vec::with_capacity(samples));
         let mut peaks = self.interval_peaks.iter().peekable();
         for (&t, &f) in time.iter().zip(tendon_force) {
             while let Some(&&(tp, fp)) = peaks.peek().filter(|&&&(tp, _)| tp < t) {
