@@ -30,6 +30,19 @@ impl Error {
     }
 }
 
+impl Error {
+    /// A stable name for the kind of error (what the JS `Error`'s `kind` says).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::InvalidField { .. } => "invalid_field",
+            Error::UnknownField { .. } => "unknown_field",
+            Error::MissingField { .. } => "missing_field",
+            Error::Json { .. } => "json",
+            Error::Numerical { .. } => "numerical",
+        }
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

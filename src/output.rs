@@ -76,6 +76,8 @@ pub enum StopReason {
 }
 
 impl StopReason {
+    pub const ALL: [StopReason; 5] = [StopReason::TimeLimit, StopReason::MinMuscleLength, StopReason::StepCap, StopReason::StepTooSmall, StopReason::Unstable];
+
     pub fn describe(self) -> &'static str {
         match self {
             StopReason::TimeLimit => "reached t_end",
@@ -84,6 +86,66 @@ impl StopReason {
             StopReason::StepTooSmall => "the adaptive step became too small",
             StopReason::Unstable => "the fixed-step solution became unstable",
         }
+    }
+}
+
+/// What a warning is about: a stable code the page and scripts can decide on, whatever the
+/// wording of the message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningCode {
+    /// A fixed-step solution went unstable or non-finite: its numbers are an integrator artefact.
+    Unstable,
+    /// The muscle cannot lift (or hold) its load: the load's motion comes from gravity.
+    CannotLift,
+    /// The fiber was held at its minimum-length clamp.
+    FiberClamped,
+    /// With a rigid tendon the path was driven below the shortest fiber: the run stopped there.
+    RigidPathOverrun,
+    /// The static equilibrium lies below the minimum fiber length.
+    EquilibriumAtBound,
+    /// The force-state formulation met a slack tendon.
+    SlackTendon,
+    /// The energy balance is off: the step or the tolerance is too coarse.
+    EnergyBalance,
+    /// The adaptive step fell below its minimum.
+    StepTooSmall,
+    /// An adaptive run's rows are too sparse for its peaks.
+    SparseOutput,
+}
+
+impl WarningCode {
+    pub const ALL: [WarningCode; 9] = [
+        WarningCode::Unstable,
+        WarningCode::CannotLift,
+        WarningCode::FiberClamped,
+        WarningCode::RigidPathOverrun,
+        WarningCode::EquilibriumAtBound,
+        WarningCode::SlackTendon,
+        WarningCode::EnergyBalance,
+        WarningCode::StepTooSmall,
+        WarningCode::SparseOutput,
+    ];
+}
+
+/// A note about a run: a stable code and a plain-language message.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Warning {
+    pub code: WarningCode,
+    pub message: String,
+}
+
+/// A warning reads as its message (`w.contains("unstable")`).
+impl std::ops::Deref for Warning {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.message
+    }
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
     }
 }
 
@@ -143,8 +205,8 @@ pub struct Summary {
     pub integrator: &'static str,
     pub integrator_stats: StepStats,
     pub initialization: Initialization,
-    /// Plain-language notes about the run (instability, clamps, slack tendon, ...).
-    pub warnings: Vec<String>,
+    /// Notes about the run (instability, clamps, slack tendon, ...), each with a stable code.
+    pub warnings: Vec<Warning>,
 }
 
 /// Columns and summary of one run.

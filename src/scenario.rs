@@ -40,6 +40,17 @@ pub struct Scenario {
     pub max_steps: u64,
 }
 
+/// What every muscle model has, in SI: for charts, normalization and derived settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Architecture {
+    /// Optimal (fiber) length [m].
+    pub optimal_length: f64,
+    /// Tendon slack length [m].
+    pub tendon_slack_length: f64,
+    /// Maximum isometric force [N].
+    pub max_isometric_force: f64,
+}
+
 /// The muscle model and its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
@@ -191,6 +202,36 @@ impl Scenario {
         match &self.model {
             Model::Course(p) => p.max_isometric_force,
             Model::Millard(m) => m.params.max_isometric_force,
+        }
+    }
+
+    /// Optimal length, tendon slack length and maximum isometric force, whichever the model.
+    pub fn architecture(&self) -> Architecture {
+        Architecture { optimal_length: self.optimal_length(), tendon_slack_length: self.tendon_slack_length(), max_isometric_force: self.max_isometric_force() }
+    }
+
+    /// Tendon stiffness [N/m]: K_SE for the course model; for Millard the slope of the tendon
+    /// curve's linear region, F0·fT'/l_ts (infinite for a rigid tendon).
+    pub fn tendon_stiffness(&self) -> f64 {
+        match &self.model {
+            Model::Course(p) => p.k_se,
+            Model::Millard(m) if m.params.rigid_tendon => f64::INFINITY,
+            Model::Millard(m) => crate::musculotendon::Millard::new(m.params).linear_tendon_stiffness(),
+        }
+    }
+
+    /// The scenario with the tendon stiffness set to `stiffness` [N/m] (see
+    /// [`Scenario::tendon_stiffness`]). For Millard this sets the tendon strain at F0: OpenSim's
+    /// tendon curve has the slope 1.375/ε0 (F0 per l_ts) in its linear region, so
+    /// ε0 = 1.375·F0/(K·l_ts). Validated like any other edit.
+    pub fn with_tendon_stiffness(&self, stiffness: f64) -> Result<Scenario> {
+        match &self.model {
+            Model::Course(_) => self.with_number("model.k_se", stiffness),
+            Model::Millard(m) => {
+                let p = &m.params;
+                let strain = crate::curves::millard::TENDON_STIFFNESS_TIMES_STRAIN * p.max_isometric_force / (stiffness * p.tendon_slack_length);
+                self.with_number("model.tendon_strain_at_one_norm_force", strain)
+            }
         }
     }
 
@@ -475,7 +516,7 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Resu
 // ---- readers ---------------------------------------------------------------------------------
 
 fn read_model(reader: &mut ObjectReader) -> Result<Model> {
-    let kind = reader.tag("type", &["course", "millard"])?;
+    let kind = reader.tag("type", &MODEL_TYPES)?;
     let model = match kind {
         "course" => {
             let d = CourseParams::default();
@@ -540,7 +581,7 @@ fn read_millard(reader: &mut ObjectReader) -> Result<MillardModel> {
 fn read_excitation(reader: &mut ObjectReader) -> Result<Excitation> {
     let unit_range = Range::closed(0.0, 1.0);
     let time_range = Range::closed(0.0, 1e4);
-    let excitation = match reader.tag("type", &["step", "ramp", "pulse_train"])? {
+    let excitation = match reader.tag("type", &EXCITATION_TYPES)? {
         "step" => Excitation::Step {
             t_on: reader.number("t_on", 0.0, "s", time_range)?,
             before: reader.number("before", 0.0, "", unit_range)?,
@@ -582,7 +623,7 @@ fn read_excitation(reader: &mut ObjectReader) -> Result<Excitation> {
 fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
     let length_range = Range::above(0.0, 100.0);
     let mass_range = Range::closed(1e-3, 1e5);
-    let system = match reader.tag("type", &["isometric", "mass", "suspended"])? {
+    let system = match reader.tag("type", &SYSTEM_TYPES)? {
         "isometric" => System::Isometric { musculotendon_length: reader.optional_number("musculotendon_length", "m", length_range)? },
         "mass" => System::Mass {
             mass: reader.number("mass", 5.0, "kg", mass_range)?,
@@ -642,7 +683,7 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
 }
 
 fn read_integrator(reader: &mut ObjectReader) -> Result<Integrator> {
-    let integrator = match reader.tag("method", &["euler", "rk4", "dopri45"])? {
+    let integrator = match reader.tag("method", &INTEGRATOR_METHODS)? {
         "euler" => Integrator::Euler { dt: reader.number("dt", 0.001, "s", Range::closed(1e-7, 1.0))? },
         "rk4" => Integrator::Rk4 { dt: reader.number("dt", 0.001, "s", Range::closed(1e-7, 1.0))? },
         _ => Integrator::Dopri45 {
@@ -652,4 +693,95 @@ fn read_integrator(reader: &mut ObjectReader) -> Result<Integrator> {
     };
     reader.finish()?;
     Ok(integrator)
+}
+
+// ---- the schema, described ------------------------------------------------------------------
+
+/// Everything the page needs to know about the schema without repeating it: each model's,
+/// system's, integrator's and excitation's fields (default, unit, range), the complete default
+/// scenario of each model and system, the presets, the `--set` keys, the columns, and the codes
+/// of warnings and stop reasons.
+#[derive(Clone, Debug, Serialize)]
+pub struct SchemaInfo {
+    pub schema: &'static str,
+    pub models: Vec<PartInfo>,
+    pub systems: Vec<PartInfo>,
+    pub integrators: Vec<PartInfo>,
+    pub excitations: Vec<PartInfo>,
+    /// The complete scenario with nothing but the model and system types given.
+    pub defaults: Vec<DefaultScenario>,
+    pub presets: Vec<PresetInfo>,
+    pub set_aliases: Vec<(&'static str, &'static str)>,
+    pub columns: &'static [crate::output::ColumnInfo],
+    pub warning_codes: Vec<crate::output::WarningCode>,
+    pub stop_reasons: Vec<(crate::output::StopReason, &'static str)>,
+}
+
+/// One kind of model, system, integrator or excitation and the fields it takes.
+#[derive(Clone, Debug, Serialize)]
+pub struct PartInfo {
+    /// Its tag (`type`, or `method` for integrators).
+    pub name: &'static str,
+    pub fields: Vec<crate::schema::FieldInfo>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct DefaultScenario {
+    pub model: &'static str,
+    pub system: &'static str,
+    pub scenario: Scenario,
+    /// Every field read, with its path from the scenario's root.
+    pub fields: Vec<crate::schema::FieldInfo>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PresetInfo {
+    pub name: &'static str,
+    pub scenario: Scenario,
+}
+
+/// Model, system, integrator and excitation tags, as the readers take them.
+pub const MODEL_TYPES: [&str; 2] = ["course", "millard"];
+pub const SYSTEM_TYPES: [&str; 3] = ["isometric", "mass", "suspended"];
+pub const INTEGRATOR_METHODS: [&str; 3] = ["euler", "rk4", "dopri45"];
+pub const EXCITATION_TYPES: [&str; 3] = ["step", "ramp", "pulse_train"];
+
+/// The schema described (see [`SchemaInfo`]).
+pub fn schema_info() -> SchemaInfo {
+    use crate::schema::catalog;
+    let tagged = |key: &str, tag: &str| serde_json::json!({ key: tag });
+    let part = |name: &'static str, read: &dyn Fn(&Value) -> Result<()>, key: &str| {
+        let value = tagged(key, name);
+        let (_, fields) = catalog(|| read(&value));
+        PartInfo { name, fields }
+    };
+    let models = MODEL_TYPES.iter().map(|&m| part(m, &|v| ObjectReader::new("model", v).and_then(|mut r| read_model(&mut r)).map(drop), "type")).collect();
+    let systems = SYSTEM_TYPES
+        .iter()
+        .map(|&s| part(s, &|v| ObjectReader::new("system", v).and_then(|mut r| read_system(&mut r, &Model::Course(CourseParams::default()))).map(drop), "type"))
+        .collect();
+    let integrators = INTEGRATOR_METHODS.iter().map(|&m| part(m, &|v| ObjectReader::new("integrator", v).and_then(|mut r| read_integrator(&mut r)).map(drop), "method")).collect();
+    let excitations = EXCITATION_TYPES.iter().map(|&e| part(e, &|v| ObjectReader::new("model.excitation", v).and_then(|mut r| read_excitation(&mut r)).map(drop), "type")).collect();
+    let mut defaults = Vec::new();
+    for model in MODEL_TYPES {
+        for system in SYSTEM_TYPES {
+            let value = serde_json::json!({ "model": { "type": model }, "system": { "type": system } });
+            if let (Ok(scenario), fields) = catalog(|| Scenario::from_value(&value)) {
+                defaults.push(DefaultScenario { model, system, scenario, fields });
+            }
+        }
+    }
+    SchemaInfo {
+        schema: SCHEMA_VERSION,
+        models,
+        systems,
+        integrators,
+        excitations,
+        defaults,
+        presets: PRESET_NAMES.iter().filter_map(|&name| Scenario::preset(name).ok().map(|scenario| PresetInfo { name, scenario })).collect(),
+        set_aliases: SET_ALIASES.to_vec(),
+        columns: crate::output::COLUMNS,
+        warning_codes: crate::output::WarningCode::ALL.to_vec(),
+        stop_reasons: crate::output::StopReason::ALL.iter().map(|&s| (s, s.describe())).collect(),
+    }
 }

@@ -5,10 +5,60 @@
 //! the strings "NaN", "Infinity" and "-Infinity", which are reported as such.
 
 use crate::error::{Error, Result};
+use serde::Serialize;
 use serde_json::{Map, Value};
+use std::cell::RefCell;
+
+/// One field of the schema as a reader asks for it: what `schemaInfo()` hands the page, so that
+/// the page never repeats a default, a unit or a range of the core.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FieldInfo {
+    /// Dotted path, e.g. `model.k_se`.
+    pub path: String,
+    /// "number", "optional_number", "integer", "boolean", "string" or "tag".
+    pub kind: &'static str,
+    /// The default (null for an optional number, or a tag, which has none).
+    pub default: Value,
+    pub unit: &'static str,
+    /// The allowed numbers (numbers and integers only).
+    pub range: Option<Range>,
+    /// The allowed names (tags only).
+    pub options: Vec<&'static str>,
+}
+
+thread_local! {
+    /// While `Some`, every field a reader asks for is written down (see [`catalog`]).
+    static CATALOG: RefCell<Option<Vec<FieldInfo>>> = const { RefCell::new(None) };
+    static CATALOG_ON: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// The fields `read` asks for, in order, with their defaults, units and ranges: `read` runs
+/// a reader over a minimal object, and the catalog records what it takes.
+pub fn catalog<T>(read: impl FnOnce() -> T) -> (T, Vec<FieldInfo>) {
+    CATALOG.with(|c| *c.borrow_mut() = Some(Vec::new()));
+    CATALOG_ON.with(|on| on.set(true));
+    let out = read();
+    CATALOG_ON.with(|on| on.set(false));
+    let fields = CATALOG.with(|c| c.borrow_mut().take()).unwrap_or_default();
+    (out, fields)
+}
+
+fn note_field(info: impl FnOnce() -> FieldInfo) {
+    if !CATALOG_ON.with(|on| on.get()) {
+        return;
+    }
+    CATALOG.with(|c| {
+        if let Some(fields) = c.borrow_mut().as_mut() {
+            let info = info();
+            if !fields.iter().any(|f| f.path == info.path) {
+                fields.push(info);
+            }
+        }
+    });
+}
 
 /// An allowed interval for a number, with open or closed ends.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Range {
     pub min: f64,
     pub min_inclusive: bool,
@@ -119,6 +169,12 @@ impl<'a> ObjectReader<'a> {
         }
     }
 
+    /// Write the field down while a [`catalog`] is being taken (a no-op otherwise).
+    #[inline]
+    fn note(&self, key: &str, kind: &'static str, default: impl FnOnce() -> Value, unit: &'static str, range: Option<Range>, options: &[&'static str]) {
+        note_field(|| FieldInfo { path: self.field_path(key), kind, default: default(), unit, range, options: options.to_vec() });
+    }
+
     fn field_path(&self, key: &str) -> String {
         if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
     }
@@ -135,11 +191,13 @@ impl<'a> ObjectReader<'a> {
 
     /// A number in `range`, or `default` when absent.
     pub fn number(&mut self, key: &'static str, default: f64, unit: &'static str, range: Range) -> Result<f64> {
+        self.note(key, "number", || Value::from(default), unit, Some(range), &[]);
         Ok(self.optional_number(key, unit, range)?.unwrap_or(default))
     }
 
     /// A number in `range`, or `None` when absent or null.
     pub fn optional_number(&mut self, key: &'static str, unit: &'static str, range: Range) -> Result<Option<f64>> {
+        self.note(key, "optional_number", || Value::Null, unit, Some(range), &[]);
         let Some(value) = self.get(key) else { return Ok(None) };
         let Some(x) = value.as_f64() else {
             let allowed = match value {
@@ -156,6 +214,7 @@ impl<'a> ObjectReader<'a> {
 
     /// A whole number in [min, max], or `default` when absent.
     pub fn integer(&mut self, key: &'static str, default: u64, min: u64, max: u64) -> Result<u64> {
+        self.note(key, "integer", || Value::from(default), "", Some(Range::closed(min as f64, max as f64)), &[]);
         let Some(value) = self.get(key) else { return Ok(default) };
         match value.as_f64() {
             Some(x) if x.fract() == 0.0 && x >= min as f64 && x <= max as f64 => Ok(x as u64),
@@ -164,6 +223,7 @@ impl<'a> ObjectReader<'a> {
     }
 
     pub fn boolean(&mut self, key: &'static str, default: bool) -> Result<bool> {
+        self.note(key, "boolean", || Value::from(default), "", None, &[]);
         let Some(value) = self.get(key) else { return Ok(default) };
         value
             .as_bool()
@@ -171,6 +231,7 @@ impl<'a> ObjectReader<'a> {
     }
 
     pub fn string(&mut self, key: &'static str, default: &str, max_len: usize) -> Result<String> {
+        self.note(key, "string", || Value::from(default), "", None, &[]);
         let Some(value) = self.get(key) else { return Ok(default.to_string()) };
         match value.as_str() {
             Some(s) if s.chars().count() <= max_len => Ok(s.to_string()),
@@ -180,6 +241,7 @@ impl<'a> ObjectReader<'a> {
 
     /// A required string naming one of `options` (the variant tag of an object).
     pub fn tag(&mut self, key: &'static str, options: &[&'static str]) -> Result<&'a str> {
+        self.note(key, "tag", || Value::Null, "", None, options);
         let allowed = format!("must be one of {}", options.iter().map(|o| format!("\"{o}\"")).collect::<Vec<_>>().join(", "));
         let Some(value) = self.get(key) else {
             return Err(Error::MissingField { field: self.field_path(key), expected: allowed.replace("must be ", "") });

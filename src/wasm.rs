@@ -8,8 +8,56 @@ use serde::Serialize;
 use serde_json::Value;
 use wasm_bindgen::prelude::*;
 
-fn js_error(error: impl std::fmt::Display) -> JsError {
-    JsError::new(&error.to_string())
+/// A JS `Error` with the message, and for a core error its parts as properties: `kind`, and
+/// `field`, `value`, `unit`, `allowed` where the error names a field. The page decides on these,
+/// never on the wording of the message.
+fn js_error(error: impl Into<ErrorParts>) -> JsValue {
+    let parts = error.into();
+    let out = js_sys::Error::new(&parts.message);
+    let set = |key: &str, value: &str| {
+        let _ = Reflect::set(&out, &key.into(), &value.into());
+    };
+    set("kind", parts.kind);
+    if let Some(crate::Error::InvalidField { field, value, unit, allowed }) = &parts.error {
+        set("field", field);
+        set("value", value);
+        set("unit", unit);
+        set("allowed", allowed);
+    } else if let Some(field) = parts.error.as_ref().and_then(|e| e.field()) {
+        set("field", field);
+    }
+    out.into()
+}
+
+/// A message and, when it came from the core, the error it was made from.
+struct ErrorParts {
+    message: String,
+    kind: &'static str,
+    error: Option<crate::Error>,
+}
+
+impl From<crate::Error> for ErrorParts {
+    fn from(error: crate::Error) -> Self {
+        ErrorParts { message: error.to_string(), kind: error.kind(), error: Some(error) }
+    }
+}
+
+impl From<String> for ErrorParts {
+    fn from(message: String) -> Self {
+        ErrorParts { message, kind: "invalid_input", error: None }
+    }
+}
+
+impl From<&str> for ErrorParts {
+    fn from(message: &str) -> Self {
+        message.to_string().into()
+    }
+}
+
+impl From<serde_json::Error> for ErrorParts {
+    fn from(error: serde_json::Error) -> Self {
+        error.to_string().into()
+    }
 }
 
 /// A JS copy of `values`: a new array filled by one `set` from a view of wasm memory. (js-sys's
@@ -21,7 +69,7 @@ fn float64_array(values: &[f64]) -> Float64Array {
     array
 }
 
-fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
     // one JSON text and one JSON.parse: far fewer boundary crossings than building the object
     // field by field (serde's JSON keeps every finite f64 exact; a non-finite one would arrive
     // as null)
@@ -32,17 +80,22 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
 /// Read and validate a JS scenario (object or JSON text). One out-of-line copy for every
 /// entry point: inlined into each, the way in was the larger part of their shims.
 #[inline(never)]
-fn read_scenario(input: &JsValue) -> Result<Scenario, JsError> {
+fn read_scenario(input: &JsValue) -> Result<Scenario, JsValue> {
     let value = scenario_value(input)?;
     Scenario::from_value(&value).map_err(js_error)
 }
 
 /// Turn a JS scenario (object or JSON text) into JSON, keeping NaN and ±Infinity as the
 /// strings "NaN"/"Infinity"/"-Infinity" so the validator can name them.
-fn scenario_value(input: &JsValue) -> Result<Value, JsError> {
+fn scenario_value(input: &JsValue) -> Result<Value, JsValue> {
     if let Some(text) = input.as_string() {
         if text.len() > 1_000_000 {
-            return Err(js_error(format!("scenario = {} bytes is not allowed: must be at most 1000000 bytes of JSON", text.len())));
+            return Err(js_error(crate::Error::InvalidField {
+                field: "scenario".into(),
+                value: format!("{} bytes", text.len()),
+                unit: "",
+                allowed: "must be at most 1000000 bytes of JSON".into(),
+            }));
         }
         return serde_json::from_str(&text).map_err(|e| js_error(crate::Error::Json { message: e.to_string() }));
     }
@@ -144,9 +197,14 @@ impl std::fmt::Display for FieldPath<'_> {
 }
 
 /// Convert a JS value to JSON; `path` names the field, for messages.
-fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, JsError> {
+fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, JsValue> {
     if depth > MAX_NESTING {
-        return Err(js_error(format!("{path} is nested too deeply (more than {MAX_NESTING} levels)")));
+        return Err(js_error(crate::Error::InvalidField {
+            field: path.to_string(),
+            value: "a nested value".into(),
+            unit: "",
+            allowed: format!("must be nested at most {MAX_NESTING} levels deep"),
+        }));
     }
     // most fields are numbers: ask that first (each question is a call into JS)
     if let Some(x) = value.as_f64() {
@@ -182,7 +240,12 @@ fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, J
     // BigInt, functions and symbols have no JSON form
     let kind = value.js_typeof().as_string().unwrap_or_default();
     let shown = if value.is_bigint() { format!("{}n", String::from(js_sys::BigInt::from(value.clone()).to_string(10).unwrap_or_default())) } else { format!("a {kind}") };
-    Err(js_error(format!("{path} = {shown} is not allowed: must be a number, string, boolean, null, array or object, not a {kind}")))
+    Err(js_error(crate::Error::InvalidField {
+        field: path.to_string(),
+        value: shown,
+        unit: "",
+        allowed: format!("must be a number, string, boolean, null, array or object, not a {kind}"),
+    }))
 }
 
 /// Run a scenario (a JS object or JSON text).
@@ -191,7 +254,7 @@ fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, J
 /// All columns are views (`subarray`) into the one `data` buffer, column-major, copied across
 /// the boundary once. Throws an `Error` naming the field, value, unit and range on bad input.
 #[wasm_bindgen]
-pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsError> {
+pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     let run = crate::simulate(&scenario).map_err(js_error)?;
 
@@ -262,14 +325,14 @@ fn column_labels(columns: &[crate::output::Column]) -> (Array, Object) {
 
 /// Validate a scenario and return its complete form (defaults filled in), or throw.
 #[wasm_bindgen(js_name = validateScenario)]
-pub fn validate_scenario(scenario: &JsValue) -> Result<JsValue, JsError> {
+pub fn validate_scenario(scenario: &JsValue) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     to_js(&scenario)
 }
 
 /// The complete scenario of a named preset.
 #[wasm_bindgen(js_name = presetScenario)]
-pub fn preset_scenario(name: &str) -> Result<JsValue, JsError> {
+pub fn preset_scenario(name: &str) -> Result<JsValue, JsValue> {
     to_js(&Scenario::preset(name).map_err(js_error)?)
 }
 
@@ -281,7 +344,7 @@ pub fn preset_names() -> Array {
 
 /// Every column's name, unit and description.
 #[wasm_bindgen(js_name = columnInfo)]
-pub fn column_info() -> Result<JsValue, JsError> {
+pub fn column_info() -> Result<JsValue, JsValue> {
     to_js(&COLUMNS)
 }
 
@@ -290,7 +353,7 @@ pub fn column_info() -> Result<JsValue, JsError> {
 /// `force_velocity_inverse`, `tendon_force_length` (Millard, OpenSim's arguments and signs), or
 /// `course_force_length`, `course_force_velocity` (shortening velocity in Lo/s against force).
 #[wasm_bindgen(js_name = curveSamples)]
-pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsValue, JsError> {
+pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     let (values, derivatives) = crate::curves::sample_for_scenario(&scenario, curve, x).map_err(js_error)?;
     let result = Object::new();
@@ -302,7 +365,7 @@ pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsVal
 
 /// Run a scenario and return only its summary (no columns cross the boundary).
 #[wasm_bindgen]
-pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsError> {
+pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     to_js(&crate::simulate(&scenario).map_err(js_error)?.summary)
 }
@@ -311,7 +374,7 @@ pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsError> {
 /// or a dotted path). Returns `{ key, values, peak_muscle_power, peak_mass_power,
 /// power_amplification, muscle_work, peak_tendon_force, stop_time }`, each a `Float64Array`.
 #[wasm_bindgen]
-pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, JsError> {
+pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     let result = crate::sweep::sweep(&scenario, key, values).map_err(js_error)?;
     let out = Object::new();
@@ -333,7 +396,7 @@ pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, J
 /// Benchmark hook: parse the scenario once, then run it `repeats` times inside wasm with no
 /// boundary crossing per run. Returns the sum of the final tendon forces (so the work is kept).
 #[wasm_bindgen(js_name = benchRepeat)]
-pub fn bench_repeat(scenario: &JsValue, repeats: u32) -> Result<f64, JsError> {
+pub fn bench_repeat(scenario: &JsValue, repeats: u32) -> Result<f64, JsValue> {
     let scenario = read_scenario(scenario)?;
     let mut checksum = 0.0;
     for _ in 0..repeats {
@@ -345,13 +408,30 @@ pub fn bench_repeat(scenario: &JsValue, repeats: u32) -> Result<f64, JsError> {
 /// Tendon stiffness of the scenario's model [N/m]: K_SE for the course model; for Millard the
 /// slope of the linear region, F0·fT'/l_ts (infinite for a rigid tendon).
 #[wasm_bindgen(js_name = tendonStiffness)]
-pub fn tendon_stiffness(scenario: &JsValue) -> Result<f64, JsError> {
-    let scenario = read_scenario(scenario)?;
-    Ok(match &scenario.model {
-        crate::scenario::Model::Course(p) => p.k_se,
-        crate::scenario::Model::Millard(m) if m.params.rigid_tendon => f64::INFINITY,
-        crate::scenario::Model::Millard(m) => crate::musculotendon::Millard::new(m.params).linear_tendon_stiffness(),
-    })
+pub fn tendon_stiffness(scenario: &JsValue) -> Result<f64, JsValue> {
+    Ok(read_scenario(scenario)?.tendon_stiffness())
+}
+
+/// The scenario with its tendon stiffness set to `stiffness` [N/m]: K_SE for the course model,
+/// the tendon strain at F0 that gives this slope for Millard. Validated; throws out of range.
+#[wasm_bindgen(js_name = withTendonStiffness)]
+pub fn with_tendon_stiffness(scenario: &JsValue, stiffness: f64) -> Result<JsValue, JsValue> {
+    to_js(&read_scenario(scenario)?.with_tendon_stiffness(stiffness).map_err(js_error)?)
+}
+
+/// The muscle's architecture, whichever the model: `{ optimal_length, tendon_slack_length,
+/// max_isometric_force }` [m, m, N].
+#[wasm_bindgen]
+pub fn architecture(scenario: &JsValue) -> Result<JsValue, JsValue> {
+    to_js(&read_scenario(scenario)?.architecture())
+}
+
+/// The schema described: every field's default, unit and range by model, system, integrator
+/// and excitation; the default scenarios, presets, `--set` keys, columns, warning codes and
+/// stop reasons (see `scenario::SchemaInfo`). The page takes its defaults and ranges from here.
+#[wasm_bindgen(js_name = schemaInfo)]
+pub fn schema_info() -> Result<JsValue, JsValue> {
+    to_js(&crate::scenario::schema_info())
 }
 
 /// The crate version.

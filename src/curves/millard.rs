@@ -386,13 +386,17 @@ impl Default for TendonForceLengthParams {
     }
 }
 
+/// OpenSim's tendon stiffness at one normalized force when it is not given, times the strain
+/// there: k = 1.375/ε0 (F0 per l_ts).
+pub const TENDON_STIFFNESS_TIMES_STRAIN: f64 = 1.375;
+
 impl TendonForceLengthParams {
     /// `(stiffness_at_one_norm_force, norm_force_at_toe_end, curviness)` in use, computing the
     /// omitted ones as OpenSim does.
     pub fn in_use(&self) -> (f64, f64, f64) {
         (
             self.stiffness_at_one_norm_force
-                .unwrap_or_else(|| guarded_div(1.375, self.strain_at_one_norm_force)),
+                .unwrap_or_else(|| guarded_div(TENDON_STIFFNESS_TIMES_STRAIN, self.strain_at_one_norm_force)),
             self.norm_force_at_toe_end.unwrap_or(2.0 / 3.0),
             self.curviness.unwrap_or(0.5),
         )

@@ -14,7 +14,7 @@ pub mod muscle;
 use crate::error::{Error, Result};
 use crate::integrate::{euler_advance, rk4_step, rk4_step_onto_jump, Dopri45, Ode, State, StepStats, MAX_DIM};
 use crate::musculotendon::{EquilibriumStatus, Millard};
-use crate::output::{Column, Initialization, Run, StopReason, Summary};
+use crate::output::{Column, Initialization, Run, StopReason, Summary, Warning, WarningCode};
 use crate::scenario::{Integrator, Model, Scenario, System};
 use crate::math::{larger, smaller};
 use crate::schema::{format_number, round_to_digits};
@@ -289,7 +289,7 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
     let mut recorder = Recorder::new(&sim, scenario, &y0);
     if let (MuscleModel::Millard { muscle, .. }, System::Suspended { mass, gravity }, Initialization::Equilibrium(eq)) = (&sim.muscle, scenario.system, init) {
         if let Some((_, note)) = holding_note(muscle, initial_activation(scenario), mass, gravity, &eq) {
-            recorder.warn(note);
+            recorder.warn(WarningCode::CannotLift, note);
         }
     }
     let first = sim.sample(0.0, &y0);
@@ -376,11 +376,11 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         }
         t = t_next;
         if !y[..sim.dim()].iter().all(|v| v.is_finite()) {
-            recorder.warn(watch.non_finite_note(sim, t));
+            recorder.warn(WarningCode::Unstable, watch.non_finite_note(sim, t));
             return (StopReason::Unstable, stats);
         }
         if sim.rigid_path_overrun(&y) {
-            recorder.warn(sim.rigid_overrun_note(t));
+            recorder.warn(WarningCode::RigidPathOverrun, sim.rigid_overrun_note(t));
             return (StopReason::MinMuscleLength, stats);
         }
         // (RK4's first stage asks for this point again: the cache answers it)
@@ -389,7 +389,7 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         if let Some((note, trusted)) = watch.observe(sim, t, &y, sample.tendon_force) {
             // the zig-zag of the last steps is numerical garbage: do not show it
             recorder.truncate_after(trusted);
-            recorder.warn(note);
+            recorder.warn(WarningCode::Unstable, note);
             return (StopReason::Unstable, stats);
         }
         let below = below_stop_length(scenario, &sample);
@@ -400,7 +400,7 @@ fn run_fixed_step(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scen
         }
         if on_grid || n == total || below {
             if !recorder.push(sim, t, &y, &sample) {
-                recorder.warn(watch.non_finite_note(sim, t));
+                recorder.warn(WarningCode::Unstable, watch.non_finite_note(sim, t));
                 return (StopReason::Unstable, stats);
             }
         } else {
@@ -438,7 +438,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
         }
         let limit = breakpoints[next_break];
         let Some(mut step) = integrator.step(sim, t, &y, limit) else {
-            recorder.warn(format!("the adaptive step fell below its minimum at t = {t} s"));
+            recorder.warn(WarningCode::StepTooSmall, format!("the adaptive step fell below its minimum at t = {t} s"));
             return (StopReason::StepTooSmall, integrator.stats);
         };
         let t_new = if step.t0 + step.h >= limit {
@@ -450,7 +450,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
         };
         if t_new <= t {
             // a step below the spacing of floating-point times makes no progress
-            recorder.warn(format!("the adaptive step fell below the resolution of the time at t = {t} s"));
+            recorder.warn(WarningCode::StepTooSmall, format!("the adaptive step fell below the resolution of the time at t = {t} s"));
             return (StopReason::StepTooSmall, integrator.stats);
         }
         // dense output on the uniform grid inside this step
@@ -462,12 +462,12 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
             let t_out = t_out.min(t_end);
             let y_out = step.interpolate(sim, t_out, &mut integrator.stats);
             if sim.rigid_path_overrun(&y_out) {
-                recorder.warn(sim.rigid_overrun_note(t_out));
+                recorder.warn(WarningCode::RigidPathOverrun, sim.rigid_overrun_note(t_out));
                 return (StopReason::MinMuscleLength, integrator.stats);
             }
             let sample = sim.sample(t_out, &y_out);
             if !recorder.push(sim, t_out, &y_out, &sample) {
-                recorder.warn(non_finite(t_out));
+                recorder.warn(WarningCode::Unstable, non_finite(t_out));
                 return (StopReason::Unstable, integrator.stats);
             }
             next_output += 1;
@@ -478,7 +478,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
         t = t_new;
         y = step.y1;
         if sim.rigid_path_overrun(&y) {
-            recorder.warn(sim.rigid_overrun_note(t));
+            recorder.warn(WarningCode::RigidPathOverrun, sim.rigid_overrun_note(t));
             return (StopReason::MinMuscleLength, integrator.stats);
         }
         if scenario.stop_norm_muscle_length.is_some() {
@@ -486,7 +486,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
             let sample = sim.sample(t, &y);
             if below_stop_length(scenario, &sample) {
                 if !recorder.push(sim, t, &y, &sample) {
-                    recorder.warn(non_finite(t));
+                    recorder.warn(WarningCode::Unstable, non_finite(t));
                     return (StopReason::Unstable, integrator.stats);
                 }
                 return (StopReason::MinMuscleLength, integrator.stats);
@@ -497,7 +497,7 @@ fn run_adaptive(sim: &mut Simulation, recorder: &mut Recorder, scenario: &Scenar
     if recorder.last_time() < t_end * (1.0 - 1e-12) {
         let sample = sim.sample(t, &y);
         if !recorder.push(sim, t, &y, &sample) {
-            recorder.warn(non_finite(t));
+            recorder.warn(WarningCode::Unstable, non_finite(t));
             return (StopReason::Unstable, integrator.stats);
         }
     }
@@ -557,7 +557,7 @@ struct Recorder {
     /// in `interval_rows`). t90 interpolates through these as well as the rows.
     interval_peaks: Vec<(f64, f64)>,
     interval_rows: usize,
-    warnings: Vec<String>,
+    warnings: Vec<Warning>,
 }
 
 /// Between-row steps whose peaks can be undone (more than the stability watch's window).
@@ -667,9 +667,9 @@ impl Recorder {
         }
     }
 
-    fn warn(&mut self, text: String) {
-        if !self.warnings.contains(&text) {
-            self.warnings.push(text);
+    fn warn(&mut self, code: WarningCode, message: String) {
+        if !self.warnings.iter().any(|w| w.message == message) {
+            self.warnings.push(Warning { code, message });
         }
     }
 
@@ -858,7 +858,7 @@ impl Recorder {
         // the energy balance tells an inaccurate (too coarse) solution from a good one
         if stop != StopReason::Unstable {
             if let Some(note) = self.energy_balance_note(scenario, get) {
-                self.warn(note);
+                self.warn(WarningCode::EnergyBalance, note);
             }
         }
         let time = get(Column::Time).unwrap_or_default();
@@ -885,12 +885,12 @@ impl Recorder {
 
         let clamped = self.clamps.iter().filter(|&&c| c).count();
         if clamped > 0 {
-            self.warn(format!("the fiber reached its minimum length in {clamped} samples and was held there"));
+            self.warn(WarningCode::FiberClamped, format!("the fiber reached its minimum length in {clamped} samples and was held there"));
         }
         // dense output between the adaptive steps is not watched: say when the rows are sparse
         if let (Integrator::Dopri45 { .. }, Some(interval)) = (scenario.integrator, scenario.output_dt) {
             if interval > COARSE_ADAPTIVE_OUTPUT_DT && time.len() > 1 {
-                self.warn(format!(
+                self.warn(WarningCode::SparseOutput, format!(
                     "the summary's peaks and t90 are taken over the output rows, every {} s here; a smaller output_dt (e.g. 0.0005 s) resolves them better",
                     format_number(interval)
                 ));
@@ -898,7 +898,7 @@ impl Recorder {
         }
         if let MuscleModel::Course(p) = &sim.muscle {
             if let Some(t) = p.force_state.then(|| time_it_went_slack(time, tendon_force)).flatten() {
-                self.warn(format!(
+                self.warn(WarningCode::SlackTendon, format!(
                     "the tendon went slack at t = {} s: the force-state formulation cannot represent a slack tendon (its muscle length then follows the path); use the length state (model.force_state = false)",
                     format_number(round_to_digits(t, 6))
                 ));
@@ -906,7 +906,7 @@ impl Recorder {
         }
         if let Initialization::Equilibrium(eq) = init {
             if eq.status == EquilibriumStatus::AtFiberLengthBound {
-                self.warn("the static equilibrium lies below the minimum fiber length; the fiber starts at its clamp".into());
+                self.warn(WarningCode::EquilibriumAtBound, "the static equilibrium lies below the minimum fiber length; the fiber starts at its clamp".into());
             }
         }
         if let (Load::Mass { gravity, mass }, Some(position)) = (sim.load, &mass_position) {
@@ -914,7 +914,7 @@ impl Recorder {
             let falls = position.last().copied().unwrap_or(0.0) < -1e-3 * lo;
             if gravity > 0.0 && matches!(sim.muscle, MuscleModel::Course(_)) && weight > f0 {
                 // the course muscle's largest steady force is F0max (α = 1, fL = 1)
-                self.warn(format!(
+                self.warn(WarningCode::CannotLift, format!(
                     "the muscle cannot lift the {} kg mass: its weight {} N exceeds the maximum isometric force {} N, so the mass falls{}",
                     format_number(mass),
                     format_number(round_to_digits(weight, 4)),
@@ -922,7 +922,7 @@ impl Recorder {
                     if falls { format!(" ({} m by the end)", format_number(round_to_digits(-position.last().copied().unwrap_or(0.0), 3))) } else { String::new() }
                 ));
             } else if gravity > 0.0 && falls && peak_tendon_force < weight {
-                self.warn(format!("the muscle cannot lift the {mass} kg mass: peak tendon force {peak_tendon_force:.3} N is below its weight {weight:.3} N"));
+                self.warn(WarningCode::CannotLift, format!("the muscle cannot lift the {mass} kg mass: peak tendon force {peak_tendon_force:.3} N is below its weight {weight:.3} N"));
             }
         }
 
