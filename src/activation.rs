@@ -2,6 +2,8 @@
 //!
 //! Excitation `u` is the neural input in [0, 1]; activation `a` scales the active force.
 
+use crate::error::Result;
+use crate::schema::{format_number, ObjectReader, Range};
 use serde::Serialize;
 
 /// The course's analytic activation for a step from 0 to full excitation at t = 0:
@@ -13,6 +15,60 @@ pub fn course_activation(time: f64, tau: f64) -> f64 {
     }
     // crate::math::exp: the same bits natively and in wasm, and fast in wasm
     1.0 - crate::math::exp(-time / tau)
+}
+
+/// The course model's activation for any excitation u(t): the linear first-order dynamics
+/// τ·dα/dt = u − α, whose answer to a step from 0 to 1 at t = 0 is the assignment's
+/// α(t) = 1 − e^(−t/τ). It is solved in closed form piece by piece between the excitation's
+/// breakpoints (u constant, or linear on a ramp), so α is a function of time, not a state.
+/// α starts at u just before t = 0 (the muscle at rest under its excitation before the run).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CourseActivation {
+    tau: f64,
+    /// Per piece: its start time, α there, u there and du/dt on it.
+    pieces: Vec<[f64; 4]>,
+}
+
+impl CourseActivation {
+    pub fn new(excitation: &Excitation, tau: f64, t_end: f64) -> Self {
+        let slope_at = |t: f64| match *excitation {
+            Excitation::Ramp { t_start, t_stop, from, to } if t >= t_start && t < t_stop => (to - from) / (t_stop - t_start),
+            _ => 0.0,
+        };
+        let mut pieces = Vec::new();
+        let mut alpha = excitation.at(0.0f64.next_down());
+        let starts = std::iter::once(0.0).chain(excitation.breakpoints(t_end));
+        for start in starts {
+            if let Some(&last) = pieces.last() {
+                alpha = Self::on_piece(last, tau, start);
+            }
+            pieces.push([start, alpha, excitation.at(start), slope_at(start)]);
+        }
+        CourseActivation { tau, pieces }
+    }
+
+    /// α on one piece at time t.
+    #[inline]
+    fn on_piece([start, alpha, u, slope]: [f64; 4], tau: f64, t: f64) -> f64 {
+        let decay = crate::math::exp(-(t - start) / tau);
+        if slope == 0.0 {
+            // (the step from 0 to 1 at t = 0 gives 1 + (0 − 1)·e^(−t/τ), bit for bit 1 − e^(−t/τ))
+            u + (alpha - u) * decay
+        } else {
+            // u = u0 + s·(t − t0): the particular answer u − s·τ plus the decaying difference
+            (u + slope * (t - start)) - slope * tau + (alpha - u + slope * tau) * decay
+        }
+    }
+
+    /// α(t) [-].
+    #[inline]
+    pub fn at(&self, t: f64) -> f64 {
+        if t <= 0.0 {
+            return self.pieces[0][1];
+        }
+        let index = if self.pieces.len() == 1 { 0 } else { self.pieces.partition_point(|p| p[0] <= t).max(1) - 1 };
+        Self::on_piece(self.pieces[index], self.tau, t)
+    }
 }
 
 /// OpenSim 4.6's `MuscleFirstOrderActivationDynamicModel`.
@@ -82,6 +138,46 @@ impl Default for Excitation {
 }
 
 impl Excitation {
+    /// The optional `excitation` field of a model (the default step when absent).
+    pub fn read_optional(model: &mut ObjectReader) -> Result<Excitation> {
+        match model.optional_child("excitation")? {
+            Some(mut child) => Excitation::read(&mut child),
+            None => Ok(Excitation::default()),
+        }
+    }
+
+    /// Read an excitation object, with its defaults, units and ranges.
+    pub fn read(reader: &mut ObjectReader) -> Result<Excitation> {
+        let unit_range = Range::closed(0.0, 1.0);
+        let time_range = Range::closed(0.0, 1e4);
+        let excitation = match reader.tag("type", &crate::scenario::EXCITATION_TYPES)? {
+            "step" => Excitation::Step {
+                t_on: reader.number("t_on", 0.0, "s", time_range)?,
+                before: reader.number("before", 0.0, "", unit_range)?,
+                value: reader.number("value", 1.0, "", unit_range)?,
+            },
+            "ramp" => {
+                let t_start = reader.number("t_start", 0.0, "s", time_range)?;
+                let t_stop = reader.number("t_stop", 0.1, "s", time_range)?;
+                if t_stop <= t_start {
+                    return Err(reader.error("t_stop", t_stop, "s", format!("must be greater than t_start = {} s", format_number(t_start))));
+                }
+                Excitation::Ramp { t_start, t_stop, from: reader.number("from", 0.0, "", unit_range)?, to: reader.number("to", 1.0, "", unit_range)? }
+            }
+            _ => {
+                let t_start = reader.number("t_start", 0.0, "s", time_range)?;
+                let period = reader.number("period", 0.1, "s", Range::closed(1e-3, 1e4))?;
+                let width = reader.number("width", 0.05, "s", Range::above(0.0, 1e4))?;
+                if width >= period {
+                    return Err(reader.error("width", width, "s", format!("must be less than period = {} s", format_number(period))));
+                }
+                Excitation::PulseTrain { t_start, period, width, low: reader.number("low", 0.0, "", unit_range)?, high: reader.number("high", 1.0, "", unit_range)? }
+            }
+        };
+        reader.finish()?;
+        Ok(excitation)
+    }
+
     /// Excitation at `time` [s].
     #[inline]
     pub fn at(&self, time: f64) -> f64 {
@@ -169,6 +265,33 @@ mod tests {
             let (before, after) = if i % 2 == 0 { (0.0, 1.0) } else { (1.0, 0.0) };
             assert_eq!(train.at(edge), after, "edge {i} at {edge}");
             assert_eq!(train.at(edge.next_down()), before, "just before edge {i} at {edge}");
+        }
+    }
+
+    #[test]
+    fn course_activation_follows_any_excitation() {
+        let tau = 0.02;
+        // the assignment's step, bit for bit
+        let step = CourseActivation::new(&Excitation::default(), tau, 1.0);
+        for t in [0.0, 1e-4, 0.01, 0.02, 0.3, 1.0] {
+            assert_eq!(step.at(t), course_activation(t, tau), "t = {t}");
+        }
+        // a pulse train and a ramp against forward Euler on τ·dα/dt = u − α with a tiny step
+        for excitation in [
+            Excitation::PulseTrain { t_start: 0.01, period: 0.05, width: 0.02, low: 0.1, high: 0.9 },
+            Excitation::Ramp { t_start: 0.02, t_stop: 0.12, from: 0.2, to: 1.0 },
+            Excitation::Step { t_on: 0.05, before: 0.3, value: 0.6 },
+        ] {
+            let closed = CourseActivation::new(&excitation, tau, 0.3);
+            let (dt, mut alpha, mut t) = (1e-6, excitation.at(-1e-9), 0.0);
+            let mut worst: f64 = 0.0;
+            while t < 0.3 {
+                // midpoint excitation: second order in dt across the ramp
+                alpha += dt * (excitation.at(t + 0.5 * dt) - alpha) / tau;
+                t += dt;
+                worst = worst.max((closed.at(t) - alpha).abs());
+            }
+            assert!(worst < 1e-4, "{excitation:?}: {worst}");
         }
     }
 

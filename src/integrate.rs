@@ -1,16 +1,12 @@
-//! Time integrators on a small fixed-size state: forward Euler (the course), classical RK4,
-//! and adaptive Dormand–Prince 5(4) with a 5th-order dense output (two extra stages on top of
-//! Shampine's 4th-order one).
+//! Time integrators on a state of any size: forward Euler (the course), classical RK4, and
+//! adaptive Dormand–Prince 5(4) with a 5th-order dense output (two extra stages on top of
+//! Shampine's 4th-order one). Each keeps its stages in buffers made once per run, so a step
+//! allocates nothing.
 
 use crate::math::{larger, smaller};
 use serde::Serialize;
 
-/// Largest state dimension of any hillsim system.
-pub const MAX_DIM: usize = 8;
-/// A state vector; only the first [`Ode::dim`] entries are used.
-pub type State = [f64; MAX_DIM];
-
-/// A first-order ODE y' = f(t, y).
+/// A first-order ODE y' = f(t, y) on `dim()` states.
 pub trait Ode {
     /// Number of states.
     fn dim(&self) -> usize;
@@ -18,7 +14,7 @@ pub trait Ode {
     fn error_dim(&self) -> usize {
         self.dim()
     }
-    fn rhs(&mut self, t: f64, y: &State, dy: &mut State);
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
 }
 
 /// Counts reported in a run's summary.
@@ -45,66 +41,77 @@ impl StepStats {
     }
 }
 
-/// y + h·Σ c_j·k_j over the first `n` states, each sum in the order given. Generic in the number
-/// of terms, and always inlined, so that the coefficients (constants at every call) are folded in
-/// and the inner loop unrolled: through a slice of (coefficient, stage) pairs it cost ~160
-/// instructions a call, 12 % of a Millard run.
+/// out = y + h·Σ c_j·k_j, each sum in the order given. Generic in the number of terms and
+/// always inlined, so that the coefficients (constants at every call) fold in.
 #[inline(always)]
-fn axpy<const T: usize>(n: usize, y: &State, h: f64, coefficients: [f64; T], stages: [&State; T]) -> State {
-    let mut out = *y;
-    for i in 0..n.min(MAX_DIM) {
+fn axpy<const T: usize>(out: &mut [f64], y: &[f64], h: f64, coefficients: [f64; T], stages: [&[f64]; T]) {
+    let n = out.len();
+    let (y, stages) = (&y[..n], stages.map(|k| &k[..n]));
+    for i in 0..n {
         let mut sum = 0.0;
         for j in 0..T {
             sum += coefficients[j] * stages[j][i];
         }
-        out[i] += h * sum;
+        out[i] = y[i] + h * sum;
     }
-    out
 }
 
-/// One forward-Euler step: y + h·f(t, y).
-pub fn euler_step(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
-    let mut slope = [0.0; MAX_DIM];
+/// One forward-Euler step in place: y ← y + h·f(t, y).
+pub fn euler_step(ode: &mut impl Ode, t: f64, y: &mut [f64], h: f64, stats: &mut StepStats) {
+    let mut slope = vec![0.0; y.len()];
     ode.rhs(t, y, &mut slope);
-    let mut next = *y;
-    euler_advance(ode.dim(), &mut next, h, &slope, stats);
-    next
+    euler_advance(y, h, &slope, stats);
 }
 
-/// The forward-Euler update y ← y + h·slope of the first `n` states, in place, for a slope
-/// f(t, y) already at hand (the driver reuses the one it evaluated for the output row). In
-/// place, not a new state by value: the copy back stalled on store forwarding, ~9 % of a
-/// course run.
+/// The forward-Euler update y ← y + h·slope, for a slope f(t, y) already at hand (the driver
+/// reuses the one it evaluated for the output row).
 #[inline]
-pub fn euler_advance(n: usize, y: &mut State, h: f64, slope: &State, stats: &mut StepStats) {
+pub fn euler_advance(y: &mut [f64], h: f64, slope: &[f64], stats: &mut StepStats) {
     stats.rhs_evaluations += 1;
     stats.record(h);
-    for (x, dx) in y.iter_mut().zip(slope).take(n) {
+    for (x, dx) in y.iter_mut().zip(slope) {
         *x += h * dx;
     }
 }
 
-/// One classical Runge–Kutta 4 step.
-pub fn rk4_step(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
-    rk4_stages(ode, t, y, h, t + h, stats)
+/// Classical Runge–Kutta 4, with its stage buffers.
+#[derive(Clone, Debug)]
+pub struct Rk4 {
+    k: [Vec<f64>; 4],
+    stage: Vec<f64>,
 }
 
-/// One Runge–Kutta 4 step onto a jump of the right-hand side at t + h: its last stage sees that
-/// time from the left.
-pub fn rk4_step_onto_jump(ode: &mut impl Ode, t: f64, y: &State, h: f64, stats: &mut StepStats) -> State {
-    rk4_stages(ode, t, y, h, (t + h).next_down(), stats)
-}
+impl Rk4 {
+    pub fn new(dim: usize) -> Self {
+        Rk4 { k: std::array::from_fn(|_| vec![0.0; dim]), stage: vec![0.0; dim] }
+    }
 
-fn rk4_stages(ode: &mut impl Ode, t: f64, y: &State, h: f64, t_last_stage: f64, stats: &mut StepStats) -> State {
-    let n = ode.dim();
-    let (mut k1, mut k2, mut k3, mut k4) = ([0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM], [0.0; MAX_DIM]);
-    ode.rhs(t, y, &mut k1);
-    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, [1.0], [&k1]), &mut k2);
-    ode.rhs(t + 0.5 * h, &axpy(n, y, 0.5 * h, [1.0], [&k2]), &mut k3);
-    ode.rhs(t_last_stage, &axpy(n, y, h, [1.0], [&k3]), &mut k4);
-    stats.rhs_evaluations += 4;
-    stats.record(h);
-    axpy(n, y, h / 6.0, [1.0, 2.0, 2.0, 1.0], [&k1, &k2, &k3, &k4])
+    /// One step of size h in place.
+    pub fn step(&mut self, ode: &mut impl Ode, t: f64, y: &mut [f64], h: f64, stats: &mut StepStats) {
+        self.stages(ode, t, y, h, t + h, stats);
+    }
+
+    /// One step onto a jump of the right-hand side at t + h: its last stage sees that time
+    /// from the left.
+    pub fn step_onto_jump(&mut self, ode: &mut impl Ode, t: f64, y: &mut [f64], h: f64, stats: &mut StepStats) {
+        self.stages(ode, t, y, h, (t + h).next_down(), stats);
+    }
+
+    fn stages(&mut self, ode: &mut impl Ode, t: f64, y: &mut [f64], h: f64, t_last_stage: f64, stats: &mut StepStats) {
+        let [k1, k2, k3, k4] = &mut self.k;
+        let stage = &mut self.stage;
+        ode.rhs(t, y, k1);
+        axpy(stage, y, 0.5 * h, [1.0], [k1]);
+        ode.rhs(t + 0.5 * h, stage, k2);
+        axpy(stage, y, 0.5 * h, [1.0], [k2]);
+        ode.rhs(t + 0.5 * h, stage, k3);
+        axpy(stage, y, h, [1.0], [k3]);
+        ode.rhs(t_last_stage, stage, k4);
+        stats.rhs_evaluations += 4;
+        stats.record(h);
+        axpy(stage, y, h / 6.0, [1.0, 2.0, 2.0, 1.0], [k1, k2, k3, k4]);
+        y.copy_from_slice(stage);
+    }
 }
 
 // Dormand–Prince 5(4) tableau
@@ -184,101 +191,15 @@ const Q: [[f64; 5]; 5] = [
     [-54.0, 27.0 / 4.0, 27.0 / 4.0, 81.0 / 4.0, 81.0 / 4.0],
 ];
 
-/// An accepted Dormand–Prince step, kept for dense output on [t0, t0 + h].
-#[derive(Clone, Copy, Debug)]
+/// The last accepted Dormand–Prince step, kept for dense output on [t0, t0 + h].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DopriStep {
     pub t0: f64,
     pub h: f64,
-    pub y0: State,
-    pub y1: State,
-    k: [State; 7],
-    n: usize,
-    /// Coefficients q of the 5th-order extension, made on the first request inside the step.
-    quintic: Option<[State; 5]>,
 }
 
-impl DopriStep {
-    fn theta(&self, t: f64) -> f64 {
-        if self.h > 0.0 {
-            ((t - self.t0) / self.h).clamp(0.0, 1.0)
-        } else {
-            1.0
-        }
-    }
-
-    /// Shampine's 4th-order continuous extension at fraction `theta` of the step.
-    fn shampine(&self, theta: f64) -> State {
-        let powers = [theta, theta * theta, theta * theta * theta, theta * theta * theta * theta];
-        let mut out = self.y0;
-        for (stage, k) in self.k.iter().enumerate() {
-            let weight: f64 = (0..4).map(|j| P[stage][j] * powers[j]).sum();
-            if weight != 0.0 {
-                for i in 0..self.n {
-                    out[i] += self.h * weight * k[i];
-                }
-            }
-        }
-        out
-    }
-
-    /// The 4th-order continuous extension at `t` in [t0, t0 + h] (no further evaluations).
-    pub fn interpolate_4th_order(&self, t: f64) -> State {
-        self.shampine(self.theta(t))
-    }
-
-    /// The solution at `t` in [t0, t0 + h] from the 5th-order continuous extension: the step's
-    /// own end values at its ends; inside, the first request costs two more evaluations of f
-    /// (counted in `stats`). Shampine's 4th-order extension alone is the larger error on a
-    /// uniform output grid: 10–40× the error at the step ends, in the Millard runs.
-    pub fn interpolate(&mut self, ode: &mut impl Ode, t: f64, stats: &mut StepStats) -> State {
-        let theta = self.theta(t);
-        if theta == 1.0 || t >= self.t0 + self.h {
-            return self.y1;
-        }
-        if theta == 0.0 {
-            return self.y0;
-        }
-        let q = match self.quintic {
-            Some(q) => q,
-            None => {
-                let q = self.extension(ode, stats);
-                self.quintic = Some(q);
-                q
-            }
-        };
-        let mut out = self.y0;
-        for i in 0..self.n {
-            let sum = q[0][i] + theta * (q[1][i] + theta * (q[2][i] + theta * (q[3][i] + theta * q[4][i])));
-            out[i] += theta * sum;
-        }
-        out
-    }
-
-    /// The coefficients q of the 5th-order extension (see [`Q`]).
-    fn extension(&self, ode: &mut impl Ode, stats: &mut StepStats) -> [State; 5] {
-        let mut inner = [[0.0; MAX_DIM]; 2];
-        for (node, slope) in EXTENSION_NODES.iter().zip(inner.iter_mut()) {
-            ode.rhs(self.t0 + node * self.h, &self.shampine(*node), slope);
-        }
-        stats.rhs_evaluations += 2;
-        let mut q = [[0.0; MAX_DIM]; 5];
-        for i in 0..self.n {
-            let data = [
-                self.y1[i] - self.y0[i],
-                self.h * self.k[0][i],
-                self.h * self.k[6][i],
-                self.h * inner[0][i],
-                self.h * inner[1][i],
-            ];
-            for (m, row) in Q.iter().enumerate() {
-                q[m][i] = (0..5).map(|k| row[k] * data[k]).sum();
-            }
-        }
-        q
-    }
-}
-
-/// Adaptive Dormand–Prince 5(4) with a mixed absolute/relative max-norm error test.
+/// Adaptive Dormand–Prince 5(4) with a mixed absolute/relative max-norm error test. It holds
+/// its stages and the last accepted step (`y0` → `y1`), which the dense output reads.
 #[derive(Clone, Debug)]
 pub struct Dopri45 {
     pub tolerance: f64,
@@ -286,15 +207,38 @@ pub struct Dopri45 {
     /// The next step to try [s] (0 = pick one from the first derivative).
     pub next_step: f64,
     pub stats: StepStats,
-    fsal: Option<(f64, State)>,
+    /// The time of the stored last stage, when it can start the next step (first same as last).
+    fsal: Option<f64>,
+    k: [Vec<f64>; 7],
+    stage: Vec<f64>,
+    y0: Vec<f64>,
+    y1: Vec<f64>,
+    step: DopriStep,
+    /// Coefficients q of the 5th-order extension of the last step, once made (five rows of n).
+    quintic: Vec<f64>,
+    quintic_made: bool,
 }
 
 /// Smallest step before the integrator gives up [s].
 pub const MIN_STEP: f64 = 1e-14;
 
 impl Dopri45 {
-    pub fn new(tolerance: f64, max_step: f64) -> Self {
-        Dopri45 { tolerance, max_step, next_step: 0.0, stats: StepStats::default(), fsal: None }
+    pub fn new(dim: usize, tolerance: f64, max_step: f64) -> Self {
+        let zeros = || vec![0.0; dim];
+        Dopri45 {
+            tolerance,
+            max_step,
+            next_step: 0.0,
+            stats: StepStats::default(),
+            fsal: None,
+            k: std::array::from_fn(|_| zeros()),
+            stage: zeros(),
+            y0: zeros(),
+            y1: zeros(),
+            step: DopriStep::default(),
+            quintic: vec![0.0; 5 * dim],
+            quintic_made: false,
+        }
     }
 
     /// Start afresh after a discontinuity in the right-hand side: forget the stored derivative
@@ -304,49 +248,56 @@ impl Dopri45 {
         self.next_step = 0.0;
     }
 
-    /// Take one accepted step from (t, y) not past `t_limit`. `None` when the step
-    /// would have to shrink below [`MIN_STEP`] (reported by the caller as a failure).
-    pub fn step(&mut self, ode: &mut impl Ode, t: f64, y: &State, t_limit: f64) -> Option<DopriStep> {
-        let n = ode.dim();
+    /// The end state of the last accepted step.
+    pub fn end_state(&self) -> &[f64] {
+        &self.y1
+    }
+
+    /// Take one accepted step from (t, y) not past `t_limit`. `None` when the step would have
+    /// to shrink below [`MIN_STEP`] (reported by the caller as a failure).
+    pub fn step(&mut self, ode: &mut impl Ode, t: f64, y: &[f64], t_limit: f64) -> Option<DopriStep> {
         let error_n = ode.error_dim();
-        let mut k: [State; 7] = [[0.0; MAX_DIM]; 7];
         match self.fsal {
-            Some((t_prev, k_prev)) if t_prev == t => k[0] = k_prev,
+            // the last stage of the step before is this step's first
+            Some(t_prev) if t_prev == t => self.k.swap(0, 6),
             _ => {
-                ode.rhs(t, y, &mut k[0]);
+                ode.rhs(t, y, &mut self.k[0]);
                 self.stats.rhs_evaluations += 1;
             }
         }
         if self.next_step <= 0.0 {
-            self.next_step = self.initial_step(y, &k[0], error_n, t_limit - t);
+            self.next_step = self.initial_step(y, error_n, t_limit - t);
         }
         let mut h = self.next_step.min(self.max_step);
+        let stage = &mut self.stage;
         loop {
             let remaining = t_limit - t;
             let last = h >= remaining * (1.0 - 1e-12);
             if last {
                 h = remaining;
             }
-            // stages
-            let y2 = axpy(n, y, h, [A2[0]], [&k[0]]);
-            ode.rhs(t + C[1] * h, &y2, &mut k[1]);
-            let y3 = axpy(n, y, h, [A3[0], A3[1]], [&k[0], &k[1]]);
-            ode.rhs(t + C[2] * h, &y3, &mut k[2]);
-            let y4 = axpy(n, y, h, [A4[0], A4[1], A4[2]], [&k[0], &k[1], &k[2]]);
-            ode.rhs(t + C[3] * h, &y4, &mut k[3]);
-            let y5 = axpy(n, y, h, [A5[0], A5[1], A5[2], A5[3]], [&k[0], &k[1], &k[2], &k[3]]);
-            ode.rhs(t + C[4] * h, &y5, &mut k[4]);
+            let [k0, k1, k2, k3, k4, k5, k6] = &mut self.k;
+            axpy(stage, y, h, [A2[0]], [k0]);
+            ode.rhs(t + C[1] * h, stage, k1);
+            axpy(stage, y, h, [A3[0], A3[1]], [k0, k1]);
+            ode.rhs(t + C[2] * h, stage, k2);
+            axpy(stage, y, h, [A4[0], A4[1], A4[2]], [k0, k1, k2]);
+            ode.rhs(t + C[3] * h, stage, k3);
+            axpy(stage, y, h, [A5[0], A5[1], A5[2], A5[3]], [k0, k1, k2, k3]);
+            ode.rhs(t + C[4] * h, stage, k4);
             // a step cut at `t_limit` ends where the right-hand side may jump (an excitation
             // breakpoint): its last two stages see that time from the left, as the step does
             let t_end_stage = if last { t_limit.next_down() } else { t + h };
-            let y6 = axpy(n, y, h, [A6[0], A6[1], A6[2], A6[3], A6[4]], [&k[0], &k[1], &k[2], &k[3], &k[4]]);
-            ode.rhs(t_end_stage, &y6, &mut k[5]);
-            let y_new = axpy(n, y, h, [B[0], B[2], B[3], B[4], B[5]], [&k[0], &k[2], &k[3], &k[4], &k[5]]);
+            axpy(stage, y, h, [A6[0], A6[1], A6[2], A6[3], A6[4]], [k0, k1, k2, k3, k4]);
+            ode.rhs(t_end_stage, stage, k5);
+            let y_new = &mut self.y1;
+            axpy(y_new, y, h, [B[0], B[2], B[3], B[4], B[5]], [k0, k2, k3, k4, k5]);
             let t_new = if last { t_limit } else { t + h };
-            ode.rhs(t_end_stage, &y_new, &mut k[6]);
+            ode.rhs(t_end_stage, y_new, k6);
             self.stats.rhs_evaluations += 6;
 
             // scaled max-norm of the embedded error estimate
+            let k: [&[f64]; 7] = [k0, k1, k2, k3, k4, k5, k6];
             let mut error: f64 = 0.0;
             for i in 0..error_n {
                 let estimate: f64 = h * (0..7).map(|s| E[s] * k[s][i]).sum::<f64>();
@@ -362,8 +313,11 @@ impl Dopri45 {
                 self.stats.record(h);
                 self.next_step = if last && h < self.next_step { self.next_step } else { h * factor };
                 // (the last stage of a cut step is the left limit: not the next step's first)
-                self.fsal = if last { None } else { Some((t_new, k[6])) };
-                return Some(DopriStep { t0: t, h, y0: *y, y1: y_new, k, n, quintic: None });
+                self.fsal = if last { None } else { Some(t_new) };
+                self.y0.copy_from_slice(y);
+                self.step = DopriStep { t0: t, h };
+                self.quintic_made = false;
+                return Some(self.step);
             }
             self.stats.rejected_steps += 1;
             h *= factor.min(0.9);
@@ -373,8 +327,82 @@ impl Dopri45 {
         }
     }
 
+    fn theta(&self, t: f64) -> f64 {
+        let DopriStep { t0, h } = self.step;
+        if h > 0.0 {
+            ((t - t0) / h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// Shampine's 4th-order continuous extension at fraction `theta` of the last step.
+    fn shampine(&self, theta: f64, out: &mut [f64]) {
+        let powers = [theta, theta * theta, theta * theta * theta, theta * theta * theta * theta];
+        out.copy_from_slice(&self.y0);
+        for (stage, k) in self.k.iter().enumerate() {
+            let weight: f64 = (0..4).map(|j| P[stage][j] * powers[j]).sum();
+            if weight != 0.0 {
+                for (x, k) in out.iter_mut().zip(k) {
+                    *x += self.step.h * weight * k;
+                }
+            }
+        }
+    }
+
+    /// The 4th-order continuous extension at `t` in the last step (no further evaluations).
+    pub fn interpolate_4th_order(&self, t: f64, out: &mut [f64]) {
+        self.shampine(self.theta(t), out);
+    }
+
+    /// The solution at `t` in the last step from the 5th-order continuous extension: the
+    /// step's own end values at its ends; inside, the first request costs two more evaluations
+    /// of f (counted in the stats). Shampine's 4th-order extension alone is the larger error on
+    /// a uniform output grid: 10–40× the error at the step ends, in the Millard runs.
+    pub fn interpolate(&mut self, ode: &mut impl Ode, t: f64, out: &mut [f64]) {
+        let theta = self.theta(t);
+        if theta == 1.0 || t >= self.step.t0 + self.step.h {
+            out.copy_from_slice(&self.y1);
+            return;
+        }
+        if theta == 0.0 {
+            out.copy_from_slice(&self.y0);
+            return;
+        }
+        if !self.quintic_made {
+            self.make_extension(ode);
+            self.quintic_made = true;
+        }
+        let n = out.len();
+        let q = &self.quintic;
+        for i in 0..n {
+            let sum = q[i] + theta * (q[n + i] + theta * (q[2 * n + i] + theta * (q[3 * n + i] + theta * q[4 * n + i])));
+            out[i] = self.y0[i] + theta * sum;
+        }
+    }
+
+    /// The coefficients q of the 5th-order extension (see [`Q`]).
+    fn make_extension(&mut self, ode: &mut impl Ode) {
+        let n = self.y0.len();
+        let DopriStep { t0, h } = self.step;
+        let mut inner = [vec![0.0; n], vec![0.0; n]];
+        let mut at = vec![0.0; n];
+        for (node, slope) in EXTENSION_NODES.iter().zip(inner.iter_mut()) {
+            self.shampine(*node, &mut at);
+            ode.rhs(t0 + node * h, &at, slope);
+        }
+        self.stats.rhs_evaluations += 2;
+        for i in 0..n {
+            let data = [self.y1[i] - self.y0[i], h * self.k[0][i], h * self.k[6][i], h * inner[0][i], h * inner[1][i]];
+            for (m, row) in Q.iter().enumerate() {
+                self.quintic[m * n + i] = (0..5).map(|k| row[k] * data[k]).sum();
+            }
+        }
+    }
+
     /// Hairer's starting-step heuristic from the first derivative.
-    fn initial_step(&self, y: &State, dy: &State, n: usize, span: f64) -> f64 {
+    fn initial_step(&self, y: &[f64], n: usize, span: f64) -> f64 {
+        let dy = &self.k[0];
         let (mut d0, mut d1): (f64, f64) = (0.0, 0.0);
         for i in 0..n {
             let scale = self.tolerance * (1.0 + y[i].abs());
@@ -396,31 +424,32 @@ mod tests {
         fn dim(&self) -> usize {
             3
         }
-        fn rhs(&mut self, _t: f64, y: &State, dy: &mut State) {
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
             dy[0] = -y[0];
             dy[1] = y[2];
             dy[2] = -y[1];
         }
     }
 
-    fn start() -> State {
-        let mut y = [0.0; MAX_DIM];
-        y[0] = 1.0;
-        y[1] = 1.0;
-        y
+    fn start() -> Vec<f64> {
+        vec![1.0, 1.0, 0.0]
     }
 
-    fn error_at_one(y: &State) -> f64 {
-        let t: f64 = 1.0;
+    fn error_at(t: f64, y: &[f64]) -> f64 {
         (y[0] - (-t).exp()).abs().max((y[1] - t.cos()).abs()).max((y[2] + t.sin()).abs())
     }
 
-    fn fixed(step: fn(&mut Test, f64, &State, f64, &mut StepStats) -> State, n: usize) -> f64 {
+    fn fixed(rk4: bool, n: usize) -> f64 {
         let (mut y, h, mut stats) = (start(), 1.0 / n as f64, StepStats::default());
+        let mut stepper = Rk4::new(3);
         for i in 0..n {
-            y = step(&mut Test, i as f64 * h, &y, h, &mut stats);
+            if rk4 {
+                stepper.step(&mut Test, i as f64 * h, &mut y, h, &mut stats);
+            } else {
+                euler_step(&mut Test, i as f64 * h, &mut y, h, &mut stats);
+            }
         }
-        error_at_one(&y)
+        error_at(1.0, &y)
     }
 
     #[test]
@@ -443,8 +472,8 @@ mod tests {
 
     #[test]
     fn euler_and_rk4_converge_at_their_orders() {
-        for (step, order) in [(euler_step as fn(&mut Test, f64, &State, f64, &mut StepStats) -> State, 1.0), (rk4_step, 4.0)] {
-            let (coarse, fine) = (fixed(step, 100), fixed(step, 200));
+        for (rk4, order) in [(false, 1.0), (true, 4.0)] {
+            let (coarse, fine) = (fixed(rk4, 100), fixed(rk4, 200));
             let observed = (coarse / fine).log2();
             assert!((observed - order).abs() < 0.1, "order {observed}, expected {order}");
         }
@@ -453,22 +482,22 @@ mod tests {
     #[test]
     fn dopri_meets_tolerance_and_dense_output_is_continuous() {
         for tolerance in [1e-6, 1e-9, 1e-12] {
-            let mut integrator = Dopri45::new(tolerance, f64::INFINITY);
+            let mut integrator = Dopri45::new(3, tolerance, f64::INFINITY);
             let (mut t, mut y) = (0.0, start());
             let mut worst_dense: f64 = 0.0;
+            let mut out = vec![0.0; 3];
             while t < 1.0 {
                 let step = integrator.step(&mut Test, t, &y, 1.0).unwrap();
                 // the continuous extension ends exactly on the step's end and tracks the solution inside
-                let mut step = step;
-                let end = step.interpolate(&mut Test, step.t0 + step.h, &mut integrator.stats);
-                assert!((0..3).all(|i| end[i] == step.y1[i]));
-                let mid = step.interpolate(&mut Test, step.t0 + 0.5 * step.h, &mut integrator.stats);
+                integrator.interpolate(&mut Test, step.t0 + step.h, &mut out);
+                assert_eq!(out, integrator.end_state());
                 let tm = step.t0 + 0.5 * step.h;
-                worst_dense = worst_dense.max((mid[0] - (-tm).exp()).abs()).max((mid[1] - tm.cos()).abs());
+                integrator.interpolate(&mut Test, tm, &mut out);
+                worst_dense = worst_dense.max((out[0] - (-tm).exp()).abs()).max((out[1] - tm.cos()).abs());
                 t = step.t0 + step.h;
-                y = step.y1;
+                y.copy_from_slice(integrator.end_state());
             }
-            let error = error_at_one(&y);
+            let error = error_at(1.0, &y);
             assert!(error < 50.0 * tolerance, "tolerance {tolerance}: error {error}");
             assert!(worst_dense < 50.0 * tolerance, "tolerance {tolerance}: dense error {worst_dense}");
             assert!(integrator.stats.accepted_steps > 0 && integrator.stats.rhs_evaluations >= 6 * integrator.stats.accepted_steps);
@@ -477,16 +506,18 @@ mod tests {
 
     /// Local error of the continuous extensions at θ = 0.3 of one step of size h from t = 0.
     fn dense_errors(h: f64) -> (f64, f64) {
-        let mut integrator = Dopri45::new(1.0, f64::INFINITY);
+        let mut integrator = Dopri45::new(3, 1.0, f64::INFINITY);
         integrator.next_step = h;
-        let mut step = integrator.step(&mut Test, 0.0, &start(), h).unwrap();
+        let step = integrator.step(&mut Test, 0.0, &start(), h).unwrap();
         assert_eq!(step.h, h);
         let t = 0.3 * h;
-        let error = |y: State| (y[0] - (-t).exp()).abs().max((y[1] - t.cos()).abs()).max((y[2] + t.sin()).abs());
-        let fourth = error(step.interpolate_4th_order(t));
-        let fifth = error(step.interpolate(&mut Test, t, &mut integrator.stats));
+        let mut out = vec![0.0; 3];
+        integrator.interpolate_4th_order(t, &mut out);
+        let fourth = error_at(t, &out);
+        integrator.interpolate(&mut Test, t, &mut out);
+        let fifth = error_at(t, &out);
         // two more evaluations, made once per step
-        step.interpolate(&mut Test, 0.6 * h, &mut integrator.stats);
+        integrator.interpolate(&mut Test, 0.6 * h, &mut out);
         assert_eq!(integrator.stats.rhs_evaluations, 7 + 2);
         (fourth, fifth)
     }
@@ -503,4 +534,3 @@ mod tests {
         eprintln!("local error exponents (order + 1): 5th-order extension {fifth:.2}, Shampine's {fourth:.2}; errors at h = 0.1: {:.1e} vs {:.1e}", fine.1, fine.0);
     }
 }
-

@@ -55,8 +55,9 @@ pub mod curves;
 pub mod error;
 pub mod integrate;
 pub mod math;
-pub mod musculotendon;
+pub mod muscles;
 pub mod output;
+pub mod run;
 pub mod scenario;
 pub mod schema;
 pub mod sweep;
@@ -71,12 +72,12 @@ pub use scenario::Scenario;
 
 /// Read, validate and run a scenario given as JSON text.
 pub fn simulate_json(text: &str) -> Result<Run> {
-    systems::simulate(&Scenario::from_json(text)?)
+    run::simulate(&Scenario::from_json(text)?)
 }
 
 /// Run a validated scenario.
 // never inlined: every JS export calls it, and one copy keeps the wasm small
 #[inline(never)]
 pub fn simulate(scenario: &Scenario) -> Result<Run> {
-    systems::simulate(scenario)
+    run::simulate(scenario)
 }

@@ -1,7 +1,7 @@
 //! A run's result: named columns (one value per output sample) and a summary.
 
 use crate::integrate::StepStats;
-use crate::musculotendon::Equilibrium;
+use crate::muscles::millard::musculotendon::Equilibrium;
 use serde::Serialize;
 
 /// A column's name, unit and meaning. Units are SI unless the name starts with `norm_`.
@@ -12,51 +12,48 @@ pub struct ColumnInfo {
     pub description: &'static str,
 }
 
-macro_rules! columns {
-    ($($id:ident, $name:literal, $unit:literal, $doc:literal;)*) => {
-        /// Every column a run can produce, in output order.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum Column { $($id),* }
-        /// Name, unit and description of each [`Column`], in the same order.
-        pub const COLUMNS: &[ColumnInfo] = &[$(ColumnInfo { name: $name, unit: $unit, description: $doc }),*];
-        impl Column {
-            pub const ALL: &'static [Column] = &[$(Column::$id),*];
-            /// How many columns there are.
-            pub const COUNT: usize = Self::ALL.len();
-            pub fn info(self) -> &'static ColumnInfo { &COLUMNS[self as usize] }
-        }
-    };
+/// A column's entry.
+const fn column(name: &'static str, unit: &'static str, description: &'static str) -> ColumnInfo {
+    ColumnInfo { name, unit, description }
 }
 
-columns! {
-    Time, "time", "s", "simulated time";
-    Excitation, "excitation", "-", "neural excitation u (Millard; 1 for the course model)";
-    Activation, "activation", "-", "activation (α for the course model)";
-    MuscleForce, "muscle_force", "N", "force along the muscle fiber (contractile + passive + damping)";
-    TendonForce, "tendon_force", "N", "tendon (series-elastic) force";
-    MuscleLength, "muscle_length", "m", "muscle (fiber) length";
-    TendonLength, "tendon_length", "m", "tendon length";
-    MusculotendonLength, "musculotendon_length", "m", "musculotendon length";
-    MuscleVelocity, "muscle_velocity", "m/s", "fiber velocity, positive when shortening";
-    MusclePower, "muscle_power", "W", "power produced by the muscle, muscle_force × muscle_velocity";
-    TendonPower, "tendon_power", "W", "power released by the tendon (positive when it recoils)";
-    MuscleWork, "muscle_work", "J", "cumulative work done by the muscle fiber";
-    ContractileWork, "ce_work", "J", "cumulative work of the active contractile element alone";
-    TendonEnergy, "tendon_energy", "J", "elastic energy stored in the tendon";
-    NormMuscleLength, "norm_muscle_length", "Lo", "muscle length / optimal length";
-    NormMuscleForce, "norm_muscle_force", "F0max", "muscle force / maximum isometric force";
-    NormMuscleVelocity, "norm_muscle_velocity", "Lo/s", "muscle velocity / optimal length, positive when shortening";
-    NormMusclePower, "norm_muscle_power", "F0max·Lo/s", "muscle power / (F0max × Lo)";
-    ActiveForceLength, "active_force_length_multiplier", "-", "active force-length multiplier fL";
-    ForceVelocity, "force_velocity_multiplier", "-", "force-velocity multiplier fV";
-    PassiveForce, "passive_force_multiplier", "-", "passive fiber force multiplier fPE (Millard)";
-    PennationAngle, "pennation_angle", "rad", "pennation angle (Millard)";
-    MassPosition, "mass_position", "m", "mass displacement from its start, positive in the direction that shortens the musculotendon (up when suspended)";
-    MassVelocity, "mass_velocity", "m/s", "mass velocity, positive when shortening the musculotendon";
-    MassAcceleration, "mass_acceleration", "m/s²", "mass acceleration, positive when shortening the musculotendon";
-    MassPower, "mass_power", "W", "power the tendon delivers to the mass, tendon_force × mass_velocity";
-    KineticEnergy, "kinetic_energy", "J", "kinetic energy of the mass";
-    PotentialEnergy, "potential_energy", "J", "gravitational potential energy of the mass relative to its start";
+/// The columns of every run, in output order: time, then what every muscle model gives. The
+/// model's own columns follow, then the system's (see `Muscle::columns`, `System::columns`).
+pub const COMMON_COLUMNS: [ColumnInfo; 20] = [
+    column("time", "s", "simulated time"),
+    column("excitation", "-", "neural excitation u"),
+    column("activation", "-", "activation (α for the course model)"),
+    column("muscle_force", "N", "force along the muscle fiber (contractile + passive + damping)"),
+    column("tendon_force", "N", "tendon (series-elastic) force"),
+    column("muscle_length", "m", "muscle (fiber) length"),
+    column("tendon_length", "m", "tendon length"),
+    column("musculotendon_length", "m", "musculotendon length"),
+    column("muscle_velocity", "m/s", "fiber velocity, positive when shortening"),
+    column("muscle_power", "W", "power produced by the muscle, muscle_force × muscle_velocity"),
+    column("tendon_power", "W", "power released by the tendon (positive when it recoils)"),
+    column("muscle_work", "J", "cumulative work done by the muscle fiber"),
+    column("ce_work", "J", "cumulative work of the active contractile element alone"),
+    column("tendon_energy", "J", "elastic energy stored in the tendon"),
+    column("norm_muscle_length", "Lo", "muscle length / optimal length"),
+    column("norm_muscle_force", "F0max", "muscle force / maximum isometric force"),
+    column("norm_muscle_velocity", "Lo/s", "muscle velocity / optimal length, positive when shortening"),
+    column("norm_muscle_power", "F0max·Lo/s", "muscle power / (F0max × Lo)"),
+    column("active_force_length_multiplier", "-", "active force-length multiplier fL"),
+    column("force_velocity_multiplier", "-", "force-velocity multiplier fV"),
+];
+
+/// A column of a run: its entry in [`COMMON_COLUMNS`] or in a model's or system's list.
+pub type Column = &'static ColumnInfo;
+
+/// Every column a run can produce: the common ones, then each registered model's and system's.
+pub fn all_columns() -> Vec<Column> {
+    let mut out: Vec<Column> = COMMON_COLUMNS.iter().collect();
+    for c in crate::muscles::all_columns().into_iter().chain(crate::systems::all_columns()) {
+        if !out.contains(&c) {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// Why a run ended.
@@ -195,6 +192,9 @@ pub struct Summary {
     pub power_amplification: Option<f64>,
     pub peak_mass_velocity: Option<f64>,
     pub final_mass_position: Option<f64>,
+    /// Figures a system adds (by name), in the summary's JSON beside the others.
+    #[serde(flatten)]
+    pub figures: std::collections::BTreeMap<&'static str, f64>,
     /// Largest |muscle force·cos φ − tendon force| over the samples [N].
     pub max_force_residual: f64,
     /// Damped Millard velocity solves: total and largest Newton iterations.
@@ -207,6 +207,15 @@ pub struct Summary {
     pub initialization: Initialization,
     /// Notes about the run (instability, clamps, slack tendon, ...), each with a stable code.
     pub warnings: Vec<Warning>,
+}
+
+impl Summary {
+    /// Add a warning (once: the same message twice is one warning).
+    pub fn warn(&mut self, code: WarningCode, message: String) {
+        if !self.warnings.iter().any(|w| w.message == message) {
+            self.warnings.push(Warning { code, message });
+        }
+    }
 }
 
 /// Columns and summary of one run.
@@ -222,7 +231,7 @@ pub struct Run {
 
 impl Run {
     pub fn names(&self) -> Vec<&'static str> {
-        self.columns.iter().map(|c| c.info().name).collect()
+        self.columns.iter().map(|c| c.name).collect()
     }
 
     pub fn rows(&self) -> usize {
@@ -241,7 +250,7 @@ impl Run {
 
     /// A column by name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.columns.iter().position(|c| c.info().name == name).map(|i| self.column_data(i))
+        self.columns.iter().position(|c| c.name == name).map(|i| self.column_data(i))
     }
 
     /// CSV with a header row of column names.
@@ -266,8 +275,8 @@ impl Run {
         let mut columns = serde_json::Map::new();
         let mut units = serde_json::Map::new();
         for (column, data) in self.column_slices() {
-            columns.insert(column.info().name.into(), serde_json::json!(data));
-            units.insert(column.info().name.into(), column.info().unit.into());
+            columns.insert(column.name.into(), serde_json::json!(data));
+            units.insert(column.name.into(), column.unit.into());
         }
         serde_json::json!({ "columns": columns, "units": units, "summary": self.summary })
     }

@@ -5,7 +5,9 @@
 
 use crate::activation::Excitation;
 use crate::error::{Error, Result};
-use crate::musculotendon::MillardParams;
+pub use crate::muscles::course::CourseParams;
+pub use crate::muscles::millard::MillardModel;
+use crate::muscles::millard::musculotendon::{self, MillardParams};
 use crate::schema::{format_number, round_to_digits, ObjectReader, Range};
 use serde::Serialize;
 use serde_json::Value;
@@ -57,53 +59,6 @@ pub struct Architecture {
 pub enum Model {
     Course(CourseParams),
     Millard(MillardModel),
-}
-
-/// The course assignment's Hill model (analytic activation, linear tendon, Hill's equation).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct CourseParams {
-    /// Maximum isometric force F0max [N] (20).
-    pub max_isometric_force: f64,
-    /// Optimal muscle length Lo [m] (0.2).
-    pub optimal_length: f64,
-    /// Tendon slack length [m] (0.1). Not given by the assignment; it only offsets `tendon_length`.
-    pub tendon_slack_length: f64,
-    /// Series-elastic stiffness K_SE [N/m] (500).
-    pub k_se: f64,
-    /// Hill's constant a [F0max] (0.25).
-    pub hill_a: f64,
-    /// Hill's constant b [Lo/s] (2).
-    pub hill_b: f64,
-    /// Activation time constant τ of α(t) = 1 − e^(−t/τ) [s] (0.02).
-    pub tau: f64,
-    /// Integrate force instead of length: the lecture's dp/dt = K[dL/dt + v_Hill] (false).
-    pub force_state: bool,
-}
-
-impl Default for CourseParams {
-    fn default() -> Self {
-        CourseParams {
-            max_isometric_force: 20.0,
-            optimal_length: 0.2,
-            tendon_slack_length: 0.1,
-            k_se: 500.0,
-            hill_a: 0.25,
-            hill_b: 2.0,
-            tau: 0.02,
-            force_state: false,
-        }
-    }
-}
-
-/// The Millard 2013 model with its activation start and excitation pattern.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct MillardModel {
-    #[serde(flatten)]
-    pub params: MillardParams,
-    /// Activation at t = 0 [-] (0.01); the fiber starts in equilibrium at this activation.
-    pub initial_activation: f64,
-    /// Excitation u(t) (a step to 1 at t = 0).
-    pub excitation: Excitation,
 }
 
 /// What the musculotendon is attached to.
@@ -216,7 +171,7 @@ impl Scenario {
         match &self.model {
             Model::Course(p) => p.k_se,
             Model::Millard(m) if m.params.rigid_tendon => f64::INFINITY,
-            Model::Millard(m) => crate::musculotendon::Millard::new(m.params).linear_tendon_stiffness(),
+            Model::Millard(m) => musculotendon::Millard::new(m.params).linear_tendon_stiffness(),
         }
     }
 
@@ -516,108 +471,12 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Resu
 // ---- readers ---------------------------------------------------------------------------------
 
 fn read_model(reader: &mut ObjectReader) -> Result<Model> {
-    let kind = reader.tag("type", &MODEL_TYPES)?;
-    let model = match kind {
-        "course" => {
-            let d = CourseParams::default();
-            Model::Course(CourseParams {
-                max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::closed(1e-3, 1e6))?,
-                optimal_length: reader.number("optimal_length", d.optimal_length, "m", Range::closed(1e-4, 10.0))?,
-                tendon_slack_length: reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(0.0, 10.0))?,
-                k_se: reader.number("k_se", d.k_se, "N/m", Range::above(0.0, 1e9))?,
-                hill_a: reader.number("hill_a", d.hill_a, "× F0max", Range::closed(1e-3, 10.0))?,
-                hill_b: reader.number("hill_b", d.hill_b, "Lo/s", Range::closed(1e-3, 1e3))?,
-                tau: reader.number("tau", d.tau, "s", Range::closed(1e-5, 10.0))?,
-                force_state: reader.boolean("force_state", d.force_state)?,
-            })
-        }
-        _ => Model::Millard(read_millard(reader)?),
+    let model = match reader.tag("type", &MODEL_TYPES)? {
+        "course" => Model::Course(CourseParams::read(reader)?),
+        _ => Model::Millard(MillardModel::read(reader)?),
     };
     reader.finish()?;
     Ok(model)
-}
-
-fn read_millard(reader: &mut ObjectReader) -> Result<MillardModel> {
-    let d = MillardParams::default();
-    let params = MillardParams {
-        max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::closed(1e-3, 1e6))?,
-        optimal_fiber_length: reader.number("optimal_fiber_length", d.optimal_fiber_length, "m", Range::closed(1e-4, 10.0))?,
-        tendon_slack_length: reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(1e-4, 10.0))?,
-        pennation_angle_at_optimal: reader.number("pennation_angle_at_optimal", d.pennation_angle_at_optimal, "rad", Range::below(0.0, crate::musculotendon::MAXIMUM_PENNATION_ANGLE))?,
-        max_contraction_velocity: reader.number("max_contraction_velocity", d.max_contraction_velocity, "optimal lengths/s", Range::closed(0.1, 1e3))?,
-        fiber_damping: reader.number("fiber_damping", d.fiber_damping, "", Range::closed(0.0, 10.0))?,
-        rigid_tendon: reader.boolean("rigid_tendon", d.rigid_tendon)?,
-        tau_act: reader.number("tau_act", d.tau_act, "s", Range::closed(1e-4, 10.0))?,
-        tau_deact: reader.number("tau_deact", d.tau_deact, "s", Range::closed(1e-4, 10.0))?,
-        minimum_activation: reader.number("minimum_activation", d.minimum_activation, "", Range::below(0.0, 1.0))?,
-        tendon_strain_at_one_norm_force: reader.number("tendon_strain_at_one_norm_force", d.tendon_strain_at_one_norm_force, "", Range::closed(1e-3, 1.0))?,
-        max_eccentric_force_multiplier: reader.number("max_eccentric_force_multiplier", d.max_eccentric_force_multiplier, "", Range::closed(1.05, 3.0))?,
-    };
-    // the undamped elastic model divides by activation: it needs a positive floor
-    if params.fiber_damping < crate::musculotendon::MIN_DAMPING && !params.rigid_tendon && params.minimum_activation < 0.01 {
-        return Err(reader.error(
-            "minimum_activation",
-            params.minimum_activation,
-            "",
-            "must be at least 0.01 when fiber_damping is 0 and the tendon is elastic (the undamped model is singular at zero activation)".into(),
-        ));
-    }
-    let initial_activation = reader.number("initial_activation", 0.01, "", Range::closed(0.0, 1.0))?;
-    if initial_activation < params.minimum_activation {
-        return Err(reader.error(
-            "initial_activation",
-            initial_activation,
-            "",
-            format!("must be in [minimum_activation = {}, 1]", format_number(params.minimum_activation)),
-        ));
-    }
-    let excitation = match reader.optional_child("excitation")? {
-        Some(mut child) => read_excitation(&mut child)?,
-        None => Excitation::default(),
-    };
-    Ok(MillardModel { params, initial_activation, excitation })
-}
-
-fn read_excitation(reader: &mut ObjectReader) -> Result<Excitation> {
-    let unit_range = Range::closed(0.0, 1.0);
-    let time_range = Range::closed(0.0, 1e4);
-    let excitation = match reader.tag("type", &EXCITATION_TYPES)? {
-        "step" => Excitation::Step {
-            t_on: reader.number("t_on", 0.0, "s", time_range)?,
-            before: reader.number("before", 0.0, "", unit_range)?,
-            value: reader.number("value", 1.0, "", unit_range)?,
-        },
-        "ramp" => {
-            let t_start = reader.number("t_start", 0.0, "s", time_range)?;
-            let t_stop = reader.number("t_stop", 0.1, "s", time_range)?;
-            if t_stop <= t_start {
-                return Err(reader.error("t_stop", t_stop, "s", format!("must be greater than t_start = {} s", format_number(t_start))));
-            }
-            Excitation::Ramp {
-                t_start,
-                t_stop,
-                from: reader.number("from", 0.0, "", unit_range)?,
-                to: reader.number("to", 1.0, "", unit_range)?,
-            }
-        }
-        _ => {
-            let t_start = reader.number("t_start", 0.0, "s", time_range)?;
-            let period = reader.number("period", 0.1, "s", Range::closed(1e-3, 1e4))?;
-            let width = reader.number("width", 0.05, "s", Range::above(0.0, 1e4))?;
-            if width >= period {
-                return Err(reader.error("width", width, "s", format!("must be less than period = {} s", format_number(period))));
-            }
-            Excitation::PulseTrain {
-                t_start,
-                period,
-                width,
-                low: reader.number("low", 0.0, "", unit_range)?,
-                high: reader.number("high", 1.0, "", unit_range)?,
-            }
-        }
-    };
-    reader.finish()?;
-    Ok(excitation)
 }
 
 fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
@@ -667,11 +526,11 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
     // a fixed length must leave room for the fiber
     if let (Some((key, l)), Model::Millard(m)) = (fixed_length, model) {
         let p = &m.params;
-        let min_length = p.tendon_slack_length * 0.5 + crate::musculotendon::minimum_fiber_length(p) * 1.0001;
-        if p.rigid_tendon && l <= p.tendon_slack_length + crate::musculotendon::minimum_fiber_length(p) {
+        let min_length = p.tendon_slack_length * 0.5 + musculotendon::minimum_fiber_length(p) * 1.0001;
+        if p.rigid_tendon && l <= p.tendon_slack_length + musculotendon::minimum_fiber_length(p) {
             return Err(reader.error(key, l, "m", format!(
                 "must exceed tendon_slack_length + minimum fiber length = {} m for a rigid tendon",
-                format_number(p.tendon_slack_length + crate::musculotendon::minimum_fiber_length(p))
+                format_number(p.tendon_slack_length + musculotendon::minimum_fiber_length(p))
             )));
         }
         if l < min_length {
@@ -712,7 +571,7 @@ pub struct SchemaInfo {
     pub defaults: Vec<DefaultScenario>,
     pub presets: Vec<PresetInfo>,
     pub set_aliases: Vec<(&'static str, &'static str)>,
-    pub columns: &'static [crate::output::ColumnInfo],
+    pub columns: Vec<crate::output::Column>,
     pub warning_codes: Vec<crate::output::WarningCode>,
     pub stop_reasons: Vec<(crate::output::StopReason, &'static str)>,
 }
@@ -761,7 +620,7 @@ pub fn schema_info() -> SchemaInfo {
         .map(|&s| part(s, &|v| ObjectReader::new("system", v).and_then(|mut r| read_system(&mut r, &Model::Course(CourseParams::default()))).map(drop), "type"))
         .collect();
     let integrators = INTEGRATOR_METHODS.iter().map(|&m| part(m, &|v| ObjectReader::new("integrator", v).and_then(|mut r| read_integrator(&mut r)).map(drop), "method")).collect();
-    let excitations = EXCITATION_TYPES.iter().map(|&e| part(e, &|v| ObjectReader::new("model.excitation", v).and_then(|mut r| read_excitation(&mut r)).map(drop), "type")).collect();
+    let excitations = EXCITATION_TYPES.iter().map(|&e| part(e, &|v| ObjectReader::new("model.excitation", v).and_then(|mut r| Excitation::read(&mut r)).map(drop), "type")).collect();
     let mut defaults = Vec::new();
     for model in MODEL_TYPES {
         for system in SYSTEM_TYPES {
@@ -780,7 +639,7 @@ pub fn schema_info() -> SchemaInfo {
         defaults,
         presets: PRESET_NAMES.iter().filter_map(|&name| Scenario::preset(name).ok().map(|scenario| PresetInfo { name, scenario })).collect(),
         set_aliases: SET_ALIASES.to_vec(),
-        columns: crate::output::COLUMNS,
+        columns: crate::output::all_columns(),
         warning_codes: crate::output::WarningCode::ALL.to_vec(),
         stop_reasons: crate::output::StopReason::ALL.iter().map(|&s| (s, s.describe())).collect(),
     }

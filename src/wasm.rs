@@ -1,7 +1,7 @@
 //! The JS binding: thin wrappers that forward to the core and turn errors into JS `Error`s.
 //! Nothing else in the crate depends on wasm-bindgen.
 
-use crate::output::COLUMNS;
+
 use crate::scenario::{Scenario, PRESET_NAMES};
 use js_sys::{Array, Float64Array, Object, Reflect};
 use serde::Serialize;
@@ -312,7 +312,7 @@ fn column_labels(columns: &[crate::output::Column]) -> (Array, Object) {
         }
         let (names, units) = (Array::new(), Object::new());
         for column in columns {
-            let info = column.info();
+            let info = column;
             names.push(&info.name.into());
             units.unchecked_ref::<PlainObject>().set(&info.name.into(), &info.unit.into());
         }
@@ -345,7 +345,7 @@ pub fn preset_names() -> Array {
 /// Every column's name, unit and description.
 #[wasm_bindgen(js_name = columnInfo)]
 pub fn column_info() -> Result<JsValue, JsValue> {
-    to_js(&COLUMNS)
+    to_js(&crate::output::all_columns())
 }
 
 /// Sample a model's normalized curves for charts: `{ x, value, derivative }` for each `x`.

@@ -4,7 +4,7 @@
 //! reason, warnings, clamp counts) rather than show garbage.
 #![cfg(not(target_arch = "wasm32"))]
 
-use hillsim::musculotendon::{minimum_fiber_length, Millard, MillardParams, MAXIMUM_PENNATION_ANGLE};
+use hillsim::muscles::millard::musculotendon::{minimum_fiber_length, Millard, MillardParams, MAXIMUM_PENNATION_ANGLE};
 use hillsim::scenario::{Integrator, Model, Scenario};
 use hillsim::{Run, StopReason};
 
@@ -26,7 +26,7 @@ fn col<'a>(run: &'a Run, name: &str) -> &'a [f64] {
 fn assert_all_finite(run: &Run, what: &str) {
     assert!(run.rows() > 0, "{what}: no rows");
     for (column, data) in run.column_slices() {
-        assert!(data.iter().all(|v| v.is_finite()), "{what}: column {} has a non-finite value", column.info().name);
+        assert!(data.iter().all(|v| v.is_finite()), "{what}: column {} has a non-finite value", column.name);
     }
     let s = &run.summary;
     for x in [s.peak_tendon_force, s.peak_muscle_power, s.muscle_work, s.max_force_residual, s.final_muscle_length, s.stop_time] {
@@ -486,6 +486,6 @@ fn a_run_longer_than_the_initial_buffer_grows_it_and_keeps_every_row() {
     let first_second = short.rows() - 1;
     for (index, (column, data)) in long.column_slices().enumerate() {
         let expected = &short.column_data(index)[..first_second];
-        assert!(data[..first_second].iter().zip(expected).all(|(a, b)| a.to_bits() == b.to_bits()), "column {} differs from the 1 s run", column.info().name);
+        assert!(data[..first_second].iter().zip(expected).all(|(a, b)| a.to_bits() == b.to_bits()), "column {} differs from the 1 s run", column.name);
     }
 }

@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use hillsim::musculotendon::{EquilibriumStatus, Millard, MillardParams};
+use hillsim::muscles::millard::musculotendon::{EquilibriumStatus, Millard, MillardParams};
 use hillsim::output::Initialization;
 use hillsim::scenario::{Integrator, Scenario};
 use hillsim::Run;

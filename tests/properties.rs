@@ -17,7 +17,7 @@
 //! Case counts: `CASES` per property; each property prints its tallies (runs, rows, refusals).
 #![cfg(not(target_arch = "wasm32"))]
 
-use hillsim::musculotendon::{minimum_fiber_length, MAXIMUM_PENNATION_ANGLE};
+use hillsim::muscles::millard::musculotendon::{minimum_fiber_length, MAXIMUM_PENNATION_ANGLE};
 use hillsim::scenario::{Integrator, Model, Scenario};
 use hillsim::{Run, StopReason};
 use proptest::prelude::*;
@@ -134,7 +134,7 @@ fn system(model: Value) -> impl Strategy<Value = (Value, Value)> {
         let l = slack * (1.0 + if rigid { 0.0 } else { strain }) + along;
         // a Millard fiber needs room above its minimum length (validated); stay clear of it
         if millard {
-            let p = hillsim::musculotendon::MillardParams {
+            let p = hillsim::muscles::millard::musculotendon::MillardParams {
                 optimal_fiber_length: lo,
                 pennation_angle_at_optimal: pennation,
                 ..Default::default()
@@ -236,10 +236,10 @@ fn check_run(scenario: &Scenario, run: &Run) -> Result<(), String> {
     }
     for (column, data) in run.column_slices() {
         if data.len() != rows {
-            return Err(format!("column {} has {} rows, not {rows}", column.info().name, data.len()));
+            return Err(format!("column {} has {} rows, not {rows}", column.name, data.len()));
         }
         if let Some(i) = data.iter().position(|v| !v.is_finite()) {
-            return Err(format!("column {} row {i} is {}", column.info().name, data[i]));
+            return Err(format!("column {} row {i} is {}", column.name, data[i]));
         }
     }
     let figures = [

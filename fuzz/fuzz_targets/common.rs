@@ -25,7 +25,7 @@ pub fn run_checked(mut scenario: Scenario) {
         Ok(run) => {
             assert!(run.rows() >= 1, "no rows");
             for (column, data) in run.columns.iter().zip(&run.data) {
-                assert!(data.iter().all(|v| v.is_finite()), "non-finite {}", column.info().name);
+                assert!(data.iter().all(|v| v.is_finite()), "non-finite {}", column.name);
             }
             let s = &run.summary;
             for x in [s.peak_tendon_force, s.muscle_work, s.max_force_residual, s.stop_time, s.min_muscle_length] {

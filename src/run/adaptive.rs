@@ -1,0 +1,100 @@
+//! Adaptive Dormand–Prince 5(4) from t = 0 to t_end, never stepping over an excitation
+//! breakpoint, with rows on the uniform output_dt grid [s] from the 5th-order dense output.
+
+use super::recorder::Recorder;
+use super::{below_stop_length, RunOptions, Simulation};
+use crate::integrate::{Dopri45, Ode, StepStats};
+use crate::muscles::Muscle;
+use crate::output::{StopReason, WarningCode};
+use crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT;
+use crate::schema::{format_number, round_to_digits};
+use crate::systems::System;
+
+pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &mut Recorder, options: &RunOptions, y0: Vec<f64>, tolerance: f64, max_step: f64) -> (StopReason, StepStats) {
+    let t_end = options.t_end;
+    let non_finite = |t: f64| format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to_digits(t, 6)));
+    let mut integrator = Dopri45::new(sim.dim(), tolerance, max_step);
+    // only the stop-length check below asks for a point twice
+    sim.cache_samples = options.stop_norm_muscle_length.is_some();
+    let output_dt = options.output_dt.unwrap_or(DEFAULT_ADAPTIVE_OUTPUT_DT);
+    let mut breakpoints = sim.muscle.breakpoints(t_end);
+    breakpoints.push(t_end);
+    let (mut next_break, mut next_output) = (0, 1u64);
+    let (mut t, mut y) = (0.0, y0);
+    let mut y_out = vec![0.0; y.len()];
+    while t < t_end {
+        if integrator.stats.accepted_steps + integrator.stats.rejected_steps >= options.max_steps {
+            return (StopReason::StepCap, integrator.stats);
+        }
+        while breakpoints[next_break] <= t {
+            next_break += 1;
+        }
+        let limit = breakpoints[next_break];
+        let Some(step) = integrator.step(sim, t, &y, limit) else {
+            recorder.warn(WarningCode::StepTooSmall, format!("the adaptive step fell below its minimum at t = {t} s"));
+            return (StopReason::StepTooSmall, integrator.stats);
+        };
+        let t_new = if step.t0 + step.h >= limit {
+            // the right-hand side may jump here: do not reuse the stored derivative
+            integrator.reset();
+            limit
+        } else {
+            step.t0 + step.h
+        };
+        if t_new <= t {
+            // a step below the spacing of floating-point times makes no progress
+            recorder.warn(WarningCode::StepTooSmall, format!("the adaptive step fell below the resolution of the time at t = {t} s"));
+            return (StopReason::StepTooSmall, integrator.stats);
+        }
+        // dense output on the uniform grid inside this step
+        loop {
+            let t_out = next_output as f64 * output_dt;
+            if t_out > t_new * (1.0 + 1e-14) || t_out > t_end * (1.0 + 1e-12) {
+                break;
+            }
+            let t_out = t_out.min(t_end);
+            integrator.interpolate(sim, t_out, &mut y_out);
+            if sim.path_overrun(&y_out) {
+                let (code, note) = sim.overrun_note(t_out);
+                recorder.warn(code, note);
+                return (StopReason::MinMuscleLength, integrator.stats);
+            }
+            let sample = sim.sample(t_out, &y_out);
+            if !recorder.push(sim, t_out, &y_out, &sample) {
+                recorder.warn(WarningCode::Unstable, non_finite(t_out));
+                return (StopReason::Unstable, integrator.stats);
+            }
+            next_output += 1;
+            if below_stop_length(options, sim, &sample) {
+                return (StopReason::MinMuscleLength, integrator.stats);
+            }
+        }
+        t = t_new;
+        y.copy_from_slice(integrator.end_state());
+        if sim.path_overrun(&y) {
+            let (code, note) = sim.overrun_note(t);
+            recorder.warn(code, note);
+            return (StopReason::MinMuscleLength, integrator.stats);
+        }
+        if options.stop_norm_muscle_length.is_some() {
+            // (the last stage was evaluated at this point: the cache answers)
+            let sample = sim.sample(t, &y);
+            if below_stop_length(options, sim, &sample) {
+                if !recorder.push(sim, t, &y, &sample) {
+                    recorder.warn(WarningCode::Unstable, non_finite(t));
+                    return (StopReason::Unstable, integrator.stats);
+                }
+                return (StopReason::MinMuscleLength, integrator.stats);
+            }
+        }
+    }
+    // close on t_end if the grid did not land there
+    if recorder.last_time() < t_end * (1.0 - 1e-12) {
+        let sample = sim.sample(t, &y);
+        if !recorder.push(sim, t, &y, &sample) {
+            recorder.warn(WarningCode::Unstable, non_finite(t));
+            return (StopReason::Unstable, integrator.stats);
+        }
+    }
+    (StopReason::TimeLimit, integrator.stats)
+}

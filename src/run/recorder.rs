@@ -1,0 +1,292 @@
+//! The recorder: a run's rows, column-major in one buffer, and the peaks of the steps that
+//! write no row (a fixed-step run writing every k-th step), so that the summary does not
+//! depend on output_dt.
+//!
+//! A row is [time, the common muscle columns, the model's columns, the system's columns].
+
+use super::Simulation;
+use crate::math::{larger, smaller};
+use crate::muscles::{Muscle, MuscleSample};
+use crate::output::{ColumnInfo, Warning, WarningCode, COMMON_COLUMNS};
+use crate::scenario::{Integrator, DEFAULT_ADAPTIVE_OUTPUT_DT};
+use crate::systems::System;
+
+use super::RunOptions;
+
+/// Most figures a system may ask the recorder to take peaks of over every step.
+pub(super) const MAX_SYSTEM_PEAKS: usize = 8;
+
+/// Collects output rows; [`Recorder::finish`] (in `summary.rs`) builds the run.
+pub(super) struct Recorder {
+    pub(super) columns: Vec<&'static ColumnInfo>,
+    /// Column-major rows: column k is `data[k * capacity..][..rows]`. One buffer, written in
+    /// place, becomes the run's data (and the one copy handed to JS).
+    pub(super) data: Vec<f64>,
+    capacity: usize,
+    pub(super) rows: usize,
+    /// One row as it is built.
+    row: Vec<f64>,
+    /// Where the model's and the system's columns start in a row.
+    model_at: usize,
+    system_at: usize,
+    /// The rows of the system's peak figures (see [`System::peaks`]).
+    pub(super) system_peak_columns: Vec<usize>,
+    pub(super) optimal_length: f64,
+    pub(super) max_isometric_force: f64,
+    pub(super) initial_tendon_energy: f64,
+    /// |force-balance residual| and clamp flag of each recorded row (for truncation).
+    pub(super) residuals: Vec<f64>,
+    pub(super) clamps: Vec<bool>,
+    /// Peaks of the steps between output rows.
+    pub(super) between_rows: BetweenRows,
+    /// `between_rows` after each of the last between-row steps, with the step's time: an
+    /// unstable stretch the stability watch discards (a dozen steps at most) is undone from it.
+    between_history: [(f64, BetweenRows); BETWEEN_HISTORY],
+    between_steps: usize,
+    /// The largest tendon force (time, value) between each pair of rows that has steps between
+    /// them, in time order; the last entry is the interval still open (its row count when opened
+    /// in `interval_rows`). t90 interpolates through these as well as the rows.
+    pub(super) interval_peaks: Vec<(f64, f64)>,
+    interval_rows: usize,
+    pub(super) warnings: Vec<Warning>,
+}
+
+/// Between-row steps whose peaks can be undone (more than the stability watch's window).
+const BETWEEN_HISTORY: usize = 16;
+
+/// The summary's peaks over the steps that write no row. (time, value) pairs where the
+/// summary reports when.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct BetweenRows {
+    pub(super) tendon_force: (f64, f64),
+    pub(super) muscle_force: f64,
+    pub(super) muscle_power: (f64, f64),
+    pub(super) muscle_velocity: f64,
+    pub(super) min_muscle_length: f64,
+    pub(super) residual: f64,
+    /// The system's peak figures, in the order of [`System::peaks`].
+    pub(super) system: [f64; MAX_SYSTEM_PEAKS],
+}
+
+impl Default for BetweenRows {
+    fn default() -> Self {
+        let low = f64::NEG_INFINITY;
+        BetweenRows {
+            tendon_force: (0.0, low),
+            muscle_force: low,
+            muscle_power: (0.0, low),
+            muscle_velocity: low,
+            min_muscle_length: f64::INFINITY,
+            residual: 0.0,
+            system: [low; MAX_SYSTEM_PEAKS],
+        }
+    }
+}
+
+impl BetweenRows {
+    fn observe(&mut self, t: f64, s: &MuscleSample, system: impl Iterator<Item = f64>) {
+        if s.tendon_force > self.tendon_force.1 {
+            self.tendon_force = (t, s.tendon_force);
+        }
+        let power = s.muscle_force * s.muscle_velocity;
+        if power > self.muscle_power.1 {
+            self.muscle_power = (t, power);
+        }
+        // (the peak so far first, as in the rows' folds: a NaN sample cannot replace it)
+        self.muscle_force = larger(self.muscle_force, s.muscle_force);
+        self.muscle_velocity = larger(self.muscle_velocity, s.muscle_velocity);
+        self.min_muscle_length = smaller(self.min_muscle_length, s.muscle_length);
+        for (peak, value) in self.system.iter_mut().zip(system) {
+            *peak = larger(*peak, value);
+        }
+        self.residual = larger(self.residual, s.residual.abs());
+    }
+}
+
+impl Recorder {
+    /// The rows first allotted to a moving load's run with a stop length. (Not a multiple of
+    /// 512: columns 4 KiB apart share cache sets.)
+    const ROWS_BEFORE_A_STOP: f64 = 600.0;
+
+    pub(super) fn new<M: Muscle, S: System>(sim: &Simulation<M, S>, options: &RunOptions) -> Recorder {
+        let mut columns: Vec<&'static ColumnInfo> = COMMON_COLUMNS.iter().collect();
+        let model_at = columns.len();
+        columns.extend(sim.muscle.columns());
+        let system_at = columns.len();
+        columns.extend(sim.system.columns());
+        let system_peak_columns: Vec<usize> = sim.system.peaks().iter().filter_map(|name| columns.iter().position(|c| c.name == *name)).take(MAX_SYSTEM_PEAKS).collect();
+        // the expected row count (+ the first row and a stop between grid points), capped: the
+        // buffer grows if a run needs more
+        let rows = match options.integrator {
+            // the first row, one every `stride` steps and the last: exact for a full run, so
+            // the buffer needs no compaction
+            Integrator::Euler { dt } | Integrator::Rk4 { dt } => {
+                let total = (options.t_end / dt - 1e-9).ceil().max(1.0);
+                1.0 + (total / options.output_dt.map_or(1.0, |o| (o / dt).round().max(1.0))).ceil()
+            }
+            Integrator::Dopri45 { .. } => options.t_end / options.output_dt.unwrap_or(DEFAULT_ADAPTIVE_OUTPUT_DT) + 2.0,
+        };
+        // a moving load with a stop length usually stops well before t_end (the course's part 2
+        // after 301 of 2001 rows): start smaller there and grow, rather than zero a buffer
+        // mostly left unused
+        let moving = sim.system.state_count() > 0;
+        let rows = if moving && options.stop_norm_muscle_length.is_some() { rows.min(Self::ROWS_BEFORE_A_STOP) } else { rows };
+        let capacity = rows.min(1e5) as usize;
+        let architecture = sim.muscle.architecture();
+        Recorder {
+            data: vec![0.0; columns.len() * capacity],
+            row: vec![0.0; columns.len()],
+            model_at,
+            system_at,
+            system_peak_columns,
+            columns,
+            capacity,
+            rows: 0,
+            optimal_length: architecture.optimal_length,
+            max_isometric_force: architecture.max_isometric_force,
+            initial_tendon_energy: f64::NAN,
+            residuals: Vec::with_capacity(capacity),
+            clamps: Vec::with_capacity(capacity),
+            between_rows: BetweenRows::default(),
+            between_history: [(f64::NEG_INFINITY, BetweenRows::default()); BETWEEN_HISTORY],
+            between_steps: 0,
+            interval_peaks: Vec::new(),
+            interval_rows: usize::MAX,
+            warnings: Vec::new(),
+        }
+    }
+
+    pub(super) fn warn(&mut self, code: WarningCode, message: String) {
+        if !self.warnings.iter().any(|w| w.message == message) {
+            self.warnings.push(Warning { code, message });
+        }
+    }
+
+    /// Drop the rows after time `t` (an unstable stretch of a fixed-step run); keeps row 0.
+    pub(super) fn truncate_after(&mut self, t: f64) {
+        let time = &self.data[..self.rows];
+        self.rows = time.iter().position(|&time| time > t).unwrap_or(self.rows).max(1);
+        self.residuals.truncate(self.rows);
+        self.clamps.truncate(self.rows);
+        if self.between_steps > 0 {
+            self.forget_between_rows_after(t);
+        }
+    }
+
+    /// A step that writes no row: only its peaks are kept (non-finite values are the stability
+    /// watch's and the next row's business).
+    pub(super) fn observe_between_rows<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>, t: f64, y: &[f64], s: &MuscleSample) {
+        if !self.system_peak_columns.is_empty() {
+            // the system's values of this step, for its peaks
+            let path = sim.path(y);
+            sim.system.record(sim.system_states(y), path, s, &mut self.row[self.system_at..]);
+        }
+        let row = &self.row;
+        self.between_rows.observe(t, s, self.system_peak_columns.iter().map(|&k| row[k]));
+        self.between_history[self.between_steps % BETWEEN_HISTORY] = (t, self.between_rows);
+        self.between_steps += 1;
+        // a row was written since the open interval began: this step opens the next one
+        if self.interval_rows != self.rows {
+            self.interval_rows = self.rows;
+            self.interval_peaks.push((t, s.tendon_force));
+        } else if let Some(peak) = self.interval_peaks.last_mut() {
+            if s.tendon_force > peak.1 {
+                *peak = (t, s.tendon_force);
+            }
+        }
+    }
+
+    /// Forget the between-row steps after `t` (see [`Recorder::truncate_after`]).
+    fn forget_between_rows_after(&mut self, t: f64) {
+        let kept = (0..self.between_steps.min(BETWEEN_HISTORY))
+            .map(|back| self.between_history[(self.between_steps - 1 - back) % BETWEEN_HISTORY])
+            .find(|&(time, _)| time <= t);
+        // (none kept in the history: no between-row step came before t, as the watch's window
+        // is shorter than the history)
+        self.between_rows = kept.map_or_else(BetweenRows::default, |(_, peaks)| peaks);
+        self.interval_peaks.retain(|&(time, _)| time <= t);
+        self.interval_rows = usize::MAX;
+    }
+
+    pub(super) fn last_time(&self) -> f64 {
+        if self.rows > 0 { self.data[self.rows - 1] } else { 0.0 }
+    }
+
+    /// Append one output row. A row with any non-finite value is not recorded: returns false.
+    #[inline]
+    pub(super) fn push<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>, t: f64, y: &[f64], s: &MuscleSample) -> bool {
+        let tendon_energy = sim.muscle.tendon_energy(s);
+        let path = sim.path(y);
+        // tendon lengthening rate = path lengthening + fiber shortening along the tendon
+        let tendon_lengthening = path.lengthening_speed + s.muscle_velocity_along_tendon;
+        let (lo, f0) = (self.optimal_length, self.max_isometric_force);
+        let w = sim.work_index;
+        // the common columns, in the order of COMMON_COLUMNS
+        let common = [
+            t,
+            s.excitation,
+            s.activation,
+            s.muscle_force,
+            s.tendon_force,
+            s.muscle_length,
+            s.tendon_length,
+            path.length,
+            s.muscle_velocity,
+            s.muscle_force * s.muscle_velocity,
+            -s.tendon_force * tendon_lengthening,
+            y[w],
+            y[w + 1],
+            tendon_energy,
+            s.muscle_length / lo,
+            s.muscle_force / f0,
+            s.muscle_velocity / lo,
+            s.muscle_force * s.muscle_velocity / (f0 * lo),
+            s.active_force_length_multiplier,
+            s.force_velocity_multiplier,
+        ];
+        let row = &mut self.row;
+        row[..self.model_at].copy_from_slice(&common);
+        sim.muscle.record(s, &mut row[self.model_at..self.system_at]);
+        sim.system.record(sim.system_states(y), path, s, &mut row[self.system_at..]);
+        if !(s.residual.is_finite() && row.iter().all(|v| v.is_finite())) {
+            return false;
+        }
+        if self.rows == self.capacity {
+            self.grow();
+        }
+        let (at, capacity) = (self.rows, self.capacity);
+        for (k, &value) in self.row.iter().enumerate() {
+            self.data[k * capacity + at] = value;
+        }
+        self.rows += 1;
+        if self.initial_tendon_energy.is_nan() {
+            self.initial_tendon_energy = tendon_energy;
+        }
+        self.residuals.push(s.residual.abs());
+        self.clamps.push(s.clamped);
+        true
+    }
+
+    /// Double the rows per column (a run longer than expected).
+    #[cold]
+    fn grow(&mut self) {
+        let capacity = (2 * self.capacity).max(16);
+        let mut data = vec![0.0; self.columns.len() * capacity];
+        for k in 0..self.columns.len() {
+            data[k * capacity..][..self.rows].copy_from_slice(&self.data[k * self.capacity..][..self.rows]);
+        }
+        self.data = data;
+        self.capacity = capacity;
+    }
+
+    /// Close the gaps between the columns: `rows` per column, one after the other.
+    pub(super) fn compact(&mut self) {
+        if self.capacity != self.rows {
+            for k in 1..self.columns.len() {
+                self.data.copy_within(k * self.capacity..k * self.capacity + self.rows, k * self.rows);
+            }
+            self.data.truncate(self.columns.len() * self.rows);
+            self.capacity = self.rows;
+        }
+    }
+}

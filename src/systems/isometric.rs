@@ -1,0 +1,34 @@
+//! Isometric: both ends of the musculotendon fixed, l_MT constant [m]. No states.
+
+use super::{Start, System};
+use crate::error::Result;
+use crate::muscles::{Muscle, Path};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Isometric {
+    /// The fixed musculotendon length [m].
+    pub length: f64,
+}
+
+impl Isometric {
+    pub const COLUMNS: &'static [crate::output::ColumnInfo] = &[];
+}
+
+impl System for Isometric {
+    fn state_count(&self) -> usize {
+        0
+    }
+
+    #[inline]
+    fn path(&self, _y: &[f64]) -> Path {
+        Path { length: self.length, lengthening_speed: 0.0 }
+    }
+
+    #[inline]
+    fn derivatives(&self, _y: &[f64], _path: Path, _tendon_force: f64, _dy: &mut [f64]) {}
+
+    fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], _y: &mut [f64]) -> Result<Start> {
+        let initialization = muscle.start_at(self.length, y_muscle)?;
+        Ok(Start { path_length: self.length, initialization, notes: Vec::new() })
+    }
+}
