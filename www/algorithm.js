@@ -3,26 +3,37 @@
 
 import { h, clear } from './dom.js';
 import { fmt } from './format.js';
-import { isCourse } from './state.js';
 
 const eq = (text) => h('code', { class: 'hs-eq', text });
 
+// each integrator's method in words, with its step or tolerance
+const METHOD = {
+  euler: (i) => `forward Euler, Δt = ${fmt(i.dt)} s`,
+  rk4: (i) => `Runge–Kutta 4, Δt = ${fmt(i.dt)} s`,
+  dopri45: (i) => `adaptive Dormand–Prince 5(4), tolerance ${fmt(i.tolerance)}`,
+};
+
+/** The load's step: none (both ends fixed), a mass, or a mass that gravity pulls on. */
+function loadStep(sys) {
+  if (sys.mass == null) return h('li', {}, 'Load: both ends are fixed, so the musculotendon length stays ', eq('L_MT = Lo + L_ts'), '.');
+  const gravity = sys.gravity != null;
+  return h('li', {}, 'Mass: the tendon pulls the mass (positive = shortening the musculotendon)',
+    gravity ? ' against gravity ' : ' ', eq(gravity
+      ? `a = F_T / m − g   (m = ${fmt(sys.mass)} kg, g = ${fmt(sys.gravity)} m/s²)`
+      : `a = F_T / m   (m = ${fmt(sys.mass)} kg)`),
+    ' and ', eq('v_m(t+Δt) = v_m + a·Δt,  L_MT(t+Δt) = L_MT − v_m·Δt'), '.');
+}
+
+/** The steps of case A's model (the course method, or Millard's), filled in with its values. */
 export function renderAlgorithm(container, s, stiffness) {
   clear(container);
-  const m = s.model;
-  const sys = s.system;
-  const dtText = s.integrator.method === 'dopri45'
-    ? `adaptive Dormand–Prince 5(4), tolerance ${fmt(s.integrator.tolerance)}`
-    : `${s.integrator.method === 'euler' ? 'forward Euler' : 'Runge–Kutta 4'}, Δt = ${fmt(s.integrator.dt)} s`;
-  const massStep = sys.type === 'isometric'
-    ? [h('li', {}, 'Load: both ends are fixed, so the musculotendon length stays ', eq('L_MT = Lo + L_ts'), '.')]
-    : [h('li', {}, 'Mass: the tendon pulls the mass (positive = shortening the musculotendon)',
-      sys.type === 'suspended' ? ' against gravity ' : ' ', eq(sys.type === 'suspended'
-        ? `a = F_T / m − g   (m = ${fmt(sys.mass)} kg, g = ${fmt(sys.gravity)} m/s²)`
-        : `a = F_T / m   (m = ${fmt(sys.mass)} kg)`),
-      ' and ', eq('v_m(t+Δt) = v_m + a·Δt,  L_MT(t+Δt) = L_MT − v_m·Δt'), '.')];
+  const steps = STEPS[s.model.type];
+  if (steps) steps(container, s, stiffness, { massStep: loadStep(s.system), dtText: METHOD[s.integrator.method]?.(s.integrator) ?? s.integrator.method });
+}
 
-  if (isCourse(s)) {
+const STEPS = {
+  course(container, s, stiffness, { massStep, dtText }) {
+    const m = s.model;
     container.append(h('ol', { class: 'hs-steps' },
       h('li', {}, 'Start at rest: ', eq(`L(0) = Lo = ${fmt(m.optimal_length)} m`), ', the tendon at its slack length (no force), ', eq('t = 0'), '.'),
       h('li', {}, 'Activation: ', eq(`α(t) = 1 − exp(−t/τ)   (τ = ${fmt(m.tau)} s)`), '.'),
@@ -42,17 +53,19 @@ export function renderAlgorithm(container, s, stiffness) {
         s.stop_norm_muscle_length != null ? ` or L ≤ ${fmt(s.stop_norm_muscle_length)} Lo` : '', '.'),
     ));
     if (m.force_state) container.append(h('p', { class: 'hs-note', text: 'force_state is on: the tendon force is integrated instead, dF_T/dt = K_SE·(dL_MT/dt + v).' }));
-    return;
-  }
-  container.append(h('ol', { class: 'hs-steps' },
-    h('li', {}, 'Start in static equilibrium at ', eq(`a(0) = ${fmt(m.initial_activation)}`), ' (the fiber length is solved so that tendon force balances fiber force).'),
-    h('li', {}, 'Activation dynamics (OpenSim): ', eq('da/dt = (u − a)/τ(u, a)'), ' with ',
-      eq(`τ = τ_act·(0.5 + 1.5a) = ${fmt(m.tau_act)} s·(…)`), ' when rising, ', eq(`τ_deact/(0.5 + 1.5a), τ_deact = ${fmt(m.tau_deact)} s`), ' when falling.'),
-    h('li', {}, 'Tendon force from the tendon curve: ', eq('F_T = F0max · fT(L_T/L_ts)'), ', ',
-      eq(`ε0 = ${fmt(m.tendon_strain_at_one_norm_force)} at F0max`), ` (≈ ${fmt(stiffness)} N/m there).`),
-    h('li', {}, 'Fiber force balance along the tendon: ', eq('F_T = F0max·(a·fL·fV(v) + fPE + β·ṽ)·cos φ'),
-      ` (β = ${fmt(m.fiber_damping)}), solved for the fiber velocity by Newton's method.`),
-    massStep,
-    h('li', {}, 'Integrate activation and fiber length, ', eq('L(t+Δt) = L − v·Δt'), ` (${dtText}), until t = ${fmt(s.t_end)} s.`),
-  ));
-}
+  },
+  millard(container, s, stiffness, { massStep, dtText }) {
+    const m = s.model;
+    container.append(h('ol', { class: 'hs-steps' },
+      h('li', {}, 'Start in static equilibrium at ', eq(`a(0) = ${fmt(m.initial_activation)}`), ' (the fiber length is solved so that tendon force balances fiber force).'),
+      h('li', {}, 'Activation dynamics (OpenSim): ', eq('da/dt = (u − a)/τ(u, a)'), ' with ',
+        eq(`τ = τ_act·(0.5 + 1.5a) = ${fmt(m.tau_act)} s·(…)`), ' when rising, ', eq(`τ_deact/(0.5 + 1.5a), τ_deact = ${fmt(m.tau_deact)} s`), ' when falling.'),
+      h('li', {}, 'Tendon force from the tendon curve: ', eq('F_T = F0max · fT(L_T/L_ts)'), ', ',
+        eq(`ε0 = ${fmt(m.tendon_strain_at_one_norm_force)} at F0max`), ` (≈ ${fmt(stiffness)} N/m there).`),
+      h('li', {}, 'Fiber force balance along the tendon: ', eq('F_T = F0max·(a·fL·fV(v) + fPE + β·ṽ)·cos φ'),
+        ` (β = ${fmt(m.fiber_damping)}), solved for the fiber velocity by Newton's method.`),
+      massStep,
+      h('li', {}, 'Integrate activation and fiber length, ', eq('L(t+Δt) = L − v·Δt'), ` (${dtText}), until t = ${fmt(s.t_end)} s.`),
+    ));
+  },
+};

@@ -9,21 +9,18 @@ import { runProblem, amplification } from './validity.js';
 const W = (x) => `${fmt(x)} W`;
 const J = (x) => `${fmt(x)} J`;
 const S = (x) => `${fmt(x)} s`;
-const K = (r) => {
-  if (!Number.isFinite(r.stiffness)) return 'a rigid tendon';
-  return r.scenario.model.type === 'course' ? `K_SE = ${fmt(r.stiffness)} N/m` : `tendon stiffness ≈ ${fmt(r.stiffness)} N/m`;
-};
+const K = (r) => r.stiffnessName; // "K_SE = 500 N/m", "tendon stiffness ≈ 500 N/m", "a rigid tendon"
 
 const X = (ratio) => `${fmt(ratio)} ×`;
 
 // why a flagged case is left out, for one case or several
 const LEFT_OUT = {
   unstable: (one) => `the core flags ${one ? 'it' : 'them'} as numerically unstable`,
-  'cannot-lift': () => 'the core warns', // its warning says the muscle cannot lift the mass
+  cannot_lift: () => 'the core warns', // its warning says the muscle cannot lift the mass
 };
 const WHAT_IT_MEANS = {
   unstable: 'Such numbers are an artefact of the integrator, not physics; a smaller Δt or the adaptive integrator (Numerics) gives a valid run.',
-  'cannot-lift': 'A mass the muscle cannot lift is moved by gravity (or hangs on passive tissue), not launched by the muscle, so its power says nothing about the tendon; a lighter mass (Load) or a larger F0max (Muscle) gives a valid run.',
+  cannot_lift: 'A mass the muscle cannot lift is moved by gravity (or hangs on passive tissue), not launched by the muscle, so its power says nothing about the tendon; a lighter mass (Load) or a larger F0max (Muscle) gives a valid run.',
 };
 
 /** One paragraph per problem: the cases it rules out, the core's words, and what to change. */

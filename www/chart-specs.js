@@ -1,14 +1,14 @@
 // The time charts: which columns each one shows. Every quantity is a wasm column, or a
-// column divided/offset by a scenario constant (normalizing by F0max·Lo, stretch from slack).
+// column divided/offset by a constant of the muscle's architecture as the core reports it
+// (normalizing by F0max·Lo, stretch from the slack length).
 
 import { DASH } from './charts.js';
-import { optimalLength } from './state.js';
 
 const col = (name) => (run) => run.columns[name] ?? null;
 const perUnitPower = (name) => (run) => {
   const c = run.columns[name];
   if (!c) return null;
-  const scale = run.scenario.model.max_isometric_force * optimalLength(run.scenario);
+  const scale = run.architecture.max_isometric_force * run.architecture.optimal_length;
   return c.map((v) => v / scale);
 };
 
@@ -33,7 +33,7 @@ export const TIME_CHARTS = [
       { id: 'muscle_length', label: 'muscle L_M', dash: DASH.solid, get: col('muscle_length') },
       {
         id: 'tendon_stretch', label: 'tendon stretch L_T − L_ts', dash: DASH.dash,
-        get: (run) => run.columns.tendon_length.map((v) => v - run.scenario.model.tendon_slack_length),
+        get: (run) => run.columns.tendon_length.map((v) => v - run.architecture.tendon_slack_length),
       },
     ],
   },
@@ -56,7 +56,8 @@ export const TIME_CHARTS = [
       { id: 'ce_work', label: 'CE work', dash: DASH.dashdot, get: col('ce_work') },
       { id: 'tendon_energy', label: 'tendon elastic', dash: DASH.dash, get: col('tendon_energy') },
       { id: 'kinetic_energy', label: 'mass kinetic', dash: DASH.dot, get: col('kinetic_energy') },
-      { id: 'potential_energy', label: 'mass potential', dash: DASH.long, get: (run) => (run.scenario.system.type === 'suspended' ? run.columns.potential_energy ?? null : null) },
+      // only a load that gravity acts on has a height to gain (the horizontal track's column is 0)
+      { id: 'potential_energy', label: 'mass potential', dash: DASH.long, get: (run) => ('gravity' in run.scenario.system ? col('potential_energy')(run) : null) },
     ],
   },
 ];

@@ -41,3 +41,18 @@ export function uniqueId(prefix) {
   uid += 1;
   return `${prefix}-${uid}`;
 }
+
+/** A titled section of the page; returns its body. */
+export function section(parent, title, className = '') {
+  const body = h('div', { class: 'hs-section-body' });
+  parent.append(h('section', { class: `hs-section ${className}` }, h('h2', { class: 'hs-h2', text: title }), body));
+  return body;
+}
+
+/** A titled group that folds (<details>), open unless `open` is false; returns its body. */
+export function foldGroup(parent, title, className, open = true) {
+  const body = h('div', { class: 'hs-section-body' });
+  parent.append(h('details', { class: `hs-section hs-fold ${className}`, open },
+    h('summary', { class: 'hs-summary' }, h('h2', { class: 'hs-h2', text: title })), body));
+  return body;
+}

@@ -59,3 +59,12 @@ export function parseNumberText(raw) {
 export function looksUnfinished(raw) {
   return /^\s*[+\-\u2212]?\.?\s*$|e[+-]?\s*$|[.,]\s*$/i.test(raw);
 }
+
+/**
+ * A number as the core's messages write it (src/schema.rs format_number): plain for
+ * 1e-4 ≤ |x| < 1e6, else exponent form without a plus sign: 0.001, 1e9, 2.75e-7.
+ */
+export function numberText(x) {
+  if (x !== 0 && Number.isFinite(x) && (Math.abs(x) >= 1e6 || Math.abs(x) < 1e-4)) return x.toExponential().replace('e+', 'e');
+  return String(x);
+}

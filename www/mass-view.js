@@ -53,10 +53,11 @@ export class MassView {
     this.draw(this.lastT);
   }
 
-  /** `runs`: [{letter, color, scenario, columns, summary, stiffnessText}] (pins excluded). */
+  /** `runs`: [{letter, color, scenario, columns, summary, stiffnessText, hasMass}] (pins excluded). */
   setRuns(runs) {
     this.runs = runs;
-    this.vertical = runs.length > 0 && runs[0].scenario.system.type === 'suspended';
+    // a load that gravity acts on hangs from the ceiling; any other lies on a track
+    this.vertical = runs.length > 0 && 'gravity' in runs[0].scenario.system;
     let maxLength = 0;
     for (const r of runs) {
       const c = r.columns.musculotendon_length;
@@ -75,7 +76,7 @@ export class MassView {
     ctx.fillRect(0, 0, W, H);
     const n = this.runs.length;
     if (!n) return;
-    const hasMass = this.runs[0].scenario.system.type !== 'isometric';
+    const { hasMass } = this.runs[0];
     // one scale for every lane and every instant, so lengths compare honestly
     const span = (this.vertical ? H : W) - 2 * MARGIN - (hasMass ? BOX + 8 : 8) - (this.vertical ? 30 : 70);
     const scale = span / this.maxLength; // px per m

@@ -1,13 +1,12 @@
-// Messages about one control's value, in the control's own words and units. The core
-// names scenario fields in SI ("model.pennation_angle_at_optimal = -0.0873 rad is not
-// allowed: must be a finite number in [0, 1.47) rad"); a control shown in other units
-// (degrees) gets the same message converted, and typed text that is not a number gets
-// the range the core allows, read from the core itself.
+// Messages about one control's value, in the control's own words and units. The core's
+// errors are typed: `.field` (dotted path), `.value` (as the message shows it), `.unit`,
+// `.allowed`, and its schema gives every field's numeric range. A control shown in other
+// units than the core's (degrees for radians) gets its message composed from those parts,
+// converted; typed text that is not a number gets the range the schema gives for its field.
+// Nothing here reads the text of a core message.
 
-import { fmt, fmtUnit } from './format.js';
-
-// the core's wording for a field out of range (src/error.rs, InvalidField)
-const OUT_OF_RANGE = /^(\S+) = (\S+)(?: (.+?))? is not allowed: must be (?:a finite number )?in ([[(])([^,\s]+), ([^\])\s]+)([\])])(?: (.+))?$/;
+import { fmt, fmtUnit, numberText } from './format.js';
+import { inRange } from './schema.js';
 
 /** "Tendon stiffness K_SE (case A)": the control's name as the page shows it. */
 export function fieldName(def) {
@@ -19,43 +18,32 @@ export function uiValueText(def, ui) {
   return def.unit === '°' ? `${fmt(ui)}°` : fmtUnit(ui, def.unit);
 }
 
-function parseOutOfRange(message) {
-  const m = OUT_OF_RANGE.exec(message);
-  if (!m) return null;
-  const [, field, value, unit, open, lo, hi, close] = m;
-  return { field, value: Number(value), unit: unit ?? '', open, lo: Number(lo), hi: Number(hi), close, loText: lo, hiText: hi };
-}
-
-/** True when the core speaks of this control's field in another unit than the page shows. */
-const converts = (def, parsed) => Boolean(def.coreUnit) && parsed.unit === def.coreUnit;
-
-function rangeText(def, r) {
-  if (!converts(def, r)) return `${r.open}${r.loText}, ${r.hiText}${r.close}${r.unit ? ` ${r.unit}` : ''}`;
-  return `${r.open}${uiValueText(def, def.toUi(r.lo))}, ${uiValueText(def, def.toUi(r.hi))}${r.close}`;
-}
-
-/** The core's error for a value of `def`, in the control's units when they differ from the core's. */
-export function messageForControl(def, message) {
-  const r = parseOutOfRange(message);
-  if (!r || !converts(def, r)) return message;
-  return `${fieldName(def)} = ${uiValueText(def, def.toUi(r.value))} is not allowed: must be in ${rangeText(def, r)}`;
+/** A schema field's range as text, in the control's units: "(0, 1e9] N/m", "[0°, 84.26°)". */
+function rangeText(def, field) {
+  const r = field.range;
+  const [open, close] = [r.min_inclusive ? '[' : '(', r.max_inclusive ? ']' : ')'];
+  if (def.converts) return `${open}${uiValueText(def, def.toUi(r.min))}, ${uiValueText(def, def.toUi(r.max))}${close}`;
+  return `${open}${numberText(r.min)}, ${numberText(r.max)}${close}${field.unit ? ` ${field.unit}` : ''}`;
 }
 
 /**
- * The range the core allows for `def`, as text ("(0, 1e9] N/m"), found by asking the core to
- * validate `scenario` with the field set to NaN. Null when the core's answer does not name a
- * plain range for this control (e.g. a value derived from two fields).
+ * What to show next to control `def` for the core's `error`; `field` is the schema's entry for
+ * the control's field in the scenario that failed. A value of a converted control outside its
+ * range is told in the control's units; every other error is the core's message.
  */
-export function allowedRange(core, def, scenario) {
-  if (def.derived) return null;
-  def.set(scenario, NaN);
-  try {
-    core.validateScenario(scenario);
-  } catch (e) {
-    const r = parseOutOfRange(e.message);
-    if (r) return rangeText(def, r);
-  }
-  return null;
+export function messageForControl(def, error, field) {
+  if (!def.converts || !field?.range || error.field !== field.path) return error.message;
+  const value = Number(error.value);
+  if (inRange(field.range, value)) return error.message; // refused for another reason than its range
+  return `${fieldName(def)} = ${uiValueText(def, def.toUi(value))} is not allowed: must be in ${rangeText(def, field)}`;
+}
+
+/**
+ * The range the core allows for `def` as text, from its schema `field`. Null when the schema
+ * gives no range for it, or the control's value is derived from two fields (its range is not the field's).
+ */
+export function allowedRange(def, field) {
+  return !def.derived && field?.range ? rangeText(def, field) : null;
 }
 
 /** The message for typed text that is not a finite number ("…: "abc" is not a number. Allowed: …"). */

@@ -1,93 +1,99 @@
-// What each control edits. A definition reads and writes one scenario field; `scope`
-// says whether it applies to every case ('shared') or to one case ('case').
-// `toUi`/`fromUi` convert only for display (e.g. radians shown as degrees); `coreUnit` names
-// the unit the core's error messages use when it differs from the control's.
+// What each control edits. A definition names the scenario field it edits by the core's
+// dotted path; where models name the same quantity differently it lists each name, and the
+// one the core's schema lists for a scenario is the one edited there. A control applies to a
+// scenario iff the schema lists one of its fields for it: the core, not the page, says which
+// fields a model, system, integrator or excitation pattern has. `get`/`set` read and write
+// that field unless a definition says otherwise; `scope` says whether a control applies to
+// every case ('shared') or to one case ('case'). `toUi`/`fromUi` convert only for display
+// (radians shown as degrees). Slider ranges (min, max) are the page's choice of a useful
+// span, inside the range the core accepts (tests/e2e checks this against the schema).
 
-import { isCourse, isMillard, hasMass } from './state.js';
+import { getPath, setPath } from './scenario.js';
 
 const DEG = 180 / Math.PI;
-const fixedStep = (s) => s.integrator.method !== 'dopri45';
 const exc = (s) => s.model.excitation;
+const identity = (x) => x;
 
-export const PARAMS = [
+const SHARED = [
   // activation
-  { id: 'tau', group: 'Activation', label: 'Activation time constant', sym: 'τ', unit: 's', min: 0.001, max: 0.5, log: true,
-    when: isCourse, field: 'model.tau', get: (s) => s.model.tau, set: (s, v) => { s.model.tau = v; } },
-  { id: 'tau_act', group: 'Activation', label: 'Activation time constant', sym: 'τ_act', unit: 's', min: 0.001, max: 0.5, log: true,
-    when: isMillard, field: 'model.tau_act', get: (s) => s.model.tau_act, set: (s, v) => { s.model.tau_act = v; } },
-  { id: 'tau_deact', group: 'Activation', label: 'Deactivation time constant', sym: 'τ_deact', unit: 's', min: 0.001, max: 0.5, log: true,
-    when: isMillard, field: 'model.tau_deact', get: (s) => s.model.tau_deact, set: (s, v) => { s.model.tau_deact = v; } },
-  // excitation pattern (Millard); the type is a <select>, these are its numbers
+  { id: 'tau', group: 'Activation', label: 'Activation time constant', sym: 'τ', unit: 's', min: 0.001, max: 0.5, log: true, fields: ['model.tau'] },
+  { id: 'tau_act', group: 'Activation', label: 'Activation time constant', sym: 'τ_act', unit: 's', min: 0.001, max: 0.5, log: true, fields: ['model.tau_act'] },
+  { id: 'tau_deact', group: 'Activation', label: 'Deactivation time constant', sym: 'τ_deact', unit: 's', min: 0.001, max: 0.5, log: true, fields: ['model.tau_deact'] },
+  // the excitation pattern's numbers (its type is a <select>)
   { id: 'exc_onset', group: 'Activation', label: 'Excitation onset', sym: 't_on', unit: 's', min: 0, max: 0.4,
-    when: isMillard, field: 'model.excitation',
-    get: (s) => (exc(s).type === 'step' ? exc(s).t_on : exc(s).t_start),
-    set: (s, v) => {
-      const e = exc(s);
-      if (e.type === 'step') e.t_on = v;
-      else if (e.type === 'ramp') { const d = e.t_stop - e.t_start; e.t_start = v; e.t_stop = v + d; } else e.t_start = v;
-    } },
+    fields: ['model.excitation.t_on', 'model.excitation.t_start'],
+    // a pattern with an end (a ramp) keeps its duration when its start moves
+    set: (s, v, path) => { const e = exc(s); if (e.t_stop != null) e.t_stop = v + (e.t_stop - e.t_start); setPath(s, path, v); } },
   { id: 'exc_level', group: 'Activation', label: 'Excitation level', sym: 'u', unit: '', min: 0, max: 1,
-    when: isMillard, field: 'model.excitation',
-    get: (s) => ({ step: exc(s).value, ramp: exc(s).to, pulse_train: exc(s).high })[exc(s).type],
-    set: (s, v) => { const e = exc(s); if (e.type === 'step') e.value = v; else if (e.type === 'ramp') e.to = v; else e.high = v; } },
+    fields: ['model.excitation.value', 'model.excitation.to', 'model.excitation.high'] },
   // derived: the value is t_stop − t_start, so the core's range for t_stop is not its range
   { id: 'exc_ramp', group: 'Activation', label: 'Ramp duration', sym: 'Δt_ramp', unit: 's', min: 0.005, max: 0.5, log: true, derived: true,
-    when: (s) => isMillard(s) && exc(s).type === 'ramp', field: 'model.excitation.t_stop',
-    get: (s) => exc(s).t_stop - exc(s).t_start, set: (s, v) => { exc(s).t_stop = exc(s).t_start + v; } },
-  { id: 'exc_period', group: 'Activation', label: 'Pulse period', sym: 'T', unit: 's', min: 0.01, max: 0.5, log: true,
-    when: (s) => isMillard(s) && exc(s).type === 'pulse_train', field: 'model.excitation.period',
-    get: (s) => exc(s).period, set: (s, v) => { exc(s).period = v; } },
-  { id: 'exc_width', group: 'Activation', label: 'Pulse width', sym: 'w', unit: 's', min: 0.002, max: 0.5, log: true,
-    when: (s) => isMillard(s) && exc(s).type === 'pulse_train', field: 'model.excitation.width',
-    get: (s) => exc(s).width, set: (s, v) => { exc(s).width = v; } },
+    fields: ['model.excitation.t_stop'], get: (s) => exc(s).t_stop - exc(s).t_start, set: (s, v) => { exc(s).t_stop = exc(s).t_start + v; } },
+  { id: 'exc_period', group: 'Activation', label: 'Pulse period', sym: 'T', unit: 's', min: 0.01, max: 0.5, log: true, fields: ['model.excitation.period'] },
+  { id: 'exc_width', group: 'Activation', label: 'Pulse width', sym: 'w', unit: 's', min: 0.002, max: 0.5, log: true, fields: ['model.excitation.width'] },
 
   // load
-  { id: 'mass', group: 'Load', label: 'Mass', sym: 'm', unit: 'kg', min: 0.1, max: 100, log: true,
-    when: hasMass, field: 'system.mass', get: (s) => s.system.mass, set: (s, v) => { s.system.mass = v; } },
-  { id: 'gravity', group: 'Load', label: 'Gravity', sym: 'g', unit: 'm/s²', min: 0, max: 25, toggle: 'gravity_on',
-    when: (s) => s.system.type === 'suspended', field: 'system.gravity', get: (s) => s.system.gravity, set: (s, v) => { s.system.gravity = v; } },
+  { id: 'mass', group: 'Load', label: 'Mass', sym: 'm', unit: 'kg', min: 0.1, max: 100, log: true, fields: ['system.mass'] },
+  { id: 'gravity', group: 'Load', label: 'Gravity', sym: 'g', unit: 'm/s²', min: 0, max: 25, fields: ['system.gravity'] },
 
   // muscle
-  { id: 'f0', group: 'Muscle', label: 'Max isometric force', sym: 'F0max', unit: 'N', min: 1, max: 5000, log: true,
-    field: 'model.max_isometric_force', get: (s) => s.model.max_isometric_force, set: (s, v) => { s.model.max_isometric_force = v; } },
-  { id: 'lo', group: 'Muscle', label: 'Optimal length', sym: 'Lo', unit: 'm', min: 0.01, max: 1, log: true,
-    field: 'model.optimal_length',
-    get: (s) => (isCourse(s) ? s.model.optimal_length : s.model.optimal_fiber_length),
-    set: (s, v) => { if (isCourse(s)) s.model.optimal_length = v; else s.model.optimal_fiber_length = v; } },
-  { id: 'slack', group: 'Muscle', label: 'Tendon slack length', sym: 'L_ts', unit: 'm', min: 0.01, max: 1, log: true,
-    field: 'model.tendon_slack_length', get: (s) => s.model.tendon_slack_length, set: (s, v) => { s.model.tendon_slack_length = v; } },
-  { id: 'hill_a', group: 'Muscle', label: 'Hill constant a', sym: 'a', unit: 'F0max', min: 0.05, max: 1, log: true,
-    when: isCourse, field: 'model.hill_a', get: (s) => s.model.hill_a, set: (s, v) => { s.model.hill_a = v; } },
-  { id: 'hill_b', group: 'Muscle', label: 'Hill constant b', sym: 'b', unit: 'Lo/s', min: 0.2, max: 10, log: true,
-    when: isCourse, field: 'model.hill_b', get: (s) => s.model.hill_b, set: (s, v) => { s.model.hill_b = v; } },
-  { id: 'damping', group: 'Muscle', label: 'Fiber damping', sym: 'β', unit: '', min: 0, max: 1,
-    when: isMillard, field: 'model.fiber_damping', get: (s) => s.model.fiber_damping, set: (s, v) => { s.model.fiber_damping = v; } },
+  { id: 'f0', group: 'Muscle', label: 'Max isometric force', sym: 'F0max', unit: 'N', min: 1, max: 5000, log: true, fields: ['model.max_isometric_force'] },
+  { id: 'lo', group: 'Muscle', label: 'Optimal length', sym: 'Lo', unit: 'm', min: 0.01, max: 1, log: true, fields: ['model.optimal_length', 'model.optimal_fiber_length'] },
+  { id: 'slack', group: 'Muscle', label: 'Tendon slack length', sym: 'L_ts', unit: 'm', min: 0.01, max: 1, log: true, fields: ['model.tendon_slack_length'] },
+  { id: 'hill_a', group: 'Muscle', label: 'Hill constant a', sym: 'a', unit: 'F0max', min: 0.05, max: 1, log: true, fields: ['model.hill_a'] },
+  { id: 'hill_b', group: 'Muscle', label: 'Hill constant b', sym: 'b', unit: 'Lo/s', min: 0.2, max: 10, log: true, fields: ['model.hill_b'] },
+  { id: 'damping', group: 'Muscle', label: 'Fiber damping', sym: 'β', unit: '', min: 0, max: 1, fields: ['model.fiber_damping'] },
   { id: 'pennation', group: 'Muscle', label: 'Pennation at Lo', sym: 'φ0', unit: '°', min: 0, max: 60,
-    toUi: (rad) => rad * DEG, fromUi: (deg) => deg / DEG, coreUnit: 'rad', // the core's messages are in radians
-    when: isMillard, field: 'model.pennation_angle_at_optimal', get: (s) => s.model.pennation_angle_at_optimal, set: (s, v) => { s.model.pennation_angle_at_optimal = v; } },
+    toUi: (rad) => rad * DEG, fromUi: (deg) => deg / DEG, fields: ['model.pennation_angle_at_optimal'] },
 
   // numerics
-  { id: 't_end', group: 'Numerics', label: 'Duration', sym: 't_end', unit: 's', min: 0.05, max: 5, log: true,
-    field: 't_end', get: (s) => s.t_end, set: (s, v) => { s.t_end = v; } },
-  { id: 'dt', group: 'Numerics', label: 'Time step', sym: 'Δt', unit: 's', min: 1e-5, max: 0.01, log: true,
-    when: fixedStep, field: 'integrator.dt', get: (s) => s.integrator.dt, set: (s, v) => { s.integrator.dt = v; } },
-].map((p) => ({ scope: 'shared', when: () => true, toUi: (x) => x, fromUi: (x) => x, ...p }));
+  { id: 't_end', group: 'Numerics', label: 'Duration', sym: 't_end', unit: 's', min: 0.05, max: 5, log: true, fields: ['t_end'] },
+  { id: 'dt', group: 'Numerics', label: 'Time step', sym: 'Δt', unit: 's', min: 1e-5, max: 0.01, log: true, fields: ['integrator.dt'] },
+];
 
-/** Per-case stiffness: K_SE for the course model, ε0 (tendon strain at F0) for Millard. */
-export const CASE_PARAMS = [
-  { id: 'k_se', label: 'Tendon stiffness', sym: 'K_SE', unit: 'N/m', min: 100, max: 100000, log: true,
-    when: isCourse, field: 'model.k_se', get: (s) => s.model.k_se, set: (s, v) => { s.model.k_se = v; } },
+/**
+ * Per-case stiffness: K_SE for the course model, ε0 (tendon strain at F0) for Millard, which
+ * `showsStiffness` the core reads from it in N/m beside the slider.
+ */
+const PER_CASE = [
+  { id: 'k_se', label: 'Tendon stiffness', sym: 'K_SE', unit: 'N/m', min: 100, max: 100000, log: true, fields: ['model.k_se'] },
   { id: 'strain', label: 'Tendon strain at F0', sym: 'ε0', unit: '', min: 0.003, max: 1, log: true, showsStiffness: true,
-    when: (s) => isMillard(s) && !s.model.rigid_tendon, field: 'model.tendon_strain_at_one_norm_force',
-    get: (s) => s.model.tendon_strain_at_one_norm_force, set: (s, v) => { s.model.tendon_strain_at_one_norm_force = v; } },
-].map((p) => ({ scope: 'case', toUi: (x) => x, fromUi: (x) => x, ...p }));
+    fields: ['model.tendon_strain_at_one_norm_force'] },
+];
 
-/** Switch the excitation to another pattern, keeping its onset and level. */
-export function setExcitationType(s, type) {
-  const e = s.model.excitation;
-  const onset = e.type === 'step' ? e.t_on : e.t_start;
-  const level = { step: e.value, ramp: e.to, pulse_train: e.high }[e.type];
-  if (type === 'step') s.model.excitation = { type, t_on: onset, before: 0, value: level };
-  else if (type === 'ramp') s.model.excitation = { type, t_start: onset, t_stop: onset + 0.1, from: 0, to: level };
-  else s.model.excitation = { type: 'pulse_train', t_start: onset, period: 0.1, width: 0.05, low: 0, high: level };
+/**
+ * The definitions bound to the core's schema. Each gets field(s) (the dotted path it edits in
+ * scenario `s`, or null), applies(s), get(s) and set(s, v) (SI units).
+ */
+export function bindParams(schema) {
+  const bind = (p, scope) => {
+    const def = { scope, converts: Boolean(p.toUi), toUi: identity, fromUi: identity, ...p };
+    def.field = (s) => p.fields.find((path) => schema.has(s, path)) ?? null;
+    def.applies = (s) => def.field(s) != null;
+    def.get = (s) => (p.get ? p.get(s) : getPath(s, def.field(s)));
+    def.set = (s, v) => {
+      const path = def.field(s);
+      if (!path) return;
+      if (p.set) p.set(s, v, path); else setPath(s, path, v);
+    };
+    return def;
+  };
+  const shared = SHARED.map((p) => bind(p, 'shared'));
+  const perCase = PER_CASE.map((p) => bind(p, 'case'));
+  const byId = Object.fromEntries([...shared, ...perCase].map((d) => [d.id, d]));
+  return {
+    shared,
+    perCase,
+    byId,
+    /** The per-case (stiffness) control of scenario `s`, or undefined. */
+    caseParam: (s) => perCase.find((d) => d.applies(s)),
+    /** Switch the excitation to another pattern (the core's defaults), keeping its onset and level. */
+    setExcitationType(s, type) {
+      const onset = byId.exc_onset.get(s);
+      const level = byId.exc_level.get(s);
+      s.model.excitation = schema.variant('excitation', type);
+      byId.exc_onset.set(s, onset);
+      byId.exc_level.set(s, level);
+    },
+  };
 }

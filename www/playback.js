@@ -5,10 +5,11 @@ import { h, uniqueId } from './dom.js';
 import { fmt } from './format.js';
 
 export const SPEEDS = [0.1, 0.25, 0.5, 1];
+export const DEFAULT_SPEED = 0.25;
 const SCRUB_STEPS = 1000;
 
 export class Playback {
-  constructor(onTime, speed = 0.25) {
+  constructor(onTime, speed = DEFAULT_SPEED) {
     this.onTime = onTime;
     this.t = 0;
     this.tMax = 1;

@@ -46,7 +46,7 @@ export function renderResults(container, runs) {
       text: `${r.summary.stop_reason_text} at t = ${fmt(r.summary.stop_time)} s` })));
   const table = h('table', { class: 'hs-table' }, h('thead', {}, head), h('tbody', {}, rows, stop));
   container.append(h('div', { class: 'hs-table-wrap' }, table));
-  const warnings = runs.flatMap((r) => r.summary.warnings.map((w) => `${r.label}: ${w}`));
+  const warnings = runs.flatMap((r) => r.summary.warnings.map((w) => `${r.label}: ${w.message}`));
   if (warnings.length) {
     container.append(h('ul', { class: 'hs-warnings', attrs: { 'aria-label': 'Warnings' } }, warnings.map((w) => h('li', { text: w }))));
   }

@@ -2,14 +2,13 @@
 // `hillsim run` accepts), plus a little UI state. Shared controls write the same value
 // into every case; the stiffness control writes into one case only.
 // The whole state round-trips through the URL hash as `#s=` + encodeURIComponent(JSON).
+// Every default and range comes from the core (its schema, architecture() and the tendon
+// stiffness conversion); the page only chooses which preset, stiffnesses and loads to show.
 
-export const PRESETS = [
-  { name: 'assignment-part1', label: 'Assignment Part 1 — isometric' },
-  { name: 'assignment-part2', label: 'Assignment Part 2 — horizontal mass' },
-  { name: 'course-suspended', label: 'Course model — suspended mass' },
-  { name: 'millard-isometric', label: 'Millard 2013 — isometric' },
-  { name: 'millard-suspended', label: 'Millard 2013 — suspended mass' },
-];
+import { clone, setPath } from './scenario.js';
+import { intoRange } from './schema.js';
+import { labelOf } from './labels.js';
+import { SPEEDS, DEFAULT_SPEED } from './playback.js';
 
 export const DEFAULT_PRESET = 'assignment-part2';
 /** Stiffness of the compared cases when a preset is chosen [N/m] (the assignment's two). */
@@ -18,101 +17,123 @@ export const MAX_CASES = 4;
 export const CASE_LETTERS = ['A', 'B', 'C', 'D'];
 export const HASH_LIMIT = 8192;
 
-// OpenSim's tendon curve has stiffness 1.375/ε0 (in F0 per l_ts) at one normalized force.
-// Used only to carry a stiffness in N/m over to a strain when the model changes; the N/m
-// shown on the page is always read back from the wasm curve (see stiffnessOf).
-const MILLARD_STIFFNESS_FACTOR = 1.375;
-
-export const clone = (x) => (typeof structuredClone === 'function' ? structuredClone(x) : JSON.parse(JSON.stringify(x)));
-
-export const isCourse = (s) => s.model.type === 'course';
-export const isMillard = (s) => s.model.type === 'millard';
-export const hasMass = (s) => s.system.type !== 'isometric';
-
-export function optimalLength(s) {
-  return isCourse(s) ? s.model.optimal_length : s.model.optimal_fiber_length;
-}
-
-/** Tendon stiffness at one normalized force [N/m], from the core's own tendon curve. */
-export function stiffnessOf(core, s) {
-  return core.tendonStiffness(s);
-}
-
-/** Millard strain ε0 whose stiffness at one normalized force is `k` N/m (clamped to the schema's range). */
-export function strainForStiffness(s, k) {
-  const e0 = (MILLARD_STIFFNESS_FACTOR * s.model.max_isometric_force) / (k * s.model.tendon_slack_length);
-  return Math.min(1, Math.max(0.001, Number(e0.toPrecision(6))));
-}
-
-/** Set a case's stiffness in N/m, whatever its model. */
-export function setStiffness(s, k) {
-  if (isCourse(s)) s.model.k_se = k;
-  else s.model.tendon_strain_at_one_norm_force = strainForStiffness(s, k);
+/**
+ * `s` with tendon stiffness `k` [N/m], converted by the core into the model's own parameter
+ * (K_SE, or a Millard strain). A stiffness the model cannot take (a strain above 1 for a soft
+ * course tendon) gets the nearest value the core allows for that parameter.
+ */
+export function withStiffness(core, schema, s, k) {
+  try {
+    return core.withTendonStiffness(s, k);
+  } catch (e) {
+    const field = e.kind === 'invalid_field' ? schema.field(s, e.field) : null;
+    if (!field?.range) throw e;
+    const next = clone(s);
+    setPath(next, e.field, intoRange(field.range, Number(e.value)));
+    return core.validateScenario(next);
+  }
 }
 
 /** The cases of a preset: the preset scenario with the default stiffnesses. */
-export function presetCases(core, preset, stiffness = DEFAULT_STIFFNESS) {
+export function presetCases(core, schema, preset, stiffness = DEFAULT_STIFFNESS) {
   return stiffness.map((k, i) => {
     const s = core.presetScenario(preset);
     s.name = `${preset} case ${CASE_LETTERS[i]}`;
-    setStiffness(s, k);
-    return s;
+    return withStiffness(core, schema, s, k);
   });
 }
 
-export function defaultState(core, preset = DEFAULT_PRESET) {
-  return { preset, cases: presetCases(core, preset), pins: [], ui: { speed: 0.25 } };
+export function defaultState(core, schema, preset = DEFAULT_PRESET) {
+  return { preset, cases: presetCases(core, schema, preset), pins: [], ui: { speed: DEFAULT_SPEED } };
 }
 
-/** A system object of `type` with `mass` (by default the mass already chosen) and the gravity already chosen. */
-function systemOfType(type, previous, mass = previous.mass ?? (type === 'suspended' ? 2 : 5)) {
-  if (type === 'isometric') return { type, musculotendon_length: null };
-  if (type === 'mass') return { type, mass, initial_musculotendon_length: null };
-  return { type, mass, gravity: previous.gravity ?? 9.81 };
-}
+// what a new load keeps of the old one
+const KEPT_BY_LOAD = ['mass', 'gravity'];
 
-/** Switch a case to another system, keeping the model and (unless `mass` is given) the mass. */
-export function withSystem(s, type, mass) {
-  const next = clone(s);
-  if (next.system.type !== type) next.system = systemOfType(type, s.system, mass);
+/** A system of `type` with the core's defaults, keeping the mass and gravity of `previous`; `mass` overrides the mass. */
+function systemOf(schema, type, previous, mass) {
+  const next = schema.variant('system', type);
+  for (const key of KEPT_BY_LOAD) if (key in next && previous[key] != null) next[key] = previous[key];
+  if (mass != null && 'mass' in next) next.mass = mass;
   return next;
 }
 
-// The preset a load starts from when it is first chosen: its mass is one the model's muscle
-// can lift (the horizontal track has no Millard preset; its 5 kg suits both models).
-const LOAD_PRESETS = {
-  mass: { course: 'assignment-part2', millard: 'assignment-part2' },
-  suspended: { course: 'course-suspended', millard: 'millard-suspended' },
-};
-
-/** The preset whose mass a load of `systemType` starts with for `modelType`; null for isometric. */
-export function loadPreset(systemType, modelType) {
-  return LOAD_PRESETS[systemType]?.[modelType] ?? null;
+/** Switch a case to another system, keeping the model and (unless `mass` is given) the mass. */
+export function withSystem(schema, s, type, mass) {
+  const next = clone(s);
+  if (next.system.type !== type) next.system = systemOf(schema, type, s.system, mass);
+  return next;
 }
 
-export const presetLabel = (name) => PRESETS.find((p) => p.name === name)?.label ?? name;
+/**
+ * Switch a case to another integrator with the core's defaults for it, keeping the step of a
+ * fixed-step one. A fixed step writes a row every step (output_dt = null): the core takes only
+ * whole multiples of dt, and the Millard presets' 0.5 ms grid is not one of 1 ms.
+ */
+export function withIntegrator(schema, s, method) {
+  const next = clone(s);
+  next.integrator = schema.variant('integrator', method);
+  for (const key of Object.keys(next.integrator)) if (key !== 'method' && s.integrator[key] != null) next.integrator[key] = s.integrator[key];
+  next.output_dt = null;
+  return next;
+}
+
+/**
+ * The preset a load of `systemType` starts from when it is first chosen, { name, scenario }:
+ * its mass is one the model's muscle can lift. A preset of the same model if there is one
+ * (the horizontal track has no Millard preset; its 5 kg suits both models); null for a
+ * system without a mass.
+ */
+export function loadPreset(schema, systemType, modelType) {
+  const loads = schema.presetsWhere((s) => s.system.type === systemType && s.system.mass != null);
+  return loads.find((p) => p.scenario.model.type === modelType) ?? loads[0] ?? null;
+}
+
+export const presetLabel = (name) => labelOf('preset', name);
 
 /** The banner for a preset name that does not exist, listing the ones that do. */
-export function unknownPresetMessage(name, fallback) {
-  const list = PRESETS.map((p) => p.name).join(', ');
-  return `There is no preset "${name}"; the presets are ${list}.${fallback ? ` Showing ${fallback}.` : ''}`;
+export function unknownPresetMessage(schema, name, fallback) {
+  return `There is no preset "${name}"; the presets are ${schema.presetNames.join(', ')}.${fallback ? ` Showing ${fallback}.` : ''}`;
 }
 
-/** Switch a case to another model, keeping F0, Lo, slack length, system and stiffness [N/m]. */
-export function withModel(core, s, type) {
+/**
+ * Switch a case to another model: the core's default scenario for that model and the case's
+ * system, with the case's F0, Lo and slack length (architecture()), load and stiffness [N/m].
+ */
+export function withModel(core, schema, params, s, type) {
   if (s.model.type === type) return clone(s);
-  // a rigid Millard tendon still has a strain: carry that stiffness over
-  const k = stiffnessOf(core, isMillard(s) ? { ...s, model: { ...s.model, rigid_tendon: false } } : s);
-  const base = core.presetScenario(type === 'course' ? 'assignment-part1' : 'millard-isometric');
+  // a rigid tendon still has a stiffness to carry over (its strain)
+  const k = core.tendonStiffness(s.model.rigid_tendon ? { ...s, model: { ...s.model, rigid_tendon: false } } : s);
+  const arch = core.architecture(s);
+  const base = schema.defaults(type, s.system.type);
   base.name = s.name;
-  base.model.max_isometric_force = s.model.max_isometric_force;
-  base.model.tendon_slack_length = Math.max(1e-4, s.model.tendon_slack_length);
-  if (type === 'course') base.model.optimal_length = optimalLength(s);
-  else base.model.optimal_fiber_length = optimalLength(s);
-  base.system = systemOfType(s.system.type, s.system);
-  if (base.system.type === 'mass' && type === 'course') base.t_end = 2;
-  setStiffness(base, Number.isFinite(k) ? k : 1e5);
-  return base;
+  base.system = systemOf(schema, s.system.type, s.system);
+  for (const [id, value] of [['f0', arch.max_isometric_force], ['lo', arch.optimal_length], ['slack', arch.tendon_slack_length]]) {
+    const def = params.byId[id];
+    def.set(base, intoRange(schema.field(base, def.field(base))?.range, value));
+  }
+  return Number.isFinite(k) ? withStiffness(core, schema, base, k) : core.validateScenario(base);
+}
+
+/**
+ * The cases with case `i` replaced by `scenario` (validated by the core; `i` may be the next
+ * free index, to add a case). Cases share their model and system: when the new scenario has
+ * others, every other case becomes a copy of it with its own stiffness.
+ */
+export function replaceCase(core, schema, cases, i, scenario) {
+  if (!(Number.isInteger(i) && i >= 0 && i <= cases.length && i < MAX_CASES)) {
+    throw new RangeError(`There is no case ${i}: the page has ${cases.length} cases (at most ${MAX_CASES}).`);
+  }
+  const s = core.validateScenario(scenario);
+  const out = cases.map((c, j) => {
+    if (j === i) return s;
+    if (c.model.type === s.model.type && c.system.type === s.system.type) return c;
+    const copy = { ...clone(s), name: c.name };
+    const k = core.tendonStiffness(c);
+    return Number.isFinite(k) ? withStiffness(core, schema, copy, k) : copy;
+  });
+  if (i === cases.length) out.push(s);
+  return out;
 }
 
 // ---- URL hash --------------------------------------------------------------------------
@@ -133,7 +154,7 @@ export function encodeHash(state) {
  * Parse and validate a hash. Returns { state } or { error } (never throws). Every case
  * goes through the core's validateScenario, so only scenarios the CLI would accept load.
  */
-export function decodeHash(core, hash) {
+export function decodeHash(core, schema, hash) {
   if (!hash || hash === '#') return { state: null };
   if (hash.length > HASH_LIMIT) return { error: `The link's state is ${hash.length} characters; at most ${HASH_LIMIT} are allowed. Showing the defaults.` };
   const m = /^#s=(.*)$/s.exec(hash);
@@ -163,8 +184,8 @@ export function decodeHash(core, hash) {
     }
     const pins = Array.isArray(payload.pins) ? validate(payload.pins.slice(0, MAX_CASES), 'Pinned case') : [];
     const ui = payload.ui && typeof payload.ui === 'object' ? payload.ui : {};
-    const speed = [0.1, 0.25, 0.5, 1].includes(ui.speed) ? ui.speed : 0.25;
-    const preset = PRESETS.some((p) => p.name === payload.preset) ? payload.preset : '';
+    const speed = SPEEDS.includes(ui.speed) ? ui.speed : DEFAULT_SPEED;
+    const preset = schema.hasPreset(payload.preset) ? payload.preset : '';
     return { state: { preset, cases, pins, ui: { speed } } };
   } catch (e) {
     return { error: `${e.message}. Showing the defaults.` };

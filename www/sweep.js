@@ -1,13 +1,62 @@
-// Stiffness sweep: peak muscle power, peak mass power and muscle work against K_SE on a
-// log grid. Runs are spread over animation frames (a few ms each) so sliders stay smooth;
+// Stiffness sweep: peak muscle power, peak mass power and muscle work against tendon
+// stiffness on a log grid, computed by the core's sweep(scenario, key, values). The grid is
+// in N/m; the core converts each stiffness into the model's own parameter
+// (withTendonStiffness), which is the field swept. The points are handed to the core a few at
+// a time, as many as fit in a few ms, one call per animation frame, so sliders stay smooth;
 // a new start() abandons the sweep in progress.
 
-import { clone, isCourse, setStiffness, stiffnessOf } from './state.js';
-import { isUnstable } from './validity.js';
+import { UNSTABLE } from './validity.js';
 
 export const SWEEP_POINTS = 48;
 export const SWEEP_RANGE = [100, 100000];
 const FRAME_BUDGET_MS = 6;
+
+/**
+ * The grid's points the model can take, sorted by stiffness: { k (as the core reports it),
+ * value (of the swept field), scenario }. A stiffness the model's parameter cannot express
+ * (a Millard strain above 1) is left out, and so are repeats.
+ */
+function sweepPoints(core, base, def) {
+  const [lo, hi] = SWEEP_RANGE;
+  const points = [];
+  for (let i = 0; i < SWEEP_POINTS; i += 1) {
+    let s;
+    try {
+      s = core.withTendonStiffness(base, lo * (hi / lo) ** (i / (SWEEP_POINTS - 1)));
+    } catch {
+      continue;
+    }
+    const k = core.tendonStiffness(s);
+    if (Number.isFinite(k)) points.push({ k, value: def.get(s), scenario: s });
+  }
+  points.sort((a, b) => a.k - b.k);
+  return points.filter((p, i) => i === 0 || Math.abs(p.k - points[i - 1].k) > 1e-9 * p.k);
+}
+
+/**
+ * Why each run of a sweep result stopped. The core's sweep does not return this yet (asked
+ * for: a `stop_reason` code per value); until it does, a run that stopped before t_end (an
+ * unstable run always does) is summarized once more to learn whether it went unstable.
+ */
+function stopReasons(core, result, points, tEnd) {
+  if (result.stop_reason) return result.stop_reason;
+  return points.map((p, j) => (result.stop_time[j] < tEnd ? core.summarize(p.scenario).stop_reason : 'time_limit'));
+}
+
+/** The core's sweep of `points`; a chunk the core refuses is run point by point, and a point it refuses is a gap (null). */
+function runChunk(core, base, key, points) {
+  try {
+    const result = core.sweep(base, key, Float64Array.from(points, (p) => p.value));
+    const reasons = stopReasons(core, result, points, base.t_end);
+    return points.map((p, j) => ({
+      unstable: reasons[j] === UNSTABLE,
+      figures: [result.peak_muscle_power[j], result.peak_mass_power[j], result.muscle_work[j]],
+    }));
+  } catch (e) {
+    // e.g. no static equilibrium for one stiffness
+    return points.length > 1 ? points.flatMap((p) => runChunk(core, base, key, [p])) : [null];
+  }
+}
 
 export class Sweep {
   constructor(core, onProgress) {
@@ -17,47 +66,36 @@ export class Sweep {
     this.frame = 0;
   }
 
-  /** Sweep the stiffness of `base` (a scenario); calls onProgress(data, done) as it goes. */
-  start(base) {
+  /**
+   * Sweep the stiffness of `base` (a scenario) through `def`, the case control it is set with
+   * (the field swept); calls onProgress(data, done, info) as it goes, where data is
+   * [stiffness, peak muscle power, peak mass power, muscle work] and info { done, total, flagged }.
+   */
+  start(base, def) {
     this.token += 1;
     const token = this.token;
-    const [lo, hi] = SWEEP_RANGE;
-    const scenarios = [];
-    for (let i = 0; i < SWEEP_POINTS; i += 1) {
-      const s = clone(base);
-      s.name = 'sweep';
-      setStiffness(s, lo * (hi / lo) ** (i / (SWEEP_POINTS - 1)));
-      scenarios.push(s);
-    }
-    // x is the stiffness the core reports for each scenario (exact for Millard strains too)
-    const pairs = scenarios.map((s) => ({ s, k: stiffnessOf(this.core, s) }))
-      .filter((p, i, all) => Number.isFinite(p.k) && (i === 0 || Math.abs(p.k - all[i - 1].k) > 1e-9 * p.k))
-      .sort((a, b) => a.k - b.k);
-    const n = pairs.length;
-    const data = [Float64Array.from(pairs.map((p) => p.k)), new Array(n).fill(null), new Array(n).fill(null), new Array(n).fill(null)];
-    let next = 0;
+    const key = def?.field(base);
+    const points = key ? sweepPoints(this.core, base, def) : [];
+    const n = points.length;
+    const data = [Float64Array.from(points, (p) => p.k), new Array(n).fill(null), new Array(n).fill(null), new Array(n).fill(null)];
     const flagged = [];
+    let next = 0;
+    let msPerPoint = FRAME_BUDGET_MS; // one point in the first frame, then as many as fit
     const step = () => {
       if (token !== this.token) return;
-      const t0 = performance.now();
-      while (next < n && performance.now() - t0 < FRAME_BUDGET_MS) {
-        try {
-          // summary only: no columns cross the wasm boundary
-          const sum = this.core.summarize(pairs[next].s);
-          if (isUnstable(sum)) {
-            // the core says this run is a numerical artefact: do not plot it as physics
-            flagged.push(data[0][next]);
-          } else {
-            data[1][next] = sum.peak_muscle_power;
-            data[2][next] = sum.peak_mass_power;
-            data[3][next] = sum.muscle_work;
-          }
-        } catch {
-          // a point the core rejects (e.g. no equilibrium) stays a gap
-        }
-        next += 1;
+      const count = Math.min(n - next, Math.max(1, Math.floor(FRAME_BUDGET_MS / msPerPoint)));
+      if (count > 0) {
+        const t0 = performance.now();
+        runChunk(this.core, base, key, points.slice(next, next + count)).forEach((r, j) => {
+          const i = next + j;
+          // a run the core flags as a numerical artefact is not plotted as physics
+          if (r?.unstable) flagged.push(data[0][i]);
+          else if (r) r.figures.forEach((v, m) => { data[m + 1][i] = v; });
+        });
+        msPerPoint = Math.max(0.05, (performance.now() - t0) / count);
+        next += count;
       }
-      this.onProgress(data, next >= n, { done: next, total: n, course: isCourse(base), flagged });
+      this.onProgress(data, next >= n, { done: next, total: n, flagged });
       if (next < n) this.frame = requestAnimationFrame(step);
     };
     cancelAnimationFrame(this.frame);

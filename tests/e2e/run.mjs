@@ -7,6 +7,8 @@
 //   node tests/e2e/run.mjs            (after `make build`)
 //   HILLSIM_E2E_NO_BUILD=1 node tests/e2e/run.mjs   (test www/pkg and target/release/hillsim as they
 //                                                    are: no `make build`, no `cargo build`)
+//   HILLSIM_CLI=/path/to/hillsim ...                 (compare with that CLI binary, built from the same
+//                                                    sources as www/pkg; implies no `cargo build`)
 
 import fs from 'node:fs';
 import os from 'node:os';
@@ -78,9 +80,9 @@ function ensureFreshWasm() {
 ensureFreshWasm();
 
 function cliBinary() {
-  const bin = path.join(ROOT, 'target', 'release', 'hillsim');
-  if (NO_BUILD) {
-    if (!fs.existsSync(bin)) throw new Error(`${bin} is missing (HILLSIM_E2E_NO_BUILD is set)`);
+  const bin = process.env.HILLSIM_CLI || path.join(ROOT, 'target', 'release', 'hillsim');
+  if (NO_BUILD || process.env.HILLSIM_CLI) {
+    if (!fs.existsSync(bin)) throw new Error(`${bin} is missing (HILLSIM_E2E_NO_BUILD or HILLSIM_CLI is set)`);
     return bin;
   }
   try {

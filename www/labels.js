@@ -1,0 +1,27 @@
+// The page's own words for the names the core uses. The names themselves (which presets,
+// models, systems, integrators and excitation patterns exist) come from the core's schema;
+// a name the page has no label for is shown as it is.
+
+export const LABELS = {
+  preset: {
+    'assignment-part1': 'Assignment Part 1 — isometric',
+    'assignment-part2': 'Assignment Part 2 — horizontal mass',
+    'course-suspended': 'Course model — suspended mass',
+    'millard-isometric': 'Millard 2013 — isometric',
+    'millard-suspended': 'Millard 2013 — suspended mass',
+  },
+  model: { course: 'Course Hill model', millard: 'Millard 2013 (OpenSim)' },
+  system: { isometric: 'Isometric (both ends fixed)', mass: 'Horizontal mass', suspended: 'Suspended mass' },
+  integrator: { euler: 'Forward Euler (the course)', rk4: 'Runge–Kutta 4', dopri45: 'Dormand–Prince 5(4), adaptive' },
+  excitation: { step: 'Step', ramp: 'Ramp', pulse_train: 'Pulse train' },
+};
+
+/** The label of `name` of a kind ('preset', 'model', …). */
+export const labelOf = (kind, name) => LABELS[kind][name] ?? name;
+
+/** <select> options [{ value, label }] for the core's names of one kind: labelled ones in the page's order, then the rest. */
+export function optionsOf(kind, names) {
+  const order = Object.keys(LABELS[kind]);
+  const rank = (name) => (order.includes(name) ? order.indexOf(name) : order.length);
+  return [...names].sort((a, b) => rank(a) - rank(b)).map((value) => ({ value, label: labelOf(kind, value) }));
+}

@@ -1,0 +1,105 @@
+// Sharing and export: the page URL's hash kept in step with the state (one instance per
+// page does this), Copy link, and the downloads — CSV of all cases, results JSON and each
+// case's scenario JSON (what `hillsim run` reads).
+
+import { h, clear } from './dom.js';
+import { encodeHash, CASE_LETTERS } from './state.js';
+import { toCSV, scenarioJSON, resultsJSON, download, textBlob } from './export.js';
+
+const HASH_DELAY_MS = 150;
+
+export class Share {
+  constructor(app, syncUrl) {
+    this.app = app;
+    this.syncUrl = syncUrl;
+    this.hashTimer = 0;
+    this.lastHash = '';
+    this.caseCount = 0;
+    this.onHashChange = () => {
+      if (location.hash !== this.lastHash) app.loadHash(location.hash); // not our own replaceState
+    };
+  }
+
+  /** The share group's buttons, link box and status line, in `parent`. */
+  build(parent) {
+    this.status = h('p', { class: 'hs-status', attrs: { role: 'status' } });
+    this.linkBox = h('input', { type: 'text', class: 'hs-linkbox', readOnly: true, attrs: { 'aria-label': 'Link to this state' } });
+    this.linkBox.hidden = true;
+    this.scenarioButtons = h('div', { class: 'hs-btn-row' });
+    const button = (text, click) => h('button', { type: 'button', class: 'hs-btn', text, on: { click } });
+    parent.append(
+      h('div', { class: 'hs-btn-row' },
+        button('Copy link', () => this.copyLink()),
+        button('CSV (all cases)', () => this.exportCSV()),
+        button('Results JSON', () => this.exportResults())),
+      this.scenarioButtons, this.linkBox, this.status);
+  }
+
+  /** One "Scenario X JSON" button per case. */
+  setCaseCount(n) {
+    if (n === this.caseCount) return;
+    this.caseCount = n;
+    clear(this.scenarioButtons);
+    for (let i = 0; i < n; i += 1) {
+      this.scenarioButtons.append(h('button', { type: 'button', class: 'hs-btn', text: `Scenario ${CASE_LETTERS[i]} JSON`, on: { click: () => this.exportScenario(i) } }));
+    }
+  }
+
+  listen() {
+    if (this.syncUrl) window.addEventListener('hashchange', this.onHashChange);
+  }
+
+  scheduleHash() {
+    if (!this.syncUrl) return;
+    clearTimeout(this.hashTimer);
+    this.hashTimer = setTimeout(() => {
+      const hash = encodeHash(this.app.state);
+      if (hash === location.hash) return;
+      this.lastHash = hash;
+      history.replaceState(null, '', `${location.pathname}${location.search}${hash}`);
+    }, HASH_DELAY_MS);
+  }
+
+  shareUrl() {
+    const base = location.protocol === 'file:' ? location.href.split('#')[0] : `${location.origin}${location.pathname}${location.search}`;
+    return base + encodeHash(this.app.state);
+  }
+
+  async copyLink() {
+    const url = this.shareUrl();
+    try {
+      await navigator.clipboard.writeText(url);
+      this.status.textContent = 'Link copied to the clipboard.';
+      this.linkBox.hidden = true;
+    } catch {
+      // no clipboard (e.g. file://): show the link to copy by hand
+      this.linkBox.value = url;
+      this.linkBox.hidden = false;
+      this.linkBox.select();
+      this.status.textContent = 'Copy the selected link.';
+    }
+  }
+
+  save(text, type, filename, note = '') {
+    download(textBlob(text, type), filename);
+    this.status.textContent = `Saved ${filename}${note}.`;
+  }
+
+  exportCSV() {
+    this.save(toCSV(this.app.runs), 'text/csv', 'hillsim-cases.csv');
+  }
+
+  exportResults() {
+    this.save(resultsJSON(this.app.runs, this.app.core.version()), 'application/json', 'hillsim-results.json');
+  }
+
+  exportScenario(i) {
+    const file = `hillsim-case-${CASE_LETTERS[i]}.json`;
+    this.save(scenarioJSON(this.app.state.cases[i]), 'application/json', file, ` (run it with: hillsim run ${file})`);
+  }
+
+  destroy() {
+    clearTimeout(this.hashTimer);
+    window.removeEventListener('hashchange', this.onHashChange);
+  }
+}

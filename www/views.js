@@ -1,0 +1,189 @@
+// What the page shows of the runs: the animation with its playback, the results table, the
+// time charts, the answer, the force–length and force–velocity curves with the operating
+// points, the stiffness sweep and the algorithm panel. show() pushes new runs to all of them.
+
+import { h, section, uniqueId } from './dom.js';
+import { fmt } from './format.js';
+import { Chart, alignRuns, DASH, fade, INK } from './charts.js';
+import { TIME_CHARTS, ASSIGNMENT_CHARTS } from './chart-specs.js';
+import { MassView } from './mass-view.js';
+import { Playback } from './playback.js';
+import { Timeline } from './timeline.js';
+import { drawOperatingPoints, drawStiffnessMarkers } from './overlays.js';
+import { renderResults } from './results.js';
+import { composeAnswer } from './answer.js';
+import { renderAlgorithm } from './algorithm.js';
+import { download } from './export.js';
+import { Sweep } from './sweep.js';
+import { forceLength, forceVelocity, fvColumn, fvNote } from './curves.js';
+
+const SWEEP_SERIES = [
+  { label: 'peak muscle power [W]', stroke: INK, dash: DASH.solid },
+  { label: 'peak mass power [W]', stroke: '#E69F00', dash: DASH.dash, mass: true },
+  { label: 'muscle work [J]', stroke: '#56B4E9', dash: DASH.dot, scale: 'y2' },
+];
+
+export class Views {
+  constructor(app, main) {
+    this.app = app;
+    this.core = app.core;
+    const timeline = new Timeline();
+    this.timeline = timeline;
+    const pointer = { onCursor: (u) => timeline.onChartCursor(u), onPointer: (inside) => timeline.onChartPointer(inside) };
+
+    const stage = section(main, 'Animation', 'hs-stage');
+    this.canvas = h('canvas', { class: 'hs-anim', attrs: { role: 'img', 'aria-label': 'Animation of the musculotendon and its load, drawn to scale' } });
+    this.readout = h('p', { class: 'hs-readout' });
+    this.playback = new Playback(() => timeline.drawFrame(), app.state.ui.speed);
+    this.playback.onSpeed = (speed) => { app.state.ui.speed = speed; app.share.scheduleHash(); };
+    this.playback.onScrub = () => timeline.clearHover();
+    stage.append(this.canvas, this.playback.el, this.readout);
+    this.massView = new MassView(this.canvas, this.readout);
+
+    this.resultsBox = h('div', { class: 'hs-results-table' });
+    section(main, 'Results', 'hs-results').append(this.resultsBox);
+
+    const grid = h('div', { class: 'hs-grid' });
+    section(main, 'Time histories', 'hs-charts').append(grid);
+    const ids = app.compact ? ASSIGNMENT_CHARTS : TIME_CHARTS.map((c) => c.id);
+    const syncKey = uniqueId('hs-sync');
+    this.timeCharts = TIME_CHARTS.filter((c) => ids.includes(c.id)).map((spec) => {
+      const chart = new Chart(grid, { ...spec, xLabel: 'time [s]', xShort: 't [s]', syncKey, ...pointer });
+      chart.quantities = spec.quantities;
+      return chart;
+    });
+
+    this.answerBox = h('div', { class: 'hs-answer' });
+    section(main, 'How does the series elasticity help the muscle generate power?', 'hs-question').append(
+      h('p', { class: 'hs-note', text: 'Written from the runs on screen; it changes as you move the sliders.' }), this.answerBox);
+
+    this.curveCharts = [];
+    if (!app.compact) this.buildFullPage(main);
+    timeline.attach({ playback: this.playback, massView: this.massView, timeCharts: this.timeCharts, curveCharts: this.curveCharts });
+    for (const chart of this.charts()) {
+      chart.pngButton.addEventListener('click', () => chart.toPNG().then((blob) => download(blob, `hillsim-${chart.spec.id}.png`)));
+    }
+  }
+
+  /** The curves, the sweep and the algorithm (not in compact embeds). */
+  buildFullPage(main) {
+    const app = this.app;
+    const points = (xName, yNameOf) => (u) => drawOperatingPoints(u, app.runs, this.timeline.currentTime(), xName, yNameOf);
+    const curveGrid = h('div', { class: 'hs-grid' });
+    section(main, 'Force–length and force–velocity', 'hs-curves').append(curveGrid);
+    this.flChart = new Chart(curveGrid, {
+      id: 'force_length', title: 'Force–length: curve and operating point', xLabel: 'muscle length [Lo]', xShort: 'L/Lo', yLabel: 'force [F0max]',
+      note: 'Dots: each case\'s (L_M/Lo, F_M/F0max) at the animation time, with its path so far.',
+      drawHook: points('norm_muscle_length', () => 'norm_muscle_force'),
+    });
+    this.fvChart = new Chart(curveGrid, {
+      id: 'force_velocity', title: 'Force–velocity: curve and operating point', xLabel: 'shortening velocity [Lo/s]', xShort: 'v [Lo/s]', yLabel: 'force [F0max]',
+      drawHook: points('norm_muscle_velocity', (run) => fvColumn(run.scenario)),
+    });
+    this.curveCharts.push(this.flChart, this.fvChart);
+
+    const sweepBox = h('div', { class: 'hs-grid hs-grid-wide' });
+    section(main, 'Stiffness sweep', 'hs-sweep').append(sweepBox);
+    this.sweepChart = new Chart(sweepBox, {
+      id: 'sweep', title: 'Peak power and work against tendon stiffness', xLabel: 'tendon stiffness K_SE [N/m]', xShort: 'K [N/m]',
+      yLabel: 'peak power [W]', y2Label: 'muscle work [J]', xLog: true, height: 260,
+      drawHook: (u) => drawStiffnessMarkers(u, app.runs),
+    });
+    this.sweep = new Sweep(this.core, (data, done, info) => this.showSweep(data, done, info));
+
+    this.algorithmBox = h('div', { class: 'hs-algorithm' });
+    section(main, 'Algorithm', 'hs-algo').append(
+      h('p', { class: 'hs-note', text: 'What the core computes at every time step (the assignment\'s method), with the values of case A:' }),
+      this.algorithmBox);
+  }
+
+  charts() {
+    return [...this.timeCharts, ...this.curveCharts, this.sweepChart].filter(Boolean);
+  }
+
+  setSpeed(speed) {
+    this.playback.setSpeed(speed);
+  }
+
+  /** Show `runs` (and the pinned `pins`); `sweep`: sweep again (a shared setting changed). */
+  show(runs, pins, { sweep }) {
+    const s0 = runs[0].scenario;
+    this.updateTimeCharts([...runs, ...pins]);
+    this.updateCurves(s0);
+    renderResults(this.resultsBox, [...runs, ...pins]);
+    this.answerBox.replaceChildren(...composeAnswer(runs).map((p) => h('p', { text: p })));
+    if (this.algorithmBox) renderAlgorithm(this.algorithmBox, s0, runs[0].stiffness);
+    this.massView.setRuns(runs);
+    this.canvas.classList.toggle('hs-anim-tall', this.massView.vertical);
+    this.playback.setDuration(Math.max(...runs.map((r) => r.summary.stop_time)));
+    // uPlot applies new data and scales before the next frame: place the cursor then
+    this.timeline.requestDraw();
+    if (this.sweep) {
+      if (sweep) this.sweep.start(s0, this.app.params.caseParam(s0));
+      else this.sweepChart.redraw();
+    }
+  }
+
+  updateTimeCharts(all) {
+    const align = alignRuns(all);
+    for (const chart of this.timeCharts) {
+      const series = [];
+      const data = [align.x];
+      all.forEach((run, ri) => {
+        for (const q of chart.quantities) {
+          const values = q.get(run);
+          if (!values) continue;
+          series.push({
+            label: `${run.label} · ${q.label}`,
+            stroke: run.ghost ? fade(run.color, 0.4) : run.color,
+            width: run.ghost ? 1.25 : 2,
+            dash: q.dash,
+          });
+          data.push(align.column(ri, values));
+        }
+      });
+      chart.update(series, data, series.map((s) => s.label).join('|'));
+    }
+  }
+
+  updateCurves(s0) {
+    if (!this.flChart) return;
+    const fl = forceLength(this.core, s0);
+    const curveSeries = (d, dashes) => d.series.map((sr, i) => ({ label: sr.label, stroke: INK, width: 1.5, dash: dashes[i] }));
+    this.flChart.update(curveSeries(fl, [DASH.solid, DASH.dash]), [fl.x, ...fl.series.map((sr) => sr.values)], `${s0.model.type}|fl`);
+    const fv = forceVelocity(this.core, s0);
+    this.fvChart.spec.yLabel = fv.yLabel;
+    this.fvChart.update(curveSeries(fv, [DASH.solid]), [fv.x, ...fv.series.map((sr) => sr.values)], `${s0.model.type}|fv`);
+    this.fvChart.setNote(fvNote(s0));
+  }
+
+  showSweep(data, done, info) {
+    const chart = this.sweepChart;
+    const empty = info.total === 0;
+    chart.setEmpty(empty);
+    if (empty) {
+      chart.setNote(Number.isFinite(this.app.runs[0].stiffness)
+        ? 'No stiffness could be swept with these settings.'
+        : 'A rigid tendon has no stiffness to sweep. Untick “Rigid tendon” (Muscle) to see peak power and work against tendon stiffness.');
+      chart.card.dataset.done = 'true';
+      return;
+    }
+    const withMass = this.app.runs[0].hasMass;
+    const keep = SWEEP_SERIES.map((sr, i) => i).filter((i) => withMass || !SWEEP_SERIES[i].mass);
+    chart.update(keep.map((i) => SWEEP_SERIES[i]), [data[0], ...keep.map((i) => data[i + 1])], `sweep|${withMass}`);
+    const x = data[0];
+    chart.setNote(done
+      ? `${info.total} runs of the core, log-spaced from ${fmt(x[0])} to ${fmt(x[x.length - 1])} N/m, every other setting as case A. Vertical lines: the cases on screen.${
+        info.flagged.length ? ` ${info.flagged.length} runs (the first at K = ${fmt(info.flagged[0])} N/m) were flagged by the core as numerically unstable and are left out: try a smaller Δt or the adaptive integrator.` : ''}`
+      : `Computing… ${info.done} of ${info.total} runs`);
+    chart.card.dataset.done = done ? 'true' : 'false';
+  }
+
+  destroy() {
+    this.sweep?.stop();
+    this.timeline.destroy();
+    this.playback.destroy();
+    for (const c of this.charts()) c.destroy();
+    this.massView.destroy();
+  }
+}
