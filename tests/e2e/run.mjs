@@ -248,6 +248,35 @@ async function main() {
   const INDEX = `${origin}/index.html`;
   const part2 = { A: cliRun('assignment-part2', ['k_se=500']).summary, B: cliRun('assignment-part2', ['k_se=10000']).summary };
 
+  await check('every slider\'s range lies inside the range the core\'s schema allows for its field (each model, system, integrator, excitation)', async () => {
+    const wasm = await import(pathToFileURL(path.join(ROOT, 'www', 'pkg', 'hillsim.js')).href);
+    await wasm.default({ module_or_path: fs.readFileSync(path.join(ROOT, 'www', 'pkg', 'hillsim_bg.wasm')) });
+    const { schemaOf, inRange } = await import(pathToFileURL(path.join(ROOT, 'www', 'schema.js')).href);
+    const { bindParams } = await import(pathToFileURL(path.join(ROOT, 'www', 'params.js')).href);
+    const schema = schemaOf(wasm);
+    const params = bindParams(schema);
+    const info = wasm.schemaInfo();
+    let checked = 0;
+    for (const d of info.defaults) {
+      for (const method of schema.names('integrator')) {
+        for (const exc of d.scenario.model.excitation ? schema.names('excitation') : [null]) {
+          const s = { ...d.scenario, integrator: schema.variant('integrator', method) };
+          if (exc) s.model = { ...s.model, excitation: schema.variant('excitation', exc) };
+          for (const def of [...params.shared, ...params.perCase]) {
+            if (!def.applies(s) || def.derived) continue;
+            const field = schema.field(s, def.field(s));
+            assert(field?.range, `${def.id}: no range for ${def.field(s)}`);
+            for (const ui of [def.min, def.max]) {
+              assert(inRange(field.range, def.fromUi(ui)), `${def.id} (${d.model}/${d.system}/${method}/${exc}): slider end ${ui} ${def.unit} is outside ${JSON.stringify(field.range)} ${field.unit}`);
+            }
+            checked += 1;
+          }
+        }
+      }
+    }
+    assert(checked > 50, `only ${checked} slider ranges checked`);
+  });
+
   const page = await openPage(INDEX);
   let shown;
   let tau;
@@ -826,6 +855,61 @@ async function main() {
     const left = await p.evaluate(async () => { const [a] = await window.hillsimInstances; a.destroy(); return document.querySelectorAll('#first *').length; });
     assert(left === 0, `${left} elements left after destroy()`);
     expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('mount() returns only getScenario, setScenario, on and destroy; they read, run and report through the core', async () => {
+    const p = await openPage(`${origin}/tests/e2e/two-instances.html`, { ready: false });
+    await p.waitForFunction(() => window.hillsimInstances && document.querySelectorAll('#second td[data-metric]').length > 0, null, { timeout: 15000 });
+    const first = await readResults(p, '#first');
+    const got = await p.evaluate(async () => {
+      const [, b] = await window.hillsimInstances;
+      const out = { keys: Object.keys(b).sort(), runs: [], errors: [] };
+      b.on('run', (e) => out.runs.push({ cases: e.cases.length, mass: e.cases.map((c) => c.system.mass), power: e.summaries.map((x) => x.peak_muscle_power) }));
+      const off = b.on('error', (e) => out.errors.push({ kind: e.kind, field: e.field }));
+      const s = b.getScenario(1);
+      out.k = s.model.k_se;
+      s.system.mass = 2.5;
+      await b.setScenario(1, s);
+      const bad = b.getScenario();
+      bad.system.mass = -1;
+      try { await b.setScenario(bad); out.rejected = null; } catch (e) { out.rejected = { kind: e.kind, field: e.field, value: e.value, message: e.message }; }
+      out.banner = document.querySelector('#second .hs-banner').textContent;
+      try { b.getScenario(7); out.range = null; } catch (e) { out.range = e.name; }
+      off();
+      const hanging = b.getScenario(0);
+      hanging.system = { type: 'suspended', mass: 1, gravity: 9.81 };
+      await b.setScenario(0, hanging);
+      out.after = [b.getScenario(0), b.getScenario(1)].map((c) => ({ system: c.system.type, mass: c.system.mass, k: c.model.k_se }));
+      return out;
+    });
+    assert(JSON.stringify(got.keys) === JSON.stringify(['destroy', 'getScenario', 'on', 'setScenario']), `mount() returns ${got.keys}`);
+    assert(got.k === 10000, `case B k_se ${got.k}`);
+    const b25 = cliRun('assignment-part2', ['k_se=10000', 'mass=2.5']).summary;
+    assert(got.runs.length === 2 && got.runs[0].cases === 2 && JSON.stringify(got.runs[0].mass) === '[5,2.5]', `run events ${JSON.stringify(got.runs)}`);
+    assert(rel(got.runs[0].power[1], b25.peak_muscle_power) < 1e-6, `run event power ${got.runs[0].power[1]} ≠ CLI ${b25.peak_muscle_power}`);
+    assert(got.rejected?.kind === 'invalid_field' && got.rejected.field === 'system.mass' && got.rejected.value === '-1', `rejection ${JSON.stringify(got.rejected)}`);
+    assert(got.errors.length === 1 && got.errors[0].field === 'system.mass', `error events ${JSON.stringify(got.errors)}`);
+    assert(got.banner.includes(got.rejected.message), `banner "${got.banner}"`);
+    assert(got.range === 'RangeError', `getScenario(7): ${got.range}`);
+    // another system for case A: case B follows it and keeps its own stiffness
+    assert(JSON.stringify(got.after) === JSON.stringify([{ system: 'suspended', mass: 1, k: 500 }, { system: 'suspended', mass: 1, k: 10000 }]), `after: ${JSON.stringify(got.after)}`);
+    const r = await readResults(p, '#second');
+    expectMatches(r, 'A', cliRun('course-suspended', ['k_se=500', 't_end=2']).summary);
+    assert(JSON.stringify(await readResults(p, '#first')) === JSON.stringify(first), 'the first instance changed');
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('the sweep leaves out the runs the core flags as unstable: as many as the CLI finds, from the same K', async () => {
+    const p = await openPage(INDEX);
+    await p.waitForSelector('[data-chart=sweep][data-done=true]', { timeout: 15000 });
+    const note = await p.textContent('[data-chart=sweep] .hs-note');
+    const ks = Array.from({ length: 48 }, (_, i) => 100 * 1000 ** (i / 47));
+    const unstable = ks.filter((k) => cliRun('assignment-part2', [`k_se=${k}`]).summary.stop_reason === 'unstable');
+    assert(unstable.length > 0, 'the CLI finds no unstable run in the default sweep');
+    const m = /(\d+) runs \(the first at K = ([\d.]+) N\/m\) were flagged by the core as numerically unstable/.exec(note);
+    assert(m && Number(m[1]) === unstable.length && rel(Number(m[2]), unstable[0]) < 5e-4, `note "${note}", CLI: ${unstable.length} from ${unstable[0]}`);
     await closePage(p);
   });
 
