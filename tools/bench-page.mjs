@@ -25,7 +25,8 @@ const outPath = path.resolve(root, outIndex >= 0 ? args[outIndex + 1] : 'target/
 const quick = args.includes('--quick');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const CHROME_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
-const SWEEP_RANGE = [100, 100000]; // the page's stiffness range (www/sweep.js)
+// the page's stiffness range, from the page itself (www/sweep.js runs in node: no DOM at import)
+const { SWEEP_RANGE } = await import(pathToFileURL(path.join(root, 'www', 'sweep.js')).href);
 
 const result = { notes: [] };
 const note = (text) => { result.notes.push(text); console.log(`note: ${text}`); };

@@ -43,6 +43,9 @@ const CURVES = {
   },
 };
 
+/** Whether the page knows the curves of the model of `s`. */
+export const hasCurves = (s) => Object.hasOwn(CURVES, s.model.type);
+
 /** {x, series: [{label, values}]} with x = L/Lo. */
 export const forceLength = (core, s) => CURVES[s.model.type].forceLength(core, s);
 

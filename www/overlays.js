@@ -5,12 +5,18 @@
 import { fade } from './charts.js';
 import { locate } from './mass-view.js';
 
+/** Draw on a chart's canvas (its plot area `u.bbox`, in device pixels) with the canvas state restored after. */
+function onCanvas(u, draw) {
+  u.ctx.save();
+  try {
+    draw(u.ctx, u.bbox, window.devicePixelRatio || 1);
+  } finally {
+    u.ctx.restore();
+  }
+}
+
 /** A dashed vertical line in each run's colour at its tendon stiffness, labelled with its letter. */
-export function drawStiffnessMarkers(u, runs) {
-  const ctx = u.ctx;
-  const { left, top, width, height } = u.bbox;
-  const ratio = window.devicePixelRatio || 1;
-  ctx.save();
+export const drawStiffnessMarkers = (u, runs) => onCanvas(u, (ctx, { left, top, width, height }, ratio) => {
   ctx.font = `${11 * ratio}px system-ui, sans-serif`;
   for (const run of runs) {
     if (!Number.isFinite(run.stiffness)) continue;
@@ -23,15 +29,10 @@ export function drawStiffnessMarkers(u, runs) {
     ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, top + height); ctx.stroke();
     ctx.fillText(run.letter, x + 3 * ratio, top + 12 * ratio);
   }
-  ctx.restore();
-}
+});
 
 /** Each run's path through (xName, yNameOf(run)) up to time `t`, and a dot at its point at `t`. */
-export function drawOperatingPoints(u, runs, t, xName, yNameOf) {
-  const ctx = u.ctx;
-  const { left, top, width, height } = u.bbox;
-  const ratio = window.devicePixelRatio || 1;
-  ctx.save();
+export const drawOperatingPoints = (u, runs, t, xName, yNameOf) => onCanvas(u, (ctx, { left, top, width, height }, ratio) => {
   ctx.beginPath();
   ctx.rect(left, top, width, height);
   ctx.clip();
@@ -57,5 +58,4 @@ export function drawOperatingPoints(u, runs, t, xName, yNameOf) {
     ctx.fill();
     ctx.stroke();
   }
-  ctx.restore();
-}
+});

@@ -15,7 +15,7 @@ import { composeAnswer } from './answer.js';
 import { renderAlgorithm } from './algorithm.js';
 import { download } from './export.js';
 import { Sweep } from './sweep.js';
-import { forceLength, forceVelocity, fvColumn, fvNote } from './curves.js';
+import { forceLength, forceVelocity, fvColumn, fvNote, hasCurves } from './curves.js';
 
 const SWEEP_SERIES = [
   { label: 'peak muscle power [W]', stroke: INK, dash: DASH.solid },
@@ -78,7 +78,7 @@ export class Views {
     });
     this.fvChart = new Chart(curveGrid, {
       id: 'force_velocity', title: 'Force–velocity: curve and operating point', xLabel: 'shortening velocity [Lo/s]', xShort: 'v [Lo/s]', yLabel: 'force [F0max]',
-      drawHook: points('norm_muscle_velocity', (run) => fvColumn(run.scenario)),
+      drawHook: points('norm_muscle_velocity', (run) => (hasCurves(run.scenario) ? fvColumn(run.scenario) : null)),
     });
     this.curveCharts.push(this.flChart, this.fvChart);
 
@@ -148,6 +148,12 @@ export class Views {
 
   updateCurves(s0) {
     if (!this.flChart) return;
+    const known = hasCurves(s0);
+    for (const chart of this.curveCharts) chart.setEmpty(!known);
+    if (!known) {
+      this.fvChart.setNote(`The page does not know the curves of the ${s0.model.type} model.`);
+      return;
+    }
     const fl = forceLength(this.core, s0);
     const curveSeries = (d, dashes) => d.series.map((sr, i) => ({ label: sr.label, stroke: INK, width: 1.5, dash: dashes[i] }));
     this.flChart.update(curveSeries(fl, [DASH.solid, DASH.dash]), [fl.x, ...fl.series.map((sr) => sr.values)], `${s0.model.type}|fl`);
