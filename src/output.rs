@@ -70,10 +70,12 @@ pub enum StopReason {
     StepTooSmall,
     /// The fixed-step solution diverged (non-finite or growing oscillation); see the summary's warning.
     Unstable,
+    /// The system left its range (a joint reached an angle limit).
+    JointLimit,
 }
 
 impl StopReason {
-    pub const ALL: [StopReason; 5] = [StopReason::TimeLimit, StopReason::MinMuscleLength, StopReason::StepCap, StopReason::StepTooSmall, StopReason::Unstable];
+    pub const ALL: [StopReason; 6] = [StopReason::TimeLimit, StopReason::MinMuscleLength, StopReason::StepCap, StopReason::StepTooSmall, StopReason::Unstable, StopReason::JointLimit];
 
     pub fn describe(self) -> &'static str {
         match self {
@@ -82,6 +84,7 @@ impl StopReason {
             StopReason::StepCap => "reached the step cap before t_end",
             StopReason::StepTooSmall => "the adaptive step became too small",
             StopReason::Unstable => "the fixed-step solution became unstable",
+            StopReason::JointLimit => "the joint reached an angle limit",
         }
     }
 }

@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 pub use crate::muscles::course::CourseParams;
 pub use crate::muscles::millard::MillardModel;
 use crate::muscles::millard::musculotendon::{self, MillardParams};
+use crate::systems::hinge::HingeSpec;
 use crate::schema::{format_number, round_to_digits, ObjectReader, Range};
 use serde::Serialize;
 use serde_json::Value;
@@ -72,6 +73,8 @@ pub enum System {
     Mass { mass: f64, initial_musculotendon_length: Option<f64> },
     /// A mass hanging under gravity, starting at static equilibrium (the lecture's 3-state system).
     Suspended { mass: f64, gravity: f64 },
+    /// The link segment: a pin joint turned by the muscle (see `systems::hinge`).
+    Hinge(crate::systems::hinge::HingeSpec),
 }
 
 /// The time integrator.
@@ -90,9 +93,12 @@ pub enum Integrator {
 
 // ---- presets ---------------------------------------------------------------------------------
 
+/// The throw preset's release angle [rad] (where its ballistic range is longest).
+pub const THROW_RELEASE_ANGLE: f64 = -0.6;
+
 /// Names accepted by [`Scenario::preset`].
-pub const PRESET_NAMES: [&str; 5] =
-    ["assignment-part1", "assignment-part2", "millard-isometric", "millard-suspended", "course-suspended"];
+pub const PRESET_NAMES: [&str; 8] =
+    ["assignment-part1", "assignment-part2", "millard-isometric", "millard-suspended", "course-suspended", "elbow-flexion", "course-elbow", "throw"];
 
 impl Scenario {
     /// A named preset, complete and valid.
@@ -129,6 +135,45 @@ impl Scenario {
             "course-suspended" => Ok(course(System::Suspended { mass: 1.0, gravity: 9.81 }, 1.0)),
             "millard-isometric" => Ok(millard(System::Isometric { musculotendon_length: Some(0.3) })),
             "millard-suspended" => Ok(millard(System::Suspended { mass: 2.0, gravity: 9.81 })),
+            "elbow-flexion" | "throw" => {
+                let mut scenario = millard(System::Hinge(HingeSpec::default()));
+                if let Model::Millard(m) = &mut scenario.model {
+                    // a biceps-like muscle that lifts the forearm and a 2 kg load from the
+                    // horizontal through about 86° in 0.5 s (tests/data/opensim/hinge/)
+                    m.params = MillardParams { max_isometric_force: 400.0, optimal_fiber_length: 0.13, tendon_slack_length: 0.15, ..MillardParams::default() };
+                }
+                if name == "throw" {
+                    // a light lever that throws a 0.2 kg ball, let go where the range is longest
+                    scenario.system = System::Hinge(HingeSpec {
+                        segment_mass: 0.5,
+                        segment_com: 0.15,
+                        segment_inertia: 0.004,
+                        load_mass: 0.2,
+                        load_distance: 0.35,
+                        origin: [-0.02, 0.30],
+                        insertion: [0.05, 0.01],
+                        initial_angle: -1.6,
+                        release_angle: Some(THROW_RELEASE_ANGLE),
+                        ..HingeSpec::default()
+                    });
+                    scenario.t_end = 0.6;
+                }
+                Ok(scenario)
+            }
+            "course-elbow" => {
+                // the course muscle on the same arm: F0max and K_SE so that it lifts it, the
+                // tendon just taut at the start (Lo + slack = the path at the horizontal)
+                let arm = HingeSpec::default();
+                let mut scenario = course(System::Hinge(arm), 0.5);
+                scenario.model = Model::Course(CourseParams {
+                    max_isometric_force: 400.0,
+                    optimal_length: 0.13,
+                    tendon_slack_length: round_to_digits(arm.geometry(0.0).length - 0.13, 6),
+                    k_se: 40000.0,
+                    ..CourseParams::default()
+                });
+                Ok(scenario)
+            }
             other => Err(Error::InvalidField {
                 field: "preset".into(),
                 value: format!("\"{other}\""),
@@ -488,17 +533,41 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
             mass: reader.number("mass", 5.0, "kg", mass_range)?,
             initial_musculotendon_length: reader.optional_number("initial_musculotendon_length", "m", length_range)?,
         },
-        _ => System::Suspended {
+        "suspended" => System::Suspended {
             mass: reader.number("mass", 2.0, "kg", mass_range)?,
             gravity: reader.number("gravity", 9.81, "m/s²", Range::closed(0.0, 100.0))?,
         },
+        _ => System::Hinge(crate::systems::hinge::HingeSpec::read(reader)?),
     };
+    if let System::Hinge(spec) = system {
+        // the path at the initial angle must suit the muscle, as a fixed length must
+        let length = spec.geometry(spec.initial_angle).length;
+        return check_path_length(reader, model, "initial_angle", length).map_err(|e| match e {
+            Error::InvalidField { allowed, .. } => reader.error(
+                "initial_angle",
+                spec.initial_angle,
+                "rad",
+                format!("gives a musculotendon path of {} m with this origin and insertion, which {allowed}", format_number(round_to_digits(length, 6))),
+            ),
+            other => other,
+        }).and_then(|_| reader.finish()).map(|_| system);
+    }
     // a fixed path length, checked against the model: the field and the length
     let fixed_length = match system {
         System::Isometric { musculotendon_length: Some(l) } => Some(("musculotendon_length", l)),
         System::Mass { initial_musculotendon_length: Some(l), .. } => Some(("initial_musculotendon_length", l)),
         _ => None,
     };
+    if let Some((key, l)) = fixed_length {
+        check_path_length(reader, model, key, l)?;
+    }
+    reader.finish()?;
+    Ok(system)
+}
+
+/// A path length `l` [m] given by the system's field `key`, checked against the model.
+fn check_path_length(reader: &ObjectReader, model: &Model, key: &str, l: f64) -> Result<()> {
+    let fixed_length = Some((key, l));
     if let (Some((key, l)), Model::Course(p)) = (fixed_length, model) {
         // the course muscle starts at its optimal length: a shorter path would give the tendon a negative length
         if l <= p.optimal_length {
@@ -537,8 +606,7 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
             return Err(reader.error(key, l, "m", format!("must be at least {} m for this muscle", format_number(min_length))));
         }
     }
-    reader.finish()?;
-    Ok(system)
+    Ok(())
 }
 
 fn read_integrator(reader: &mut ObjectReader) -> Result<Integrator> {
@@ -601,7 +669,7 @@ pub struct PresetInfo {
 
 /// Model, system, integrator and excitation tags, as the readers take them.
 pub const MODEL_TYPES: [&str; 2] = ["course", "millard"];
-pub const SYSTEM_TYPES: [&str; 3] = ["isometric", "mass", "suspended"];
+pub const SYSTEM_TYPES: [&str; 4] = ["isometric", "mass", "suspended", "hinge"];
 pub const INTEGRATOR_METHODS: [&str; 3] = ["euler", "rk4", "dopri45"];
 pub const EXCITATION_TYPES: [&str; 3] = ["step", "ramp", "pulse_train"];
 

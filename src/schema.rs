@@ -212,6 +212,17 @@ impl<'a> ObjectReader<'a> {
         Ok(Some(x))
     }
 
+    /// Two numbers `[a, b]`, each in `range` (a point [m], or an interval), or `default` when absent.
+    pub fn pair(&mut self, key: &'static str, default: [f64; 2], unit: &'static str, range: Range) -> Result<[f64; 2]> {
+        self.note(key, "pair", || Value::from(default.to_vec()), unit, Some(range), &[]);
+        let Some(value) = self.get(key) else { return Ok(default) };
+        let numbers = value.as_array().filter(|items| items.len() == 2).map(|items| [items[0].as_f64(), items[1].as_f64()]);
+        match numbers {
+            Some([Some(a), Some(b)]) if range.contains(a) && range.contains(b) => Ok([a, b]),
+            _ => Err(self.invalid(key, value, unit, format!("must be two numbers [a, b], each {}", range.describe(unit).trim_start_matches("must be ")))),
+        }
+    }
+
     /// A whole number in [min, max], or `default` when absent.
     pub fn integer(&mut self, key: &'static str, default: u64, min: u64, max: u64) -> Result<u64> {
         self.note(key, "integer", || Value::from(default), "", Some(Range::closed(min as f64, max as f64)), &[]);
@@ -290,6 +301,11 @@ impl<'a> ObjectReader<'a> {
     /// Whether `key` is present at all (an explicit null counts as present here).
     pub fn has_key(&self, key: &str) -> bool {
         self.map.contains_key(key)
+    }
+
+    /// The dotted path of `key` in this object, for messages.
+    pub fn path_of(&self, key: &str) -> String {
+        self.field_path(key)
     }
 
     /// An error about `key` found by a cross-field check after reading.

@@ -34,13 +34,26 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
             recorder.warn(WarningCode::StepTooSmall, format!("the adaptive step fell below its minimum at t = {t} s"));
             return (StopReason::StepTooSmall, integrator.stats);
         };
-        let t_new = if step.t0 + step.h >= limit {
+        let mut t_new = if step.t0 + step.h >= limit {
             // the right-hand side may jump here: do not reuse the stored derivative
             integrator.reset();
             limit
         } else {
             step.t0 + step.h
         };
+        // a switch of the system inside the step: the step ends there, found on the dense output
+        let switch = match (sim.event(&y), sim.event(integrator.end_state())) {
+            (Some(before), Some(after)) if before < 0.0 && after >= 0.0 => Some(locate(sim, &mut integrator, t, t_new, &mut y_out, |sim, y| sim.event(y).is_some_and(|v| v >= 0.0))),
+            _ => None,
+        };
+        if let Some(t_event) = switch {
+            t_new = t_event;
+        }
+        // leaving the system's range ends the run where it happens
+        let limit_at = sim.at_limit(integrator.end_state()).then(|| locate(sim, &mut integrator, t, t_new, &mut y_out, |sim, y| sim.at_limit(y)));
+        if let Some(t_limit) = limit_at {
+            t_new = t_limit;
+        }
         if t_new <= t {
             // a step below the spacing of floating-point times makes no progress
             recorder.warn(WarningCode::StepTooSmall, format!("the adaptive step fell below the resolution of the time at t = {t} s"));
@@ -69,8 +82,23 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
                 return (StopReason::MinMuscleLength, integrator.stats);
             }
         }
+        if let Some(t_limit) = limit_at {
+            integrator.interpolate(sim, t_limit, &mut y);
+            if recorder.last_time() < t_limit {
+                let sample = sim.sample(t_limit, &y);
+                recorder.push(sim, t_limit, &y, &sample);
+            }
+            return (StopReason::JointLimit, integrator.stats);
+        }
         t = t_new;
-        y.copy_from_slice(integrator.end_state());
+        match switch {
+            Some(t_event) => {
+                integrator.interpolate(sim, t_event, &mut y);
+                sim.apply_event(t_event, &mut y);
+                integrator.reset();
+            }
+            None => y.copy_from_slice(integrator.end_state()),
+        }
         if sim.path_overrun(&y) {
             let (code, note) = sim.overrun_note(t);
             recorder.warn(code, note);
@@ -97,4 +125,23 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
         }
     }
     (StopReason::TimeLimit, integrator.stats)
+}
+
+/// The first time in (t0, t1] where `reached` holds within the last step (it holds at t1 and
+/// not at t0): bisection on the dense output, to the resolution of the time.
+fn locate<M: Muscle, S: System>(sim: &mut Simulation<M, S>, integrator: &mut Dopri45, t0: f64, t1: f64, scratch: &mut [f64], reached: impl Fn(&Simulation<M, S>, &[f64]) -> bool) -> f64 {
+    let (mut low, mut high) = (t0, t1);
+    for _ in 0..200 {
+        let middle = 0.5 * (low + high);
+        if middle <= low || middle >= high {
+            break;
+        }
+        integrator.interpolate(sim, middle, scratch);
+        if reached(sim, scratch) {
+            high = middle;
+        } else {
+            low = middle;
+        }
+    }
+    high
 }

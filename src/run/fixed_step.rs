@@ -25,6 +25,8 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
     // steps to the next output row (a countdown: `n % stride` was a division every step)
     let mut until_row = stride;
     let (mut t, mut y, mut sample) = (0.0, y0, *first);
+    // the system's pending switch (a load let go), made at the end of the step that crosses it
+    let mut event = sim.event(&y);
     for n in 1..=total {
         if n > options.max_steps {
             // the state reached is the run's last row, on the output grid or not
@@ -62,6 +64,15 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
             recorder.warn(code, note);
             return (StopReason::MinMuscleLength, stats);
         }
+        if let Some(before) = event {
+            match sim.event(&y) {
+                Some(after) if before < 0.0 && after >= 0.0 => {
+                    sim.apply_event(t, &mut y);
+                    event = sim.event(&y);
+                }
+                now => event = now,
+            }
+        }
         // (RK4's first stage asks for this point again: the cache answers it)
         sample = if euler { sim.evaluate(t, &y) } else { sim.sample(t, &y) };
         // step-to-step zig-zag or geometric growth: the explicit step is unstable here
@@ -87,6 +98,12 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
         }
         if below {
             return (StopReason::MinMuscleLength, stats);
+        }
+        if sim.at_limit(&y) {
+            if n != total && !on_grid {
+                recorder.push(sim, t, &y, &sample);
+            }
+            return (StopReason::JointLimit, stats);
         }
     }
     (StopReason::TimeLimit, stats)

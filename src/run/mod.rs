@@ -201,6 +201,26 @@ impl<M: Muscle, S: System> Simulation<M, S> {
         )
     }
 
+    /// The system's pending switch at `y` (see [`System::event`]).
+    #[inline]
+    fn event(&self, y: &[f64]) -> Option<f64> {
+        self.system.event(self.system_states(y))
+    }
+
+    /// Make the system's switch at (t, y).
+    fn apply_event(&mut self, t: f64, y: &mut [f64]) {
+        let (m, w) = (self.system_index, self.work_index);
+        let work = y[w];
+        self.system.apply_event(t, &mut y[m..w], work);
+        // the right-hand side has changed at this point
+        self.last_sample = None;
+    }
+
+    #[inline]
+    fn at_limit(&self, y: &[f64]) -> bool {
+        self.system.at_limit(self.system_states(y))
+    }
+
     fn derivatives_from(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
         let (m, w) = (self.system_index, self.work_index);
         let path = self.path(y);

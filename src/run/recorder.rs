@@ -179,7 +179,7 @@ impl Recorder {
         if !self.system_peak_columns.is_empty() {
             // the system's values of this step, for its peaks
             let path = sim.path(y);
-            sim.system.record(sim.system_states(y), path, s, &mut self.row[self.system_at..]);
+            sim.system.record(t, sim.system_states(y), path, s, &mut self.row[self.system_at..]);
         }
         let row = &self.row;
         self.between_rows.observe(t, s, self.system_peak_columns.iter().map(|&k| row[k]));
@@ -247,7 +247,7 @@ impl Recorder {
         let row = &mut self.row;
         row[..self.model_at].copy_from_slice(&common);
         sim.muscle.record(s, &mut row[self.model_at..self.system_at]);
-        sim.system.record(sim.system_states(y), path, s, &mut row[self.system_at..]);
+        sim.system.record(t, sim.system_states(y), path, s, &mut row[self.system_at..]);
         if !(s.residual.is_finite() && row.iter().all(|v| v.is_finite())) {
             return false;
         }

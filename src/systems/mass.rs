@@ -67,7 +67,7 @@ impl System for Mass {
     }
 
     #[inline]
-    fn record(&self, _y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) {
+    fn record(&self, _t: f64, _y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) {
         let (mass, gravity, force) = (self.mass, self.gravity, sample.tendon_force);
         let velocity = -path.lengthening_speed;
         let rise = self.initial_length - path.length;

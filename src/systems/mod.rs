@@ -9,11 +9,13 @@
 //! - [`isometric`]: both ends fixed;
 //! - [`mass`]: a point mass on the path, horizontal (the assignment's Part 2);
 //! - [`suspended`]: a mass hanging under gravity from static equilibrium (the lecture's
-//!   x1, x2, x3 system, with x1 the path length and x3 the fiber length).
+//!   x1, x2, x3 system, with x1 the path length and x3 the fiber length);
+//! - [`hinge`]: the link segment, a muscle turning a pin joint, lifting and throwing a load.
 //!
 //! Adding a system: its file here, implementing [`System`], and one line in [`AnySystem`]'s
 //! registration below (plus its schema reader's arm in `scenario.rs`).
 
+pub mod hinge;
 pub mod isometric;
 pub mod mass;
 pub mod suspended;
@@ -64,8 +66,23 @@ pub trait System: Clone {
         &[]
     }
 
-    /// The values of [`System::columns`] at states `y` with a muscle sample, in order.
-    fn record(&self, _y: &[f64], _path: Path, _sample: &MuscleSample, _out: &mut [f64]) {}
+    /// The values of [`System::columns`] at time `t` and states `y` with a muscle sample, in order.
+    fn record(&self, _t: f64, _y: &[f64], _path: Path, _sample: &MuscleSample, _out: &mut [f64]) {}
+
+    /// A switch of the system (a load let go) pending at states `y`: a function that crosses
+    /// from negative to ≥ 0 where it happens. `None` when none is pending.
+    fn event(&self, _y: &[f64]) -> Option<f64> {
+        None
+    }
+
+    /// Make the switch at time `t` and states `y` (which it may change); `muscle_work` [J] is
+    /// the muscle's work so far.
+    fn apply_event(&mut self, _t: f64, _y: &mut [f64], _muscle_work: f64) {}
+
+    /// Whether the states have left the system's range (a joint limit): the run stops there.
+    fn at_limit(&self, _y: &[f64]) -> bool {
+        false
+    }
 
     /// Columns whose peaks over every step (not only the output rows) the summary reports.
     fn peaks(&self) -> &'static [&'static str] {
@@ -89,7 +106,10 @@ macro_rules! register_systems {
             #[inline] fn derivatives(&self, y: &[f64], path: Path, tendon_force: f64, dy: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.derivatives(y, path, tendon_force, dy)),* } }
             fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], y: &mut [f64]) -> Result<Start> { match self { $(AnySystem::$variant(s) => s.start(muscle, y_muscle, y)),* } }
             #[inline] fn columns(&self) -> &'static [ColumnInfo] { match self { $(AnySystem::$variant(s) => s.columns()),* } }
-            #[inline] fn record(&self, y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.record(y, path, sample, out)),* } }
+            #[inline] fn record(&self, t: f64, y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.record(t, y, path, sample, out)),* } }
+            #[inline] fn event(&self, y: &[f64]) -> Option<f64> { match self { $(AnySystem::$variant(s) => s.event(y)),* } }
+            fn apply_event(&mut self, t: f64, y: &mut [f64], muscle_work: f64) { match self { $(AnySystem::$variant(s) => s.apply_event(t, y, muscle_work)),* } }
+            #[inline] fn at_limit(&self, y: &[f64]) -> bool { match self { $(AnySystem::$variant(s) => s.at_limit(y)),* } }
             #[inline] fn peaks(&self) -> &'static [&'static str] { match self { $(AnySystem::$variant(s) => s.peaks()),* } }
             fn summarize(&self, run: &Finished, summary: &mut Summary) { match self { $(AnySystem::$variant(s) => s.summarize(run, summary)),* } }
         }
@@ -107,6 +127,7 @@ register_systems! {
     Isometric(isometric::Isometric),
     Mass(mass::Mass),
     Suspended(suspended::Suspended),
+    Hinge(hinge::Hinge),
 }
 
 impl AnySystem {
@@ -117,6 +138,7 @@ impl AnySystem {
             SystemSpec::Isometric { musculotendon_length } => AnySystem::Isometric(isometric::Isometric { length: musculotendon_length.unwrap_or(rest) }),
             SystemSpec::Mass { mass, initial_musculotendon_length } => AnySystem::Mass(mass::Mass::horizontal(mass, initial_musculotendon_length.unwrap_or(rest))),
             SystemSpec::Suspended { mass, gravity } => AnySystem::Suspended(suspended::Suspended::new(mass, gravity, rest)),
+            SystemSpec::Hinge(spec) => AnySystem::Hinge(hinge::Hinge::new(spec)),
         }
     }
 }

@@ -120,8 +120,8 @@ impl System for Suspended {
     }
 
     #[inline]
-    fn record(&self, y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) {
-        self.load.record(y, path, sample, out)
+    fn record(&self, t: f64, y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) {
+        self.load.record(t, y, path, sample, out)
     }
 
     fn peaks(&self) -> &'static [&'static str] {
