@@ -382,6 +382,17 @@ impl Scenario {
                     allowed: "must have the form key=value with a key such as k_se or model.k_se, e.g. k_se=10000".into(),
                 });
             };
+            // the tendon stiffness [N/m] of either model is a derived setting, made by the core
+            if key.trim() == crate::sweep::TENDON_STIFFNESS_KEY {
+                let stiffness = raw.trim().parse::<f64>().map_err(|_| Error::InvalidField {
+                    field: "--set".into(),
+                    value: format!("\"{assignment}\""),
+                    unit: "N/m",
+                    allowed: "tendon_stiffness must be a number in N/m".into(),
+                })?;
+                value = Scenario::from_value(&value)?.with_tendon_stiffness(stiffness)?.to_value();
+                continue;
+            }
             let numeric = is_numeric_field(&value, &resolve_alias(key.trim(), &value));
             let parsed: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| if numeric { text_or_overflow(raw.trim()) } else { Value::String(raw.trim().to_string()) });
             set_override(&mut value, key.trim(), parsed, || assignment.to_string())?;

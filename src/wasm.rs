@@ -370,15 +370,24 @@ pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsValue> {
     to_js(&crate::simulate(&scenario).map_err(js_error)?.summary)
 }
 
-/// Re-run `scenario` for each of `values` of the field `key` (a `--set` key such as `k_se`,
-/// or a dotted path). Returns `{ key, values, peak_muscle_power, peak_mass_power,
-/// power_amplification, muscle_work, peak_tendon_force, stop_time }`, each a `Float64Array`.
+/// Re-run `scenario` for each of `values` of the field `key` (a `--set` key such as `k_se`, a
+/// dotted path, or `tendon_stiffness` [N/m] for either model). Returns `{ key, values,
+/// peak_muscle_power, peak_mass_power, power_amplification, muscle_work, peak_tendon_force,
+/// stop_time }` as `Float64Array`s (NaN where a point did not run, or for a figure the system
+/// lacks), with `stop_reason` (code or null), `warnings` (codes) and `error` (text or null)
+/// per point.
 #[wasm_bindgen]
 pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     let result = crate::sweep::sweep(&scenario, key, values).map_err(js_error)?;
-    let out = Object::new();
-    let _ = Reflect::set(&out, &"key".into(), &result.key.as_str().into());
+    #[derive(Serialize)]
+    struct PerPoint<'a> {
+        key: &'a str,
+        stop_reason: &'a [Option<crate::output::StopReason>],
+        warnings: &'a [Vec<crate::output::WarningCode>],
+        error: &'a [Option<String>],
+    }
+    let out: PlainObject = to_js(&PerPoint { key: &result.key, stop_reason: &result.stop_reason, warnings: &result.warnings, error: &result.error })?.unchecked_into();
     for (name, data) in [
         ("values", &result.values),
         ("peak_muscle_power", &result.peak_muscle_power),
@@ -388,7 +397,7 @@ pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, J
         ("peak_tendon_force", &result.peak_tendon_force),
         ("stop_time", &result.stop_time),
     ] {
-        let _ = Reflect::set(&out, &name.into(), &float64_array(data));
+        out.set(&name.into(), &float64_array(data));
     }
     Ok(out.into())
 }

@@ -149,6 +149,25 @@ fn sweep_gives_the_numbers_of_the_single_runs() {
 }
 
 #[test]
+fn a_sweep_reports_each_point_and_goes_on_past_a_bad_one() {
+    // a stiffness the validator refuses (0) is one point's error, not the sweep's
+    let base = scenario("assignment-part1", &[]);
+    let sweep = hillsim::sweep::sweep(&base, "k_se", &[500.0, 0.0, 2000.0]).unwrap();
+    assert!(sweep.error[0].is_none() && sweep.error[2].is_none());
+    assert!(sweep.error[1].as_deref().is_some_and(|e| e.contains("model.k_se")), "{:?}", sweep.error);
+    assert!(sweep.peak_tendon_force[1].is_nan() && sweep.stop_reason[1].is_none());
+    assert_eq!(sweep.stop_reason[0], Some(hillsim::StopReason::TimeLimit));
+    // an isometric run has no mass: its mass figures are NaN, not 0
+    assert!(sweep.peak_mass_power[0].is_nan() && sweep.power_amplification[0].is_nan());
+    // the tendon stiffness of either model, by the same key
+    let millard = scenario("millard-isometric", &[]);
+    let by_stiffness = hillsim::sweep::sweep(&millard, "tendon_stiffness", &[5000.0]).unwrap();
+    let by_strain = hillsim::simulate(&millard.with_overrides(&["tendon_stiffness=5000"]).unwrap()).unwrap();
+    assert_eq!(by_stiffness.peak_tendon_force[0].to_bits(), by_strain.summary.peak_tendon_force.to_bits());
+    assert!((millard.with_tendon_stiffness(5000.0).unwrap().tendon_stiffness() - 5000.0).abs() < 1e-9);
+}
+
+#[test]
 fn preset_json_round_trip_gives_the_same_run() {
     // `hillsim scenario PRESET > f.json; hillsim run f.json` is `hillsim run PRESET`
     for (preset, sets) in CASES {
