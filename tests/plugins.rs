@@ -115,7 +115,7 @@ impl System for SpringMass {
     fn columns(&self) -> &'static [ColumnInfo] {
         Self::COLUMNS
     }
-    fn record(&self, y: &[f64], path: Path, _s: &MuscleSample, out: &mut [f64]) {
+    fn record(&self, _t: f64, y: &[f64], path: Path, _s: &MuscleSample, out: &mut [f64]) {
         out[0] = 0.5 * self.mass * path.lengthening_speed * path.lengthening_speed;
         out[1] = self.spring_energy(y[0]) - self.spring_energy(self.start);
         out[2] = -path.lengthening_speed;
