@@ -1,28 +1,34 @@
 //! # hillsim: Hill-type muscle simulation
 //!
-//! A pure Rust core with two muscle models, three systems and three integrators, driven by a
+//! A pure Rust core: muscle models and mechanical systems, each one part behind one interface
+//! ([`muscles::Muscle`], [`systems::System`]), composed by the run ([`run`]) and driven by a
 //! JSON [`Scenario`]. The same core runs natively (the `hillsim` CLI), and in the browser
-//! through the thin binding layer in `wasm.rs`.
+//! through the thin binding layer in `wasm.rs`. See ARCHITECTURE.md for the map.
 //!
 //! ## Models
-//! **Course model** (the BME 355 assignment): activation α(t) = 1 − e^(−t/τ); active
-//! force-length by linear interpolation through (0.5, 0), (0.7, 0.8), (0.8, 1), (1, 1), (1.5, 0);
-//! Hill's equation v = b(α·fL(L) − F)/(F + a) with a = 0.25 F0max, b = 2 Lo/s; a linear tendon
+//! **Course model** ([`muscles::course`], the BME 355 assignment): activation
+//! τ·dα/dt = u − α (α(t) = 1 − e^(−t/τ) for the assignment's step); active force-length by
+//! linear interpolation through (0.5, 0), (0.7, 0.8), (0.8, 1), (1, 1), (1.5, 0); Hill's
+//! equation v = b(α·fL(L) − F)/(F + a) with a = 0.25 F0max, b = 2 Lo/s; a linear tendon
 //! F_T = K_SE·ΔL_T that carries no force when slack; no passive element, no pennation.
 //! Each forward-Euler step of Δt follows the assignment's algorithm, in this order:
 //! 1. tendon force from the tendon stretch, F_T = K_SE·(L_MT − L_M − L_slack), zero if slack;
 //! 2. muscle force = tendon force;
 //! 3. shortening velocity from Hill's equation with the isometric force α(t)·fL(L_M/Lo);
-//! 4. with a mass, its acceleration F_T/m (minus gravity when suspended);
-//! 5. integrate: L_M(t+Δt) = L_M − v·Δt, and the mass velocity and position likewise.
+//! 4. the system's accelerations under the tendon force (a mass: F_T/m, minus gravity);
+//! 5. integrate: L_M(t+Δt) = L_M − v·Δt, and the system's states likewise.
 //!
 //! The lecture's force-state form dp/dt = K[dL/dt + b(p0 − p)/(p + a)] is the same physics
 //! (`force_state: true`), integrating force instead of length.
 //!
-//! **Millard 2013** ([`musculotendon`]), as OpenSim 4.6's `Millard2012EquilibriumMuscle`:
+//! **Millard 2013** ([`muscles::millard`]), as OpenSim 4.6's `Millard2012EquilibriumMuscle`:
 //! quintic-Bézier curves ([`curves::millard`]), equilibrium
 //! F0(a·fL·fV + fPE + β·ṽ)·cos φ = F0·fT, with a damped (bracketed Newton), undamped
 //! (inverse force-velocity) or rigid tendon, fixed-width pennation, first-order activation.
+//!
+//! ## Systems
+//! Isometric, a horizontal mass, a suspended mass, and the link segment (a pin joint turned by
+//! the muscle, which can throw its load): see [`systems`].
 //!
 //! ## Units and signs
 //! | quantity | unit |
@@ -36,18 +42,20 @@
 //!
 //! Muscle velocity is **positive when shortening** everywhere in hillsim's outputs (the
 //! assignment's sign). OpenSim's curves take velocity positive when lengthening; the
-//! conversion happens inside [`musculotendon`] only.
+//! conversion happens inside [`muscles::millard::musculotendon`] only.
 //!
 //! ## Modules
+//! - [`muscles`]: the muscle interface; the course model and Millard
+//! - [`systems`]: the system interface; isometric, mass, suspended, hinge
+//! - [`run`]: the composition as an ODE, the drivers, recorder, summary and stability watch
 //! - [`curves`]: course and Millard curves (value, derivative, integral)
-//! - [`activation`]: analytic and first-order activation, excitation patterns
-//! - [`musculotendon`]: Millard parameters, pennation, fiber-velocity solve, equilibrium
-//! - [`systems`]: isometric, horizontal mass, suspended mass, and the run driver
-//! - [`math`]: `exp` with the same bits natively and in wasm
+//! - [`activation`]: the course's and OpenSim's activation dynamics, excitation patterns
 //! - [`integrate`]: Euler, RK4, adaptive Dormand–Prince 5(4) with dense output
-//! - [`scenario`]: the JSON schema, presets, validation and `--set` overrides
-//! - [`output`]: columns, units and the run summary
+//! - [`scenario`]: the JSON schema, presets, validation and `--set` overrides; [`schema`]: the
+//!   strict field reader, which also describes the schema (`schemaInfo()`)
+//! - [`output`]: columns, warnings, stop reasons and the run summary
 //! - [`sweep`]: one scenario re-run over many values of a field
+//! - [`math`]: `exp` with the same bits natively and in wasm
 //! - `wasm` (feature `wasm`): the JS binding, the only code that knows about wasm-bindgen
 
 pub mod activation;

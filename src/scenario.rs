@@ -454,7 +454,7 @@ fn keep_only_the_methods_fields(scenario: &mut Value) {
     let Some(Value::Object(integrator)) = scenario.get_mut("integrator") else { return };
     let method = integrator.get("method").and_then(Value::as_str).unwrap_or_default().to_string();
     if let Some((_, fields)) = METHOD_FIELDS.iter().find(|(name, _)| *name == method) {
-        // (rebuilt by inserts rather than `retain`ed: removal from serde_json's map costs the wasm ~5 KB)
+        // (rebuilt by inserts rather than `retain`ed: removal from serde_json's map grows the wasm)
         for (key, value) in std::mem::take(integrator) {
             if key == "method" || fields.contains(&key.as_str()) {
                 integrator.insert(key, value);

@@ -284,8 +284,8 @@ impl<'a> ObjectReader<'a> {
         // off), so the first unknown key is the smallest
         match self.map.keys().find(|k| !self.known.contains(&k.as_str())) {
             Some(key) => {
-                // sorted and deduplicated as they go in (a few dozen names, on the error path:
-                // a slice::sort here cost ~6 KB of wasm)
+                // sorted and deduplicated as they go in (a few dozen names, on the error path;
+                // a slice::sort here would grow the wasm)
                 let mut known: Vec<&'static str> = Vec::with_capacity(self.known.len());
                 for &name in &self.known {
                     if let Err(at) = known.binary_search(&name) {

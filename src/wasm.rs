@@ -60,9 +60,8 @@ impl From<serde_json::Error> for ErrorParts {
     }
 }
 
-/// A JS copy of `values`: a new array filled by one `set` from a view of wasm memory. (js-sys's
-/// `Float64Array::from` is `new Float64Array(view)`, which V8 copies more slowly: for a run's
-/// 152 KB from a `WebAssembly.Memory` view, median 60 µs against 22 µs in Node 20.)
+/// A JS copy of `values`: a new array filled by one `set` from a view of wasm memory (V8 copies
+/// that faster than `new Float64Array(view)`; see BENCHMARKS.md).
 fn float64_array(values: &[f64]) -> Float64Array {
     let array = Float64Array::new_with_length(values.len() as u32);
     array.copy_from(values);
@@ -112,8 +111,7 @@ fn scenario_value(input: &JsValue) -> Result<Value, JsValue> {
 #[wasm_bindgen(inline_js = r#"
 // Whether JSON.stringify alone gives what the replacer below would: finite numbers, strings,
 // booleans, null, and arrays and plain objects of them, fewer than 16 levels deep (MAX_NESTING
-// on the Rust side). With a replacer V8 leaves its fast path: a preset's object took ~310k
-// instructions that way against ~24k for JSON.stringify alone (valgrind, Node 20).
+// on the Rust side). With a replacer V8 leaves its fast path (see BENCHMARKS.md).
 function plainJson(v, depth) {
   switch (typeof v) {
     case 'number': return Number.isFinite(v);

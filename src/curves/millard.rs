@@ -554,7 +554,7 @@ impl MillardCurves {
 
     /// The curves of [`MillardCurves::for_muscle`], built once per parameter set and shared.
     ///
-    /// Building the five curves takes about as long as a whole short simulation (~9 µs), and
+    /// Building the five curves takes about as long as a whole short simulation, and
     /// nearly every run (each point of a sweep, each repeat of a benchmark) asks for one of a
     /// few sets, so the last [`SHARED_CAPACITY`] sets are kept. The key is the exact bits of
     /// the parameters: a shared set is the very set `for_muscle` would build.

@@ -198,7 +198,7 @@ pub(super) fn round_down(x: f64) -> f64 {
     }
     // d·10^k as the f64 nearest to it (what "3e-4" parses to, not 0.00030000000000000003): one
     // correctly rounded product or quotient of exact values, as 10^|k| is exact up to 10^22.
-    // (Formatting and parsing it again cost the wasm build core's float parser, 16 KB.)
+    // (formatting and parsing it again would pull core's float parser into the wasm)
     let power = 10f64.powi(k.abs() as i32);
     let digit = if k >= 0.0 { x / power } else { x * power };
     let digit = (digit * (1.0 + 1e-12)).floor();

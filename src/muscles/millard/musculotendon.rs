@@ -91,8 +91,7 @@ pub fn minimum_fiber_length(p: &MillardParams) -> f64 {
 }
 
 /// Residual (normalized force) at which the damped velocity solve stops: 2e-10 N at F0 = 20 N.
-/// Tighter (1e-13) took 10 % more iterations (suspended, damped) and left the agreement with OpenSim's tight runs
-/// unchanged at printed precision.
+/// Tighter costs iterations and does not move the agreement with OpenSim's tight runs.
 const VELOCITY_SOLVE_TOLERANCE: f64 = 1e-11;
 
 /// Everything the muscle produces at one instant (SI, shortening-positive velocities).
