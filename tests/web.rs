@@ -99,3 +99,52 @@ fn sweep_over_stiffness_returns_one_figure_per_value() {
     assert_eq!(amplification.len(), 3);
     assert!(amplification[0] > amplification[2], "{amplification:?}");
 }
+
+#[wasm_bindgen_test]
+fn errors_and_warnings_are_typed() {
+    // a field error carries its parts, so that the page never parses the message
+    let scenario = preset("assignment-part1");
+    set(&scenario, &["model", "k_se"], JsValue::from(-5.0));
+    let error = wasm::simulate(&scenario).unwrap_err();
+    assert_eq!(get(&error, "kind").as_string().unwrap(), "invalid_field");
+    assert_eq!(get(&error, "field").as_string().unwrap(), "model.k_se");
+    assert_eq!(get(&error, "value").as_string().unwrap(), "-5");
+    assert_eq!(get(&error, "unit").as_string().unwrap(), "N/m");
+    assert!(get(&error, "allowed").as_string().unwrap().contains("(0, 1e9]"));
+    // a warning has a stable code beside its message
+    let stiff = preset("assignment-part1");
+    set(&stiff, &["model", "k_se"], JsValue::from(50000.0));
+    let summary = get(&wasm::simulate(&stiff).unwrap(), "summary");
+    let warning = js_sys::Array::from(&get(&summary, "warnings")).get(0);
+    assert_eq!(get(&warning, "code").as_string().unwrap(), "unstable");
+    assert!(get(&warning, "message").as_string().unwrap().contains("unstable"));
+}
+
+#[wasm_bindgen_test]
+fn the_schema_describes_every_field_with_its_default_and_range() {
+    let info = wasm::schema_info().unwrap();
+    let models = js_sys::Array::from(&get(&info, "models"));
+    let course = models.iter().find(|m| get(m, "name").as_string().unwrap() == "course").unwrap();
+    let fields = js_sys::Array::from(&get(&course, "fields"));
+    let k_se = fields.iter().find(|f| get(f, "path").as_string().unwrap() == "model.k_se").unwrap();
+    assert_eq!(get(&k_se, "default").as_f64().unwrap(), 500.0);
+    assert_eq!(get(&k_se, "unit").as_string().unwrap(), "N/m");
+    let range = get(&k_se, "range");
+    assert_eq!(get(&range, "max").as_f64().unwrap(), 1e9);
+    assert!(!get(&range, "min_inclusive").as_bool().unwrap());
+    // the hinge is among the systems, with its presets
+    let systems = js_sys::Array::from(&get(&info, "systems"));
+    assert!(systems.iter().any(|s| get(&s, "name").as_string().unwrap() == "hinge"));
+    let presets = js_sys::Array::from(&get(&info, "presets"));
+    for name in ["elbow-flexion", "course-elbow", "throw"] {
+        assert!(presets.iter().any(|p| get(&p, "name").as_string().unwrap() == name), "{name}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn the_throw_reports_its_release_in_the_summary() {
+    let summary = get(&wasm::simulate(&preset("throw")).unwrap(), "summary");
+    let range = get(&summary, "release_range").as_f64().unwrap();
+    assert!(range > 2.0, "{range}");
+    assert_eq!(get(&summary, "stop_reason").as_string().unwrap(), "time_limit");
+}

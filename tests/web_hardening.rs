@@ -77,10 +77,10 @@ fn to(value: impl Into<JsValue>) -> Change {
 }
 
 /// The message of the JS Error a call threw (panics if it returned).
-fn thrown(result: Result<JsValue, wasm_bindgen::JsError>, what: &str) -> String {
+fn thrown(result: Result<JsValue, JsValue>, what: &str) -> String {
     let error = match result {
         Ok(_) => panic!("{what}: accepted"),
-        Err(e) => JsValue::from(e),
+        Err(e) => e,
     };
     let error: js_sys::Error = error.dyn_into().unwrap_or_else(|_| panic!("{what}: not a JS Error"));
     let message: String = error.message().into();
