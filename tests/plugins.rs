@@ -9,7 +9,7 @@ use hillsim::muscles::{AnyMuscle, HeldStart, Muscle, MuscleSample, Path};
 use hillsim::output::{ColumnInfo, Initialization, Summary};
 use hillsim::run::{run, RunOptions};
 use hillsim::scenario::{Architecture, Integrator, Scenario};
-use hillsim::systems::{AnySystem, Finished, Start, System};
+use hillsim::systems::{AnySystem, Drive, Finished, Start, System};
 
 /// A constant-force actuator in series with a linear tendon: the "fiber" pulls with F0 at any
 /// length and speed, so its velocity follows from the tendon: F_T = F0 ⇒ the tendon stays at
@@ -47,10 +47,17 @@ impl Muscle for ConstantForce {
             active_force: self.force,
             active_force_length_multiplier: 1.0,
             force_velocity_multiplier: 1.0,
+            path,
             ..MuscleSample::default()
         }
     }
     fn derivatives(&self, _y: &[f64], _s: &MuscleSample, _p: Path, _dy: &mut [f64]) {}
+    fn clamp_speed(&mut self, _t: f64, _y: &[f64], _length: f64, _force: f64) -> f64 {
+        0.0
+    }
+    fn tendon_length_at(&self, _force: f64) -> f64 {
+        self.slack + self.force / self.stiffness
+    }
     fn start_at(&self, _length: f64, _y: &mut [f64]) -> Result<Initialization> {
         Ok(Initialization::Given)
     }
@@ -99,12 +106,12 @@ impl System for SpringMass {
     fn state_count(&self) -> usize {
         2
     }
-    fn path(&self, y: &[f64]) -> Path {
-        Path { length: y[0], lengthening_speed: y[1] }
+    fn drive(&self, _t: f64, y: &[f64]) -> Drive {
+        Drive::Path(Path { length: y[0], lengthening_speed: y[1] })
     }
-    fn derivatives(&self, y: &[f64], path: Path, tendon_force: f64, dy: &mut [f64]) {
-        dy[0] = path.lengthening_speed;
-        dy[1] = (self.k * (self.spring_length - y[0]) - tendon_force) / self.mass;
+    fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = (self.k * (self.spring_length - y[0]) - sample.tendon_force) / self.mass;
     }
     fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], y: &mut [f64]) -> Result<Start> {
         let initialization = muscle.start_at(self.start, y_muscle)?;
@@ -115,7 +122,8 @@ impl System for SpringMass {
     fn columns(&self) -> &'static [ColumnInfo] {
         Self::COLUMNS
     }
-    fn record(&self, _t: f64, y: &[f64], path: Path, _s: &MuscleSample, out: &mut [f64]) {
+    fn record(&self, _t: f64, y: &[f64], s: &MuscleSample, out: &mut [f64]) {
+        let path = s.path;
         out[0] = 0.5 * self.mass * path.lengthening_speed * path.lengthening_speed;
         out[1] = self.spring_energy(y[0]) - self.spring_energy(self.start);
         out[2] = -path.lengthening_speed;

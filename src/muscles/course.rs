@@ -148,7 +148,17 @@ impl Muscle for CourseMuscle {
             residual: 0.0,
             iterations: 0,
             clamped: false,
+            path,
         }
+    }
+
+    /// The tendon's length holds its force: the path moves as the muscle does.
+    fn clamp_speed(&mut self, t: f64, y: &[f64], length: f64, _force: f64) -> f64 {
+        -self.sample(t, y, Path { length, lengthening_speed: 0.0 }).muscle_velocity
+    }
+
+    fn tendon_length_at(&self, force: f64) -> f64 {
+        self.params.tendon_slack_length + larger(0.0, force) / self.params.k_se
     }
 
     #[inline]

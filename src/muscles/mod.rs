@@ -51,6 +51,8 @@ pub struct MuscleSample {
     pub iterations: u32,
     /// The fiber sits at its minimum-length clamp.
     pub clamped: bool,
+    /// The path the sample was taken on.
+    pub path: Path,
 }
 
 /// How the muscle starts when its path holds a weight at rest (a hanging mass).
@@ -99,6 +101,13 @@ pub trait Muscle: Clone {
     /// states there. A solve that failed is reported in the initialization's status. `None` when the model has no such equilibrium at its start (the course
     /// model cannot hold a weight at zero activation): the system then starts at slack.
     fn start_holding(&self, force: f64, y: &mut [f64]) -> Result<Option<HeldStart>>;
+
+    /// The path's lengthening speed [m/s] at which the tendon force stays at `force` [N] (an
+    /// ideal force clamp), at states `y` on a path `length` [m] long that carries that force.
+    fn clamp_speed(&mut self, t: f64, y: &[f64], length: f64, force: f64) -> f64;
+
+    /// The tendon length [m] at which the tendon carries `force` [N].
+    fn tendon_length_at(&self, force: f64) -> f64;
 
     /// Elastic energy stored in the tendon [J].
     fn tendon_energy(&self, sample: &MuscleSample) -> f64;
@@ -150,8 +159,10 @@ macro_rules! register_muscles {
         impl Muscle for AnyMuscle {
             #[inline] fn state_count(&self) -> usize { match self { $(AnyMuscle::$variant(m) => m.state_count()),* } }
             #[inline] fn architecture(&self) -> Architecture { match self { $(AnyMuscle::$variant(m) => m.architecture()),* } }
-            #[inline] fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample { match self { $(AnyMuscle::$variant(m) => m.sample(t, y, path)),* } }
-            #[inline] fn derivatives(&self, y: &[f64], sample: &MuscleSample, path: Path, dy: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.derivatives(y, sample, path, dy)),* } }
+            #[inline(always)] fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample { match self { $(AnyMuscle::$variant(m) => m.sample(t, y, path)),* } }
+            #[inline(always)] fn derivatives(&self, y: &[f64], sample: &MuscleSample, path: Path, dy: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.derivatives(y, sample, path, dy)),* } }
+            fn clamp_speed(&mut self, t: f64, y: &[f64], length: f64, force: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.clamp_speed(t, y, length, force)),* } }
+            fn tendon_length_at(&self, force: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.tendon_length_at(force)),* } }
             fn start_at(&self, length: f64, y: &mut [f64]) -> Result<Initialization> { match self { $(AnyMuscle::$variant(m) => m.start_at(length, y)),* } }
             fn start_holding(&self, force: f64, y: &mut [f64]) -> Result<Option<HeldStart>> { match self { $(AnyMuscle::$variant(m) => m.start_holding(force, y)),* } }
             #[inline] fn tendon_energy(&self, sample: &MuscleSample) -> f64 { match self { $(AnyMuscle::$variant(m) => m.tendon_energy(sample)),* } }

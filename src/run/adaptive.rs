@@ -17,7 +17,7 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
     // only the stop-length check below asks for a point twice
     sim.cache_samples = options.stop_norm_muscle_length.is_some();
     let output_dt = options.output_dt.unwrap_or(DEFAULT_ADAPTIVE_OUTPUT_DT);
-    let mut breakpoints = sim.muscle.breakpoints(t_end);
+    let mut breakpoints = super::breakpoints(sim, t_end);
     breakpoints.push(t_end);
     let (mut next_break, mut next_output) = (0, 1u64);
     let (mut t, mut y) = (0.0, y0);
@@ -42,15 +42,16 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
             step.t0 + step.h
         };
         // a switch of the system inside the step: the step ends there, found on the dense output
-        let switch = match (sim.event(&y), sim.event(integrator.end_state())) {
-            (Some(before), Some(after)) if before < 0.0 && after >= 0.0 => Some(locate(sim, &mut integrator, t, t_new, &mut y_out, |sim, y| sim.event(y).is_some_and(|v| v >= 0.0))),
+        let end = integrator.end_state().to_vec();
+        let switch = match (sim.event(t, &y), sim.event(t_new, &end)) {
+            (Some(before), Some(after)) if before < 0.0 && after >= 0.0 => Some(locate(sim, &mut integrator, t, t_new, &mut y_out, |sim, t, y| sim.event(t, y).is_some_and(|v| v >= 0.0))),
             _ => None,
         };
         if let Some(t_event) = switch {
             t_new = t_event;
         }
         // leaving the system's range ends the run where it happens
-        let limit_at = sim.at_limit(integrator.end_state()).then(|| locate(sim, &mut integrator, t, t_new, &mut y_out, |sim, y| sim.at_limit(y)));
+        let limit_at = sim.at_limit(integrator.end_state()).then(|| locate(sim, &mut integrator, t, t_new, &mut y_out, |sim, _, y| sim.at_limit(y)));
         if let Some(t_limit) = limit_at {
             t_new = t_limit;
         }
@@ -67,7 +68,7 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
             }
             let t_out = t_out.min(t_end);
             integrator.interpolate(sim, t_out, &mut y_out);
-            if sim.path_overrun(&y_out) {
+            if sim.path_overrun(t_out, &y_out) {
                 let (code, note) = sim.overrun_note(t_out);
                 recorder.warn(code, note);
                 return (StopReason::MinMuscleLength, integrator.stats);
@@ -99,7 +100,7 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
             }
             None => y.copy_from_slice(integrator.end_state()),
         }
-        if sim.path_overrun(&y) {
+        if sim.path_overrun(t, &y) {
             let (code, note) = sim.overrun_note(t);
             recorder.warn(code, note);
             return (StopReason::MinMuscleLength, integrator.stats);
@@ -129,7 +130,7 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
 
 /// The first time in (t0, t1] where `reached` holds within the last step (it holds at t1 and
 /// not at t0): bisection on the dense output, to the resolution of the time.
-fn locate<M: Muscle, S: System>(sim: &mut Simulation<M, S>, integrator: &mut Dopri45, t0: f64, t1: f64, scratch: &mut [f64], reached: impl Fn(&Simulation<M, S>, &[f64]) -> bool) -> f64 {
+fn locate<M: Muscle, S: System>(sim: &mut Simulation<M, S>, integrator: &mut Dopri45, t0: f64, t1: f64, scratch: &mut [f64], reached: impl Fn(&mut Simulation<M, S>, f64, &[f64]) -> bool) -> f64 {
     let (mut low, mut high) = (t0, t1);
     for _ in 0..200 {
         let middle = 0.5 * (low + high);
@@ -137,7 +138,7 @@ fn locate<M: Muscle, S: System>(sim: &mut Simulation<M, S>, integrator: &mut Dop
             break;
         }
         integrator.interpolate(sim, middle, scratch);
-        if reached(sim, scratch) {
+        if reached(sim, middle, scratch) {
             high = middle;
         } else {
             low = middle;

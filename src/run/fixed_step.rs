@@ -18,7 +18,7 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
     let mut watch = StabilityWatch::new(recorder.max_isometric_force, dt, euler, &y0, first.tendon_force);
     // RK4's stages must not straddle an excitation edge (its order would drop to one there):
     // a step across one is taken in two, onto the edge from the left and on from its right
-    let breakpoints = if euler { Vec::new() } else { sim.muscle.breakpoints(t_end) };
+    let breakpoints = if euler { Vec::new() } else { super::breakpoints(sim, t_end) };
     let mut next_break = 0;
     let mut rk4 = Rk4::new(sim.dim());
     let mut slope = vec![0.0; sim.dim()];
@@ -26,7 +26,7 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
     let mut until_row = stride;
     let (mut t, mut y, mut sample) = (0.0, y0, *first);
     // the system's pending switch (a load let go), made at the end of the step that crosses it
-    let mut event = sim.event(&y);
+    let mut event = sim.event(0.0, &y);
     for n in 1..=total {
         if n > options.max_steps {
             // the state reached is the run's last row, on the output grid or not
@@ -59,16 +59,16 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
             recorder.warn(WarningCode::Unstable, watch.non_finite_note(sim, t));
             return (StopReason::Unstable, stats);
         }
-        if sim.path_overrun(&y) {
+        if sim.path_overrun(t, &y) {
             let (code, note) = sim.overrun_note(t);
             recorder.warn(code, note);
             return (StopReason::MinMuscleLength, stats);
         }
         if let Some(before) = event {
-            match sim.event(&y) {
+            match sim.event(t, &y) {
                 Some(after) if before < 0.0 && after >= 0.0 => {
                     sim.apply_event(t, &mut y);
-                    event = sim.event(&y);
+                    event = sim.event(t, &y);
                 }
                 now => event = now,
             }

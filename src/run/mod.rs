@@ -21,7 +21,7 @@ use crate::integrate::{Ode, StepStats};
 use crate::muscles::{AnyMuscle, Muscle, MuscleSample, Path};
 use crate::output::{Run, StopReason, WarningCode};
 use crate::scenario::{Integrator, Scenario};
-use crate::systems::{AnySystem, Start, System};
+use crate::systems::{AnySystem, Drive, Start, System};
 use recorder::Recorder;
 
 /// How a run is integrated and when it stops (the scenario's fields outside the model and
@@ -90,6 +90,16 @@ pub fn run<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions) -> 
     Ok(recorder.finish(&sim, options, stop, name, stats, start.initialization))
 }
 
+/// Where the muscle's or the system's right-hand side jumps in (0, t_end), in order.
+fn breakpoints<M: Muscle, S: System>(sim: &Simulation<M, S>, t_end: f64) -> Vec<f64> {
+    let mut times = sim.muscle.breakpoints(t_end);
+    times.extend(sim.system.breakpoints(t_end));
+    times.retain(|&t| t > 0.0 && t < t_end);
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
+}
+
 /// Whether the muscle has shortened to the run's stop length.
 #[inline]
 fn below_stop_length<M: Muscle, S: System>(options: &RunOptions, sim: &Simulation<M, S>, sample: &MuscleSample) -> bool {
@@ -147,10 +157,10 @@ impl<M: Muscle, S: System> Simulation<M, S> {
         &y[self.system_index..self.work_index]
     }
 
-    /// Musculotendon length and lengthening speed in state `y`.
+    /// The path's length at (t, y) [m].
     #[inline]
-    fn path(&self, y: &[f64]) -> Path {
-        self.system.path(self.system_states(y))
+    fn path_length(&self, t: f64, y: &[f64]) -> f64 {
+        self.system.drive(t, self.system_states(y)).length()
     }
 
     /// Evaluate the muscle at (t, y).
@@ -174,8 +184,13 @@ impl<M: Muscle, S: System> Simulation<M, S> {
     /// Evaluate the muscle at (t, y), without the cache.
     #[inline]
     fn evaluate(&mut self, t: f64, y: &[f64]) -> MuscleSample {
-        let path = self.path(y);
-        let sample = self.muscle.sample(t, &y[..self.system_index], path);
+        let y_muscle = &y[..self.system_index];
+        let path = match self.system.drive(t, self.system_states(y)) {
+            Drive::Path(path) => path,
+            Drive::ForceClamp { length, force } => Path { length, lengthening_speed: self.muscle.clamp_speed(t, y_muscle, length, force) },
+        };
+        let mut sample = self.muscle.sample(t, y_muscle, path);
+        sample.path = path;
         self.solver_iterations += sample.iterations as u64;
         self.solver_max_iterations = self.solver_max_iterations.max(sample.iterations);
         sample
@@ -184,8 +199,8 @@ impl<M: Muscle, S: System> Simulation<M, S> {
     /// With a rigid tendon the path cannot be shorter than the shortest fiber allows; a moving
     /// load can still drive it there, and the run stops at that point.
     #[inline]
-    fn path_overrun(&self, y: &[f64]) -> bool {
-        self.system.state_count() > 0 && self.muscle.path_too_short(self.path(y).length)
+    fn path_overrun(&self, t: f64, y: &[f64]) -> bool {
+        self.system.state_count() > 0 && self.muscle.path_too_short(self.path_length(t, y))
     }
 
     fn overrun_note(&self, t: f64) -> (WarningCode, String) {
@@ -201,17 +216,20 @@ impl<M: Muscle, S: System> Simulation<M, S> {
         )
     }
 
-    /// The system's pending switch at `y` (see [`System::event`]).
+    /// The system's pending switch at (t, y) (see [`System::event`]).
     #[inline]
-    fn event(&self, y: &[f64]) -> Option<f64> {
-        self.system.event(self.system_states(y))
+    fn event(&mut self, t: f64, y: &[f64]) -> Option<f64> {
+        // (most systems have none: the sample is taken only when one is pending)
+        self.system.event(t, self.system_states(y), &MuscleSample::default())?;
+        let sample = self.sample(t, y);
+        self.system.event(t, self.system_states(y), &sample)
     }
 
     /// Make the system's switch at (t, y).
     fn apply_event(&mut self, t: f64, y: &mut [f64]) {
         let (m, w) = (self.system_index, self.work_index);
-        let work = y[w];
-        self.system.apply_event(t, &mut y[m..w], work);
+        let (work, sample) = (y[w], self.sample(t, y));
+        self.system.apply_event(t, &mut y[m..w], &self.muscle, &sample, work);
         // the right-hand side has changed at this point
         self.last_sample = None;
     }
@@ -221,11 +239,11 @@ impl<M: Muscle, S: System> Simulation<M, S> {
         self.system.at_limit(self.system_states(y))
     }
 
+    #[inline]
     fn derivatives_from(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
         let (m, w) = (self.system_index, self.work_index);
-        let path = self.path(y);
-        self.muscle.derivatives(&y[..m], sample, path, &mut dy[..m]);
-        self.system.derivatives(&y[m..w], path, sample.tendon_force, &mut dy[m..w]);
+        self.muscle.derivatives(&y[..m], sample, sample.path, &mut dy[..m]);
+        self.system.derivatives(&y[m..w], sample, &mut dy[m..w]);
         dy[w] = sample.muscle_force * sample.muscle_velocity;
         dy[w + 1] = sample.active_force * sample.muscle_velocity;
     }

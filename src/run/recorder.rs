@@ -178,8 +178,7 @@ impl Recorder {
     pub(super) fn observe_between_rows<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>, t: f64, y: &[f64], s: &MuscleSample) {
         if !self.system_peak_columns.is_empty() {
             // the system's values of this step, for its peaks
-            let path = sim.path(y);
-            sim.system.record(t, sim.system_states(y), path, s, &mut self.row[self.system_at..]);
+            sim.system.record(t, sim.system_states(y), s, &mut self.row[self.system_at..]);
         }
         let row = &self.row;
         self.between_rows.observe(t, s, self.system_peak_columns.iter().map(|&k| row[k]));
@@ -216,7 +215,7 @@ impl Recorder {
     #[inline]
     pub(super) fn push<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>, t: f64, y: &[f64], s: &MuscleSample) -> bool {
         let tendon_energy = sim.muscle.tendon_energy(s);
-        let path = sim.path(y);
+        let path = s.path;
         // tendon lengthening rate = path lengthening + fiber shortening along the tendon
         let tendon_lengthening = path.lengthening_speed + s.muscle_velocity_along_tendon;
         let (lo, f0) = (self.optimal_length, self.max_isometric_force);
@@ -247,7 +246,7 @@ impl Recorder {
         let row = &mut self.row;
         row[..self.model_at].copy_from_slice(&common);
         sim.muscle.record(s, &mut row[self.model_at..self.system_at]);
-        sim.system.record(t, sim.system_states(y), path, s, &mut row[self.system_at..]);
+        sim.system.record(t, sim.system_states(y), s, &mut row[self.system_at..]);
         if !(s.residual.is_finite() && row.iter().all(|v| v.is_finite())) {
             return false;
         }

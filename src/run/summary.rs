@@ -27,7 +27,7 @@ impl Recorder {
         let get = |name: &str| columns.iter().position(|c| c.name == name).map(|i| &data[i * rows..(i + 1) * rows]);
         // the energy balance tells an inaccurate (too coarse) solution from a good one
         if stop != StopReason::Unstable {
-            if let Some(note) = self.energy_balance_note(options, &get) {
+            if let Some(note) = sim.system.energy_columns().and_then(|energies| self.energy_balance_note(options, &get, energies)) {
                 self.warn(WarningCode::EnergyBalance, note);
             }
         }
@@ -142,24 +142,30 @@ impl Recorder {
     /// The worst imbalance over the rows, relative to the energy exchanged (∫|P|dt of the muscle
     /// and the load, or the largest stored energy). A note when it exceeds 5 %: the step (or the
     /// tolerance) is too coarse for this system.
-    fn energy_balance_note<'a>(&self, options: &RunOptions, column: &impl Fn(&str) -> Option<&'a [f64]>) -> Option<String> {
+    fn energy_balance_note<'a>(&self, options: &RunOptions, column: &impl Fn(&str) -> Option<&'a [f64]>, energies: &[&str]) -> Option<String> {
         let (time, work, tendon, power) = (column("time")?, column("muscle_work")?, column("tendon_energy")?, column("muscle_power")?);
         let rows = time.len();
         if rows < 2 {
             return None;
         }
-        let zeros = vec![0.0; rows];
-        let kinetic = column("kinetic_energy").unwrap_or(&zeros);
-        let potential = column("potential_energy").unwrap_or(&zeros);
+        // what the system holds or has taken, summed over its energy columns
+        let mut system = vec![0.0; rows];
+        let mut largest_system = vec![0.0f64; rows];
+        for energy in energies.iter().filter_map(|name| column(name)) {
+            for i in 0..rows {
+                system[i] += energy[i];
+                largest_system[i] = larger(largest_system[i], energy[i].abs());
+            }
+        }
         let flux = |p: &[f64]| (1..rows).map(|i| 0.5 * (p[i].abs() + p[i - 1].abs()) * (time[i] - time[i - 1])).sum::<f64>();
-        let stored = (0..rows).map(|i| larger(larger(larger(work[i].abs(), tendon[i]), kinetic[i]), potential[i].abs())).fold(0.0, larger);
+        let stored = (0..rows).map(|i| larger(larger(work[i].abs(), tendon[i]), largest_system[i])).fold(0.0, larger);
         // energies below 1e-9 F0max·Lo are round-off
         let scale = stored.max(flux(power)).max(column("mass_power").map_or(0.0, flux)).max(1e-9 * self.max_isometric_force * self.optimal_length);
         if !scale.is_finite() {
             return None;
         }
         let (worst, at) = (0..rows)
-            .map(|i| ((work[i] - (tendon[i] - tendon[0]) - kinetic[i] - potential[i]).abs(), time[i]))
+            .map(|i| ((work[i] - (tendon[i] - tendon[0]) - system[i]).abs(), time[i]))
             .fold((0.0, 0.0), |best, x| if x.0 > best.0 { x } else { best });
         let relative = worst / scale;
         if relative <= 0.05 {

@@ -12,7 +12,7 @@
 //! States: [θ, ω]. With `release_angle` the load leaves when θ first reaches it, with the
 //! load point's velocity, and flies ballistically; the segment goes on without it.
 
-use super::{Finished, Start, System};
+use super::{Drive, Finished, Start, System};
 use crate::error::Result;
 use crate::muscles::{Muscle, MuscleSample, Path};
 use crate::output::{ColumnInfo, Summary};
@@ -229,17 +229,17 @@ impl System for Hinge {
     }
 
     #[inline]
-    fn path(&self, y: &[f64]) -> Path {
+    fn drive(&self, _t: f64, y: &[f64]) -> Drive {
         let g = self.spec.geometry(y[0]);
-        Path { length: g.length, lengthening_speed: -g.moment_arm * y[1] }
+        Drive::Path(Path { length: g.length, lengthening_speed: -g.moment_arm * y[1] })
     }
 
     #[inline]
-    fn derivatives(&self, y: &[f64], _path: Path, tendon_force: f64, dy: &mut [f64]) {
+    fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
         let (angle, omega) = (y[0], y[1]);
         let r = self.spec.geometry(angle).moment_arm;
         dy[0] = omega;
-        dy[1] = (r * tendon_force - self.gravity_moment() * angle.cos()) / self.inertia();
+        dy[1] = (r * sample.tendon_force - self.gravity_moment() * angle.cos()) / self.inertia();
     }
 
     /// At rest at the initial angle (the fiber in static equilibrium with the path at rest), then free.
@@ -257,7 +257,7 @@ impl System for Hinge {
     }
 
     #[inline]
-    fn record(&self, t: f64, y: &[f64], _path: Path, sample: &MuscleSample, out: &mut [f64]) {
+    fn record(&self, t: f64, y: &[f64], sample: &MuscleSample, out: &mut [f64]) {
         let (angle, omega) = (y[0], y[1]);
         let r = self.spec.geometry(angle).moment_arm;
         let torque = r * sample.tendon_force;
@@ -279,7 +279,7 @@ impl System for Hinge {
     }
 
     #[inline]
-    fn event(&self, y: &[f64]) -> Option<f64> {
+    fn event(&self, _t: f64, y: &[f64], _sample: &MuscleSample) -> Option<f64> {
         match (self.spec.release_angle, self.release) {
             (Some(angle), None) => Some(y[0] - angle),
             _ => None,
@@ -287,7 +287,7 @@ impl System for Hinge {
     }
 
     /// Let the load go with the load point's velocity.
-    fn apply_event(&mut self, t: f64, y: &mut [f64], muscle_work: f64) {
+    fn apply_event<M: Muscle>(&mut self, t: f64, y: &mut [f64], _muscle: &M, _sample: &MuscleSample, muscle_work: f64) {
         let (position, velocity) = self.load_motion(t, y[0], y[1]);
         self.release = Some(Release { time: t, angle: y[0], position, velocity, muscle_work });
     }

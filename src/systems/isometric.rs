@@ -1,8 +1,8 @@
 //! Isometric: both ends of the musculotendon fixed, l_MT constant [m]. No states.
 
-use super::{Start, System};
+use super::{Drive, Start, System};
 use crate::error::Result;
-use crate::muscles::{Muscle, Path};
+use crate::muscles::{Muscle, MuscleSample, Path};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Isometric {
@@ -20,12 +20,12 @@ impl System for Isometric {
     }
 
     #[inline]
-    fn path(&self, _y: &[f64]) -> Path {
-        Path { length: self.length, lengthening_speed: 0.0 }
+    fn drive(&self, _t: f64, _y: &[f64]) -> Drive {
+        Drive::Path(Path { length: self.length, lengthening_speed: 0.0 })
     }
 
     #[inline]
-    fn derivatives(&self, _y: &[f64], _path: Path, _tendon_force: f64, _dy: &mut [f64]) {}
+    fn derivatives(&self, _y: &[f64], _sample: &MuscleSample, _dy: &mut [f64]) {}
 
     fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], _y: &mut [f64]) -> Result<Start> {
         let initialization = muscle.start_at(self.length, y_muscle)?;

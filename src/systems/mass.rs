@@ -4,7 +4,7 @@
 //! States: [l_MT, dl_MT/dt]; d²l_MT/dt² = g − F_T/m. The mass position is measured from the
 //! start, positive in the direction that shortens the musculotendon (up when suspended).
 
-use super::{Finished, Start, System};
+use super::{Drive, Finished, Start, System};
 use crate::error::Result;
 use crate::math::larger;
 use crate::muscles::{Muscle, MuscleSample, Path};
@@ -44,14 +44,14 @@ impl System for Mass {
     }
 
     #[inline]
-    fn path(&self, y: &[f64]) -> Path {
-        Path { length: y[0], lengthening_speed: y[1] }
+    fn drive(&self, _t: f64, y: &[f64]) -> Drive {
+        Drive::Path(Path { length: y[0], lengthening_speed: y[1] })
     }
 
     #[inline]
-    fn derivatives(&self, _y: &[f64], path: Path, tendon_force: f64, dy: &mut [f64]) {
-        dy[0] = path.lengthening_speed;
-        dy[1] = self.gravity - tendon_force / self.mass;
+    fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = self.gravity - sample.tendon_force / self.mass;
     }
 
     /// At rest at the initial length, the muscle started there.
@@ -67,8 +67,8 @@ impl System for Mass {
     }
 
     #[inline]
-    fn record(&self, _t: f64, _y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) {
-        let (mass, gravity, force) = (self.mass, self.gravity, sample.tendon_force);
+    fn record(&self, _t: f64, _y: &[f64], sample: &MuscleSample, out: &mut [f64]) {
+        let (mass, gravity, force, path) = (self.mass, self.gravity, sample.tendon_force, sample.path);
         let velocity = -path.lengthening_speed;
         let rise = self.initial_length - path.length;
         out[0] = rise;

@@ -25,6 +25,27 @@ use crate::muscles::{Muscle, MuscleSample, Path};
 use crate::output::{ColumnInfo, Initialization, Summary, Warning};
 use crate::scenario::{Architecture, System as SystemSpec};
 
+/// How a system drives the musculotendon path at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Drive {
+    /// The path's length and lengthening speed are the system's.
+    Path(Path),
+    /// An ideal force clamp: the tendon force is held at `force` [N] on a path now `length` [m]
+    /// long; the muscle says how fast the path must move for that ([`Muscle::clamp_speed`]).
+    ForceClamp { length: f64, force: f64 },
+}
+
+impl Drive {
+    /// The path length [m].
+    #[inline]
+    pub fn length(&self) -> f64 {
+        match *self {
+            Drive::Path(p) => p.length,
+            Drive::ForceClamp { length, .. } => length,
+        }
+    }
+}
+
 /// How a system started: the path length at t = 0 and how the muscle was started there.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Start {
@@ -52,11 +73,12 @@ pub trait System: Clone {
     /// How many states the system owns.
     fn state_count(&self) -> usize;
 
-    /// The musculotendon path at the system's states `y`.
-    fn path(&self, y: &[f64]) -> Path;
+    /// How the system drives the path at time `t` [s] and its states `y`.
+    fn drive(&self, t: f64, y: &[f64]) -> Drive;
 
-    /// Derivatives of the system's states under the tendon force [N].
-    fn derivatives(&self, y: &[f64], path: Path, tendon_force: f64, dy: &mut [f64]);
+    /// Derivatives of the system's states, from the sample (its tendon force [N], and the path
+    /// it was taken on).
+    fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]);
 
     /// Set the system's states `y` and the muscle's `y_muscle` at t = 0, the system at rest.
     fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], y: &mut [f64]) -> Result<Start>;
@@ -67,17 +89,31 @@ pub trait System: Clone {
     }
 
     /// The values of [`System::columns`] at time `t` and states `y` with a muscle sample, in order.
-    fn record(&self, _t: f64, _y: &[f64], _path: Path, _sample: &MuscleSample, _out: &mut [f64]) {}
+    fn record(&self, _t: f64, _y: &[f64], _sample: &MuscleSample, _out: &mut [f64]) {}
 
-    /// A switch of the system (a load let go) pending at states `y`: a function that crosses
-    /// from negative to ≥ 0 where it happens. `None` when none is pending.
-    fn event(&self, _y: &[f64]) -> Option<f64> {
+    /// Times in (0, t_end) where the system's drive jumps (a prescribed path's corners): no
+    /// step spans them.
+    fn breakpoints(&self, _t_end: f64) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// A switch of the system (a load let go, a lever released) pending at (t, y) with the
+    /// muscle's sample there: a function that crosses from negative to ≥ 0 where it happens.
+    /// `None` when none is pending.
+    fn event(&self, _t: f64, _y: &[f64], _sample: &MuscleSample) -> Option<f64> {
         None
     }
 
-    /// Make the switch at time `t` and states `y` (which it may change); `muscle_work` [J] is
-    /// the muscle's work so far.
-    fn apply_event(&mut self, _t: f64, _y: &mut [f64], _muscle_work: f64) {}
+    /// Make the switch at time `t` and states `y` (which it may change), with the muscle and
+    /// its sample there; `muscle_work` [J] is the muscle's work so far.
+    fn apply_event<M: Muscle>(&mut self, _t: f64, _y: &mut [f64], _muscle: &M, _sample: &MuscleSample, _muscle_work: f64) {}
+
+    /// The columns whose sum is the energy the system holds or has taken (relative to the
+    /// start), for the energy balance muscle work = Δ tendon energy + that sum; `None` when
+    /// the system does not close the balance (an ideal lever that takes work in jumps).
+    fn energy_columns(&self) -> Option<&'static [&'static str]> {
+        Some(&["kinetic_energy", "potential_energy"])
+    }
 
     /// Whether the states have left the system's range (a joint limit): the run stops there.
     fn at_limit(&self, _y: &[f64]) -> bool {
@@ -102,13 +138,15 @@ macro_rules! register_systems {
 
         impl System for AnySystem {
             #[inline] fn state_count(&self) -> usize { match self { $(AnySystem::$variant(s) => s.state_count()),* } }
-            #[inline] fn path(&self, y: &[f64]) -> Path { match self { $(AnySystem::$variant(s) => s.path(y)),* } }
-            #[inline] fn derivatives(&self, y: &[f64], path: Path, tendon_force: f64, dy: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.derivatives(y, path, tendon_force, dy)),* } }
+            #[inline(always)] fn drive(&self, t: f64, y: &[f64]) -> Drive { match self { $(AnySystem::$variant(s) => s.drive(t, y)),* } }
+            #[inline(always)] fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.derivatives(y, sample, dy)),* } }
             fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], y: &mut [f64]) -> Result<Start> { match self { $(AnySystem::$variant(s) => s.start(muscle, y_muscle, y)),* } }
             #[inline] fn columns(&self) -> &'static [ColumnInfo] { match self { $(AnySystem::$variant(s) => s.columns()),* } }
-            #[inline] fn record(&self, t: f64, y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.record(t, y, path, sample, out)),* } }
-            #[inline] fn event(&self, y: &[f64]) -> Option<f64> { match self { $(AnySystem::$variant(s) => s.event(y)),* } }
-            fn apply_event(&mut self, t: f64, y: &mut [f64], muscle_work: f64) { match self { $(AnySystem::$variant(s) => s.apply_event(t, y, muscle_work)),* } }
+            #[inline] fn record(&self, t: f64, y: &[f64], sample: &MuscleSample, out: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.record(t, y, sample, out)),* } }
+            fn breakpoints(&self, t_end: f64) -> Vec<f64> { match self { $(AnySystem::$variant(s) => s.breakpoints(t_end)),* } }
+            #[inline] fn event(&self, t: f64, y: &[f64], sample: &MuscleSample) -> Option<f64> { match self { $(AnySystem::$variant(s) => s.event(t, y, sample)),* } }
+            fn apply_event<M: Muscle>(&mut self, t: f64, y: &mut [f64], muscle: &M, sample: &MuscleSample, muscle_work: f64) { match self { $(AnySystem::$variant(s) => s.apply_event(t, y, muscle, sample, muscle_work)),* } }
+            fn energy_columns(&self) -> Option<&'static [&'static str]> { match self { $(AnySystem::$variant(s) => s.energy_columns()),* } }
             #[inline] fn at_limit(&self, y: &[f64]) -> bool { match self { $(AnySystem::$variant(s) => s.at_limit(y)),* } }
             #[inline] fn peaks(&self) -> &'static [&'static str] { match self { $(AnySystem::$variant(s) => s.peaks()),* } }
             fn summarize(&self, run: &Finished, summary: &mut Summary) { match self { $(AnySystem::$variant(s) => s.summarize(run, summary)),* } }

@@ -3,9 +3,9 @@
 //! fiber length, the muscle's). The dynamics are the point mass's ([`Mass`]).
 
 use super::mass::Mass;
-use super::{Finished, Start, System};
+use super::{Drive, Finished, Start, System};
 use crate::error::{Error, Result};
-use crate::muscles::{BeyondActiveRange, Muscle, MuscleSample, Path};
+use crate::muscles::{BeyondActiveRange, Muscle, MuscleSample};
 use crate::muscles::millard::musculotendon::EquilibriumStatus;
 use crate::output::{ColumnInfo, Initialization, Summary, Warning, WarningCode};
 use crate::schema::{format_number, round_to_digits};
@@ -66,13 +66,13 @@ impl System for Suspended {
     }
 
     #[inline]
-    fn path(&self, y: &[f64]) -> Path {
-        self.load.path(y)
+    fn drive(&self, t: f64, y: &[f64]) -> Drive {
+        self.load.drive(t, y)
     }
 
     #[inline]
-    fn derivatives(&self, y: &[f64], path: Path, tendon_force: f64, dy: &mut [f64]) {
-        self.load.derivatives(y, path, tendon_force, dy)
+    fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
+        self.load.derivatives(y, sample, dy)
     }
 
     fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], y: &mut [f64]) -> Result<Start> {
@@ -120,8 +120,8 @@ impl System for Suspended {
     }
 
     #[inline]
-    fn record(&self, t: f64, y: &[f64], path: Path, sample: &MuscleSample, out: &mut [f64]) {
-        self.load.record(t, y, path, sample, out)
+    fn record(&self, t: f64, y: &[f64], sample: &MuscleSample, out: &mut [f64]) {
+        self.load.record(t, y, sample, out)
     }
 
     fn peaks(&self) -> &'static [&'static str] {

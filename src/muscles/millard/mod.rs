@@ -160,7 +160,20 @@ impl Muscle for MillardMuscle {
             residual: out.residual,
             iterations: out.iterations,
             clamped: out.clamped,
+            path,
         }
+    }
+
+    fn clamp_speed(&mut self, t: f64, y: &[f64], length: f64, force: f64) -> f64 {
+        if self.muscle.is_rigid() {
+            return self.muscle.rigid_speed_at_force(y[0], length, force, &mut self.warm);
+        }
+        // the tendon's length holds its force: the path moves as the fiber does along it
+        -self.sample(t, y, Path { length, lengthening_speed: 0.0 }).muscle_velocity_along_tendon
+    }
+
+    fn tendon_length_at(&self, force: f64) -> f64 {
+        self.muscle.tendon_length_at_force(force)
     }
 
     #[inline]

@@ -268,6 +268,47 @@ impl Millard {
         self.params.max_isometric_force * self.params.optimal_fiber_length * curve.integral(norm)
     }
 
+    /// With a rigid tendon: the path's lengthening speed [m/s] at which the tendon force is
+    /// `force` [N] at activation `activation` on a path `l_mt` [m] long, from
+    /// (a·fL·fV(ṽ) + fPE + β·ṽ)·cos φ = F/F0 solved for ṽ as the damped or undamped model does.
+    pub fn rigid_speed_at_force(&self, activation: f64, l_mt: f64, force: f64, warm: &mut AffineWarmStart) -> f64 {
+        let p = &self.params;
+        let a = self.activation.clamp(activation);
+        let fiber = self.rigid_fiber(l_mt, 0.0);
+        let ft = force / p.max_isometric_force;
+        let norm_v = if self.damped() {
+            self.solve_damped_velocity(a * fiber.fl, fiber.fpe, ft, p.fiber_damping, fiber.cos_phi, warm).0
+        } else {
+            let afl = larger(1e-12, a * fiber.fl);
+            self.curves.force_velocity_inverse.value((ft / fiber.cos_phi - fiber.fpe) / afl)
+        };
+        // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model
+        norm_v * self.velocity_scale / larger(1e-9, fiber.cos_phi)
+    }
+
+    /// The tendon length [m] at which the tendon carries `force` [N] (the slack length for a
+    /// rigid tendon or no force): the tendon curve inverted by bisection.
+    pub fn tendon_length_at_force(&self, force: f64) -> f64 {
+        let p = &self.params;
+        let target = force / p.max_isometric_force;
+        if self.is_rigid() || !(target > 0.0) {
+            return p.tendon_slack_length;
+        }
+        let curve = &self.curves.tendon_force_length;
+        let (mut low, mut high) = (1.0, 1.0 + p.tendon_strain_at_one_norm_force);
+        while curve.value(high) < target && high < 1e3 {
+            (low, high) = (high, 1.0 + 2.0 * (high - 1.0));
+        }
+        for _ in 0..200 {
+            let middle = 0.5 * (low + high);
+            if middle <= low || middle >= high {
+                break;
+            }
+            if curve.value(middle) < target { low = middle } else { high = middle }
+        }
+        0.5 * (low + high) * p.tendon_slack_length
+    }
+
     /// Evaluate the muscle at activation state `activation`, fiber length `fiber_length`
     /// (ignored for a rigid tendon), musculotendon length `l_mt` and its lengthening speed
     /// `v_mt` [m/s]. `warm` carries the damped velocity solve from one evaluation to the next.
