@@ -13,8 +13,39 @@ const METHOD = {
   dopri45: (i) => `adaptive Dormand–Prince 5(4), tolerance ${fmt(i.tolerance)}`,
 };
 
-/** The load's step: none (both ends fixed), a mass, or a mass that gravity pulls on. */
+const DEG = 180 / Math.PI;
+const pair = (p) => `(${fmt(p[0])}, ${fmt(p[1])})`;
+
+/**
+ * The joint's steps: the muscle's path and moment arm from the geometry, the segment's
+ * equation of motion with its inertia and gravity torque filled in, and a throw's release.
+ */
+function jointSteps(sys) {
+  const inertia = sys.segment_inertia + sys.segment_mass * sys.segment_com ** 2 + sys.load_mass * sys.load_distance ** 2;
+  const gravityMoment = sys.gravity * (sys.segment_mass * sys.segment_com + sys.load_mass * sys.load_distance);
+  const steps = [
+    h('li', {}, 'Joint geometry: the muscle runs straight from its origin ', eq(`O = ${pair(sys.origin)} m`), ' (fixed) to its insertion ',
+      eq(`P = ${pair(sys.insertion)} m`), ' on the segment, turned by the joint angle θ: ',
+      eq('L_MT = |O − R(θ)·P|'), ' and the moment arm ', eq('r = −dL_MT/dθ = (O − R·P)·(R·P)⊥ / L_MT'),
+      ', so the musculotendon shortens at ', eq('−dL_MT/dt = r·ω'), '.'),
+    h('li', {}, 'Segment: ', eq('I·dω/dt = r·F_T − τ_g'), ' with ',
+      eq(`I = I_com + m_s·c² + m_L·d² = ${fmt(sys.segment_inertia)} + ${fmt(sys.segment_mass)}·${fmt(sys.segment_com)}² + ${fmt(sys.load_mass)}·${fmt(sys.load_distance)}² = ${fmt(inertia)} kg·m²`),
+      ' and ', eq(`τ_g = g·(m_s·c + m_L·d)·cos θ = ${fmt(gravityMoment)} N·m · cos θ`),
+      ', starting from ', eq(`θ(0) = ${fmt(sys.initial_angle * DEG)}°, ω(0) = ${fmt(sys.initial_angular_velocity)} rad/s`), '.'),
+  ];
+  if (sys.release_angle != null) {
+    steps.push(h('li', {}, 'Release: when θ first reaches ', eq(`θ_r = ${fmt(sys.release_angle * DEG)}°`),
+      ' the load leaves with its point\'s velocity (ω·d, across the segment) and flies freely, ',
+      eq('x = x_r + v_x·τ, y = y_r + v_y·τ − g·τ²/2'), '; the segment goes on without it (I loses m_L·d², τ_g loses g·m_L·d·cos θ).'));
+  }
+  steps.push(h('li', {}, 'Integrate ', eq('dθ/dt = ω'), ' and ', eq('dω/dt'), ' together with the muscle\'s states (the step below); the run stops if θ leaves ',
+    eq(`[${fmt(sys.angle_limits[0] * DEG)}°, ${fmt(sys.angle_limits[1] * DEG)}°]`), ' (the joint\'s limits).'));
+  return steps;
+}
+
+/** The load's step: none (both ends fixed), a mass, a mass that gravity pulls on, or a segment on a joint. */
 function loadStep(sys) {
+  if (sys.type === 'hinge') return jointSteps(sys);
   if (sys.mass == null) return h('li', {}, 'Load: both ends are fixed, so the musculotendon length stays ', eq('L_MT = Lo + L_ts'), '.');
   const gravity = sys.gravity != null;
   return h('li', {}, 'Mass: the tendon pulls the mass (positive = shortening the musculotendon)',
@@ -28,14 +59,22 @@ function loadStep(sys) {
 export function renderAlgorithm(container, s, stiffness) {
   clear(container);
   const steps = STEPS[s.model.type];
-  if (steps) steps(container, s, stiffness, { massStep: loadStep(s.system), dtText: METHOD[s.integrator.method]?.(s.integrator) ?? s.integrator.method });
+  const joint = s.system.type === 'hinge';
+  if (steps) {
+    steps(container, s, stiffness, {
+      massStep: loadStep(s.system),
+      dtText: METHOD[s.integrator.method]?.(s.integrator) ?? s.integrator.method,
+      loadPower: joint ? eq('P_joint = r·F_T·ω') : eq('P_mass = F_T · v_m'),
+      start: joint ? 'the joint at rest at θ(0), ' : '',
+    });
+  }
 }
 
 const STEPS = {
-  course(container, s, stiffness, { massStep, dtText }) {
+  course(container, s, stiffness, { massStep, dtText, loadPower, start }) {
     const m = s.model;
     container.append(h('ol', { class: 'hs-steps' },
-      h('li', {}, 'Start at rest: ', eq(`L(0) = Lo = ${fmt(m.optimal_length)} m`), ', the tendon at its slack length (no force), ', eq('t = 0'), '.'),
+      h('li', {}, `Start at rest: ${start}`, eq(`L(0) = Lo = ${fmt(m.optimal_length)} m`), ', the tendon at ', eq('L_MT(0) − Lo'), ' (no force when that is its slack length), ', eq('t = 0'), '.'),
       h('li', {}, 'Activation: ', eq(`α(t) = 1 − exp(−t/τ)   (τ = ${fmt(m.tau)} s)`), '.'),
       h('li', {}, 'Tendon force from its stretch: ', eq('ΔL_T = (L_MT − L_MT(0)) − (L − Lo)'), ', ',
         eq(`F_T = K_SE · max(ΔL_T, 0)   (K_SE = ${fmt(stiffness)} N/m)`), '.'),
@@ -48,16 +87,16 @@ const STEPS = {
         '; a force above F_iso makes v negative (lengthening).'),
       massStep,
       h('li', {}, 'Integrate the muscle length: ', eq('L(t+Δt) = L − v·Δt'), ', ', eq('t ← t + Δt'), ` (${dtText}).`),
-      h('li', {}, 'Record ', eq('P_M = F_M · v'), ', ', eq('P_mass = F_T · v_m'), ', ', eq('W = Σ P_M·Δt'),
+      h('li', {}, 'Record ', eq('P_M = F_M · v'), ', ', loadPower, ', ', eq('W = Σ P_M·Δt'),
         `; repeat from step 2 until t = ${fmt(s.t_end)} s`,
         s.stop_norm_muscle_length != null ? ` or L ≤ ${fmt(s.stop_norm_muscle_length)} Lo` : '', '.'),
     ));
     if (m.force_state) container.append(h('p', { class: 'hs-note', text: 'force_state is on: the tendon force is integrated instead, dF_T/dt = K_SE·(dL_MT/dt + v).' }));
   },
-  millard(container, s, stiffness, { massStep, dtText }) {
+  millard(container, s, stiffness, { massStep, dtText, start }) {
     const m = s.model;
     container.append(h('ol', { class: 'hs-steps' },
-      h('li', {}, 'Start in static equilibrium at ', eq(`a(0) = ${fmt(m.initial_activation)}`), ' (the fiber length is solved so that tendon force balances fiber force).'),
+      h('li', {}, `Start in static equilibrium${start ? ` with ${start.replace(/, $/, '')}` : ''} at `, eq(`a(0) = ${fmt(m.initial_activation)}`), ' (the fiber length is solved so that tendon force balances fiber force).'),
       h('li', {}, 'Activation dynamics (OpenSim): ', eq('da/dt = (u − a)/τ(u, a)'), ' with ',
         eq(`τ = τ_act·(0.5 + 1.5a) = ${fmt(m.tau_act)} s·(…)`), ' when rising, ', eq(`τ_deact/(0.5 + 1.5a), τ_deact = ${fmt(m.tau_deact)} s`), ' when falling.'),
       h('li', {}, 'Tendon force from the tendon curve: ', eq('F_T = F0max · fT(L_T/L_ts)'), ', ',

@@ -47,7 +47,139 @@ export function composeAnswer(runs) {
   if (!valid.length) {
     return [...notes, 'No conclusion can be drawn from the runs on screen: none of them is a valid case. Change the settings named above.'];
   }
+  if (valid[0].isJoint) return [...notes, ...jointAnswer(valid, notes.length > 0)];
   return [...notes, ...answerFrom(valid, notes.length > 0)];
+}
+
+// ---- the joint -------------------------------------------------------------------------------
+
+const DEG = 180 / Math.PI;
+const A = (rad) => `${fmt(rad * DEG, 3)}°`;
+const CM = (m) => `${fmt(m * 100, 3)} cm`;
+const NM = (x) => `${fmt(x)} N·m`;
+const RADS = (x) => `${fmt(x)} rad/s`;
+/** The insertion distance: the setting the cases compare moment arms by. */
+const arm = (r) => r.scenario.system.insertion[0];
+/** "case A (insertion 4 cm from the joint, moment arm up to 3.97 cm)" */
+const caseArm = (r) => `case ${r.letter} (insertion ${CM(arm(r))} from the joint, moment arm up to ${CM(r.derived.peakMomentArm)})`;
+/** Two numbers differ by more than rounding. */
+const differ = (a, b) => Math.abs(a - b) > 1e-6 * Math.max(Math.abs(a), Math.abs(b), 1e-12);
+
+/** What one case's joint did: its torque, how far and how fast it turned, and how it stopped. */
+function jointMotion(r, withTendon) {
+  const s = r.summary;
+  const sys = r.scenario.system;
+  const start = sys.initial_angle;
+  const stop = s.stop_reason === 'time_limit' ? `by t = ${S(s.stop_time)}` : `when it stopped at t = ${S(s.stop_time)} (${s.stop_reason_text})`;
+  const who = `case ${r.letter} (moment arm ${CM(r.derived.initialMomentArm)} at the start, up to ${CM(r.derived.peakMomentArm)}${withTendon ? `; ${K(r)}` : ''})`;
+  let text = `In ${who} the muscle's torque peaks at ${NM(r.derived.peakMuscleTorque)}`;
+  if (s.final_joint_angle < start - 1 / DEG) {
+    return `${text}, yet it cannot hold the segment and its load (${fmt(sys.load_mass)} kg at ${fmt(sys.load_distance)} m) up: the joint falls from ${A(start)} to ${A(s.final_joint_angle)} ${stop}.`;
+  }
+  text += `; the joint turns from ${A(start)} to ${A(s.final_joint_angle)} ${stop}, at up to ${RADS(s.peak_joint_angular_velocity)}`;
+  return text + (s.time_to_90_degrees != null ? `, and takes ${S(s.time_to_90_degrees)} for its first 90°.` : ', and does not turn through 90°.');
+}
+
+/** Power at the joint against the muscle's own, for every case: a ratio above 1 is the tendon's recoil. */
+function jointPowers(runs) {
+  const rated = runs.filter((r) => r.summary.peak_muscle_power > 0).map((r) => ({ r, ratio: r.summary.peak_joint_power / r.summary.peak_muscle_power }));
+  if (!rated.length) return [];
+  const each = (x) => `${rated.length > 1 ? `in case ${x.r.letter} ` : ''}up to ${W(x.r.summary.peak_joint_power)}, ${X(x.ratio)} the muscle's peak of ${W(x.r.summary.peak_muscle_power)}`;
+  const stored = rated.map((x) => `${J(x.r.derived.peakTendonEnergy)}${rated.length > 1 ? ` in ${x.r.letter}` : ''}`).join(', ');
+  const out = [];
+  const more = rated.filter((x) => x.ratio > 1);
+  const less = rated.filter((x) => x.ratio <= 1);
+  if (more.length) {
+    out.push(`The joint (muscle torque × ω) receives more power than the muscle makes at any instant: ${more.map(each).join('; ')}. The tendon, stretched while the force built up (it stores up to ${stored}), recoils while the joint speeds up and adds its power to the muscle's.`);
+  }
+  if (less.length) {
+    out.push(`${more.length ? 'But in' : 'In'} ${less.map((x) => `case ${x.r.letter}`).join(' and ')} the joint receives no more than the muscle's peak power (${less.map(each).join('; ')}): there the tendon does not amplify power.`);
+  }
+  return out;
+}
+
+/** Small against large moment arm: more torque, and whether the joint is faster or slower for it. */
+function compareArms(small, big) {
+  const a = small.summary;
+  const b = big.summary;
+  const out = [];
+  const more = big.derived.peakMuscleTorque > small.derived.peakMuscleTorque;
+  // the farther insertion is the larger moment arm only if its moment arm does peak higher
+  const larger = big.derived.peakMomentArm > small.derived.peakMomentArm;
+  const which = larger
+    ? `The larger moment arm, ${caseArm(big)} against ${caseArm(small)},`
+    : `The insertion farther from the joint, ${caseArm(big)} against ${caseArm(small)}, though its moment arm peaks lower,`;
+  out.push(more
+    ? `${which} turns the muscle's force into more torque: ${NM(big.derived.peakMuscleTorque)} at its peak against ${NM(small.derived.peakMuscleTorque)}.`
+    : `${which} does not give more torque here (${NM(big.derived.peakMuscleTorque)} at its peak against ${NM(small.derived.peakMuscleTorque)}): its muscle pulls with less force.`);
+  const fibres = b.norm_peak_muscle_velocity > a.norm_peak_muscle_velocity
+    ? ` (here its fibres peak at ${fmt(b.norm_peak_muscle_velocity)} Lo/s against ${fmt(a.norm_peak_muscle_velocity)} Lo/s)`
+    : '';
+  const cost = `Every radian the joint turns takes r metres of muscle shortening (dL_MT/dθ = −r), so with a larger moment arm the same joint speed needs a faster-shortening muscle${fibres}, and the force–velocity curve lets a fast-shortening muscle pull less hard.`;
+  if (b.peak_joint_angular_velocity < a.peak_joint_angular_velocity) {
+    out.push(`But the joint is slower: it peaks at ${RADS(b.peak_joint_angular_velocity)} against ${RADS(a.peak_joint_angular_velocity)}. ${cost}`);
+  } else {
+    out.push(`And here the joint is faster too (${RADS(b.peak_joint_angular_velocity)} at its peak against ${RADS(a.peak_joint_angular_velocity)}): with this segment and load the extra torque matters more than the muscle's speed. A larger moment arm still costs speed: ${cost.charAt(0).toLowerCase()}${cost.slice(1)} Change the load mass (Load) to see how the balance shifts.`);
+  }
+  const turned = `By the end, case ${big.letter} has turned to ${A(b.final_joint_angle)} and case ${small.letter} to ${A(a.final_joint_angle)}`;
+  if (a.time_to_90_degrees != null && b.time_to_90_degrees != null) {
+    out.push(`${turned}; the first 90° take ${S(b.time_to_90_degrees)} against ${S(a.time_to_90_degrees)}.`);
+  } else {
+    const reached = [big, small].filter((r) => r.summary.time_to_90_degrees != null);
+    out.push(`${turned}${reached.length ? `; only case ${reached[0].letter} turns through 90° (in ${S(reached[0].summary.time_to_90_degrees)})` : ''}.`);
+  }
+  return out;
+}
+
+/** Same moment arm, other tendons: what the compliance does to the joint. */
+function compareTendons(soft, stiff) {
+  const a = soft.summary;
+  const b = stiff.summary;
+  return [`With the more compliant tendon (case ${soft.letter}, ${K(soft)}) the tendon stores up to ${J(soft.derived.peakTendonEnergy)} and the joint peaks at ${RADS(a.peak_joint_angular_velocity)} and ${W(a.peak_joint_power)}; with the stiffer one (case ${stiff.letter}, ${K(stiff)}) it stores ${J(stiff.derived.peakTendonEnergy)} and the joint peaks at ${RADS(b.peak_joint_angular_velocity)} and ${W(b.peak_joint_power)}.`];
+}
+
+/** A throw: when, how fast and how far the load flew, and what share of the muscle's work it took. */
+function throwText(r) {
+  const s = r.summary;
+  const sys = r.scenario.system;
+  if (sys.release_angle == null) return null;
+  if (s.release_time == null) return `Case ${r.letter} never reaches its release angle of ${A(sys.release_angle)}, so it does not throw the load.`;
+  const share = s.muscle_work_at_release > 0 ? ` (${fmt((100 * s.load_kinetic_energy_at_release) / s.muscle_work_at_release, 3)} % of it)` : '';
+  const range = Number.isFinite(s.release_range) ? `; it comes back to the joint's height ${fmt(s.release_range)} m from the joint` : '';
+  return `Case ${r.letter} lets the ${fmt(sys.load_mass)} kg load go at t = ${S(s.release_time)} and θ = ${A(s.release_angle)}, at ${fmt(s.release_speed)} m/s, ${A(s.release_velocity_angle)} above the horizontal${range}. The muscle did ${J(s.muscle_work_at_release)} of work until then and the load leaves with ${J(s.load_kinetic_energy_at_release)}${share}.`;
+}
+
+/** The answer for a joint, from valid runs only. */
+function jointAnswer(runs, someLeftOut) {
+  const byArm = [...runs].sort((a, b) => arm(a) - arm(b));
+  const tendons = runs.some((r) => differ(r.stiffness, runs[0].stiffness));
+  const out = byArm.map((r) => jointMotion(r, tendons));
+  const small = byArm[0];
+  const big = byArm[byArm.length - 1];
+  const arms = byArm.length > 1 && differ(arm(small), arm(big));
+  if (arms) out.push(...compareArms(small, big));
+  if (!arms && tendons) {
+    const byK = [...runs].sort((a, b) => a.stiffness - b.stiffness);
+    out.push(...compareTendons(byK[0], byK[byK.length - 1]));
+  }
+  out.push(...jointPowers(byArm));
+  out.push(...byArm.map(throwText).filter(Boolean));
+  const thrown = byArm.filter((r) => r.summary.release_time != null && Number.isFinite(r.summary.release_range));
+  if (thrown.length > 1) {
+    const sorted = [...thrown].sort((a, b) => a.summary.release_range - b.summary.release_range);
+    const near = sorted[0];
+    const far = sorted[sorted.length - 1];
+    if (differ(near.summary.release_range, far.summary.release_range)) {
+      const cause = arms && far === big ? ' The insertion farther from the joint throws farther.' : arms && far === small ? ' The insertion nearer the joint throws farther.' : '';
+      out.push(`Case ${far.letter} throws farthest: ${fmt(far.summary.release_range)} m against ${fmt(near.summary.release_range)} m for case ${near.letter}, with a release speed of ${fmt(far.summary.release_speed)} m/s against ${fmt(near.summary.release_speed)} m/s.${cause}`);
+    }
+  }
+  if (byArm.length < 2) {
+    out.push(someLeftOut ? 'No other valid case is on screen to compare with.' : 'Add a second case with another insertion distance (Compare) to see what the moment arm does.');
+  } else if (!arms) {
+    out.push('The cases on screen have the same moment arm: give one another insertion distance (Compare) to see what the moment arm does.');
+  }
+  return out;
 }
 
 /** The answer from valid runs only; `someLeftOut` changes the advice when one run remains. */

@@ -1,10 +1,11 @@
-// The compared cases: one row per case with its colour and its own stiffness control (the
-// one the case's model has, see params.js), Add case, Remove, Pin and Clear pins.
+// The compared cases: one row per case with its colour, its own stiffness control (the one
+// the case's model has, see params.js) and, on a joint, its insertion distance (the moment
+// arm); Add case, Remove, Pin and Clear pins.
 
 import { h, clear } from './dom.js';
 import { fmt } from './format.js';
 import { clone } from './scenario.js';
-import { MAX_CASES, CASE_LETTERS, withStiffness } from './state.js';
+import { MAX_CASES, CASE_LETTERS, ARM_FACTORS, withStiffness, withInsertion, isHinge } from './state.js';
 import { createSlider } from './controls.js';
 import { CASE_COLORS } from './charts.js';
 
@@ -23,7 +24,7 @@ export class CaseRows {
     parent.append(this.box, h('div', { class: 'hs-btn-row' }, this.addButton, this.pinButton, this.unpinButton));
   }
 
-  /** Rebuild the rows when the cases, their stiffness controls or a tendon's rigidity change. */
+  /** Rebuild the rows when the cases, their controls or a tendon's rigidity change. */
   rebuild() {
     const { app } = this;
     const cases = app.state.cases;
@@ -31,10 +32,11 @@ export class CaseRows {
       const def = app.params.caseParam(s);
       return def && Number.isFinite(app.runs[i].stiffness) ? def : null; // a rigid tendon has no stiffness to set
     });
-    const key = defs.map((d) => d?.id ?? 'rigid').join('|');
+    const extras = cases.map((s) => app.params.caseExtrasOf(s));
+    const key = defs.map((d, i) => [d?.id ?? 'rigid', ...extras[i].map((e) => e.id)].join('+')).join('|');
     if (key === this.layout) return;
     this.layout = key;
-    for (const row of this.rows) app.errorControls.delete(row.ctl);
+    for (const row of this.rows) for (const { ctl } of row.controls) app.errorControls.delete(ctl);
     clear(this.box);
     this.rows = cases.map((s, i) => {
       const letter = CASE_LETTERS[i];
@@ -43,15 +45,17 @@ export class CaseRows {
         : null;
       const head = h('div', { class: 'hs-case-head' },
         h('span', { class: 'hs-swatch', style: { background: CASE_COLORS[i] } }), h('strong', { text: `Case ${letter}` }), remove);
-      let ctl = null;
-      if (defs[i]) {
-        const def = { ...defs[i], context: `case ${letter}` };
-        ctl = createSlider(def, (v) => app.request({ control: ctl, caseIndex: i, apply: (all) => { def.set(all[i], v); return all; } }),
+      const control = (base) => {
+        const def = { ...base, context: `case ${letter}` };
+        const ctl = createSlider(def, (v) => app.request({ control: ctl, caseIndex: i, apply: (all) => { def.set(all[i], v); return all; } }),
           this.sidebar.textHandlers(() => ctl, def, i));
-      }
+        return { ctl, def };
+      };
+      const controls = [defs[i], ...extras[i]].filter(Boolean).map(control);
+      const rigid = defs[i] ? null : h('p', { class: 'hs-note', text: 'Rigid tendon: no stiffness to set.' });
       this.box.append(h('div', { class: 'hs-case', dataset: { case: letter }, style: { borderLeftColor: CASE_COLORS[i] } },
-        head, ctl ? ctl.el : h('p', { class: 'hs-note', text: 'Rigid tendon: no stiffness to set.' })));
-      return { ctl, def: defs[i] };
+        head, rigid, controls.map((c) => c.ctl.el)));
+      return { controls };
     });
     this.addButton.disabled = cases.length >= MAX_CASES;
     app.share.setCaseCount(cases.length);
@@ -61,10 +65,12 @@ export class CaseRows {
     const { app } = this;
     this.rebuild();
     app.state.cases.forEach((s, i) => {
-      const { ctl, def } = this.rows[i];
-      if (!ctl || app.errorControls.has(ctl)) return;
-      ctl.set(def.get(s), { keepNumber });
-      ctl.setExtra(def.showsStiffness ? `≈ ${fmt(app.runs[i].stiffness)} N/m at F0max (slope of the core's tendon curve)` : '');
+      for (const { ctl, def } of this.rows[i].controls) {
+        if (app.errorControls.has(ctl)) continue;
+        ctl.set(def.get(s), { keepNumber });
+        if (def.showsStiffness) ctl.setExtra(`≈ ${fmt(app.runs[i].stiffness)} N/m at F0max (slope of the core's tendon curve)`);
+        else if (def.id === 'insertion') ctl.setExtra(`moment arm ${fmt(app.runs[i].derived.initialMomentArm * 100)} cm at the start, up to ${fmt(app.runs[i].derived.peakMomentArm * 100)} cm`);
+      }
     });
     this.pinButton.disabled = false;
     this.unpinButton.disabled = !app.pinRuns.length;
@@ -79,7 +85,11 @@ export class CaseRows {
       apply: (cases) => {
         const s = clone(cases[cases.length - 1]);
         s.name = s.name.replace(/case [A-D]$/, `case ${CASE_LETTERS[cases.length]}`);
-        return [...cases, withStiffness(app.core, app.schema, s, EXTRA_STIFFNESS[cases.length - 2] ?? EXTRA_STIFFNESS[0])];
+        // a joint's added case takes another moment arm, any other load another stiffness
+        const next = isHinge(s)
+          ? withInsertion(app.core, s, cases[0].system.insertion[0] * ARM_FACTORS[cases.length])
+          : withStiffness(app.core, app.schema, s, EXTRA_STIFFNESS[cases.length - 2] ?? EXTRA_STIFFNESS[0]);
+        return [...cases, next];
       },
     });
   }

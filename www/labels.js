@@ -9,9 +9,12 @@ export const LABELS = {
     'course-suspended': 'Course model — suspended mass',
     'millard-isometric': 'Millard 2013 — isometric',
     'millard-suspended': 'Millard 2013 — suspended mass',
+    'elbow-flexion': 'Millard 2013 — elbow flexion (joint)',
+    'course-elbow': 'Course model — elbow flexion (joint)',
+    throw: 'Millard 2013 — throwing a 0.2 kg ball (joint)',
   },
   model: { course: 'Course Hill model', millard: 'Millard 2013 (OpenSim)' },
-  system: { isometric: 'Isometric (both ends fixed)', mass: 'Horizontal mass', suspended: 'Suspended mass' },
+  system: { isometric: 'Isometric (both ends fixed)', mass: 'Horizontal mass', suspended: 'Suspended mass', hinge: 'Joint (link segment)' },
   integrator: { euler: 'Forward Euler (the course)', rk4: 'Runge–Kutta 4', dopri45: 'Dormand–Prince 5(4), adaptive' },
   excitation: { step: 'Step', ramp: 'Ramp', pulse_train: 'Pulse train' },
 };

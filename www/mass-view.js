@@ -2,6 +2,8 @@
 // element as a striated (sarcomere-like) block, the tendon as a spring with a fixed number
 // of coils (so stretch spreads them) — and the load: a hanging mass, a mass on a track
 // pulled sideways, or a second wall. Drawing allocates nothing per frame except readout text.
+// CanvasView is what it shares with the joint's view (hinge-view.js): the canvas, its size, the
+// scale bar.
 
 import { fade, INK } from './charts.js';
 import { fmt } from './format.js';
@@ -25,9 +27,15 @@ export function locate(times, t) {
   return [lo, (t - times[lo]) / (times[hi] - times[lo])];
 }
 
-const lerp = (c, i, f) => (f > 0 ? c[i] + (c[i + 1] - c[i]) * f : c[i]);
+/** Column `c` at row `i` plus fraction `f` towards the next row (from locate). */
+export const lerp = (c, i, f) => (f > 0 ? c[i] + (c[i + 1] - c[i]) * f : c[i]);
 
-export class MassView {
+/**
+ * A view drawn on the animation canvas, at the canvas's CSS size and the device's pixel ratio.
+ * The mass view and the joint's view (hinge-view.js) share one canvas: only the active one
+ * sizes it and draws. Subclasses give draw(t) and setRuns(runs).
+ */
+export class CanvasView {
   constructor(canvas, readout) {
     this.canvas = canvas;
     this.readout = readout;
@@ -36,11 +44,19 @@ export class MassView {
     this.cssWidth = 0;
     this.cssHeight = 0;
     this.lastT = 0;
+    this.active = true;
     this.observer = new ResizeObserver(() => this.resize());
     this.observer.observe(canvas);
   }
 
+  /** Draw (true) or leave the shared canvas alone (false); a view made active fits the canvas again. */
+  setActive(active) {
+    this.active = active;
+    if (active) this.resize();
+  }
+
   resize() {
+    if (!this.active) return;
     const w = Math.floor(this.canvas.clientWidth);
     const h = Math.floor(this.canvas.clientHeight);
     if (!w || !h) return;
@@ -53,6 +69,26 @@ export class MassView {
     this.draw(this.lastT);
   }
 
+  /** A scale bar of a round length, 40–120 px long, ending at (`right`, `y`) (the bottom right); `scale` in px per m. */
+  drawScaleBar(scale, right = this.cssWidth - 12, y = this.cssHeight - 10) {
+    const { ctx } = this;
+    let len = 0.01;
+    for (const l of [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5]) if (l * scale <= 120) len = l;
+    const px = len * scale;
+    const x = right - px;
+    ctx.strokeStyle = INK; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(x, y); ctx.lineTo(right, y); ctx.moveTo(x, y - 4); ctx.lineTo(x, y + 1); ctx.moveTo(right, y - 4); ctx.lineTo(right, y + 1); ctx.stroke();
+    ctx.fillStyle = INK; ctx.font = '11px system-ui, sans-serif'; ctx.textAlign = 'right';
+    ctx.fillText(len >= 1 ? `${len} m` : `${Math.round(len * 100)} cm`, x - 6, y + 3);
+    ctx.textAlign = 'left';
+  }
+
+  destroy() {
+    this.observer.disconnect();
+  }
+}
+
+export class MassView extends CanvasView {
   /** `runs`: [{letter, color, scenario, columns, summary, stiffnessText, hasMass}] (pins excluded). */
   setRuns(runs) {
     this.runs = runs;
@@ -70,7 +106,7 @@ export class MassView {
   draw(t) {
     this.lastT = t;
     const { ctx, cssWidth: W, cssHeight: H } = this;
-    if (!W) return;
+    if (!W || !this.active) return;
     ctx.clearRect(0, 0, W, H);
     ctx.fillStyle = '#ffffff';
     ctx.fillRect(0, 0, W, H);
@@ -215,24 +251,5 @@ export class MassView {
     ctx.fillStyle = run.color;
     ctx.font = 'bold 12px system-ui, sans-serif';
     ctx.fillText(`${run.letter} · ${run.stiffnessText}`, x, y);
-  }
-
-  drawScaleBar(scale) {
-    const { ctx, cssWidth: W, cssHeight: H } = this;
-    // a round length that is 40–120 px long
-    let len = 0.01;
-    for (const l of [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5]) if (l * scale <= 120) len = l;
-    const px = len * scale;
-    const x = W - px - 12;
-    const y = H - 10;
-    ctx.strokeStyle = INK; ctx.lineWidth = 2;
-    ctx.beginPath(); ctx.moveTo(x, y); ctx.lineTo(x + px, y); ctx.moveTo(x, y - 4); ctx.lineTo(x, y + 1); ctx.moveTo(x + px, y - 4); ctx.lineTo(x + px, y + 1); ctx.stroke();
-    ctx.fillStyle = INK; ctx.font = '11px system-ui, sans-serif'; ctx.textAlign = 'right';
-    ctx.fillText(len >= 1 ? `${len} m` : `${Math.round(len * 100)} cm`, x - 6, y + 3);
-    ctx.textAlign = 'left';
-  }
-
-  destroy() {
-    this.observer.disconnect();
   }
 }

@@ -34,6 +34,7 @@ const SHARED = [
 
   // load
   { id: 'mass', group: 'Load', label: 'Mass', sym: 'm', unit: 'kg', min: 0.1, max: 100, log: true, fields: ['system.mass'] },
+  { id: 'load_mass', group: 'Load', label: 'Load mass (on the segment)', sym: 'm_L', unit: 'kg', min: 0, max: 5, fields: ['system.load_mass'] },
   { id: 'gravity', group: 'Load', label: 'Gravity', sym: 'g', unit: 'm/s²', min: 0, max: 25, fields: ['system.gravity'] },
 
   // muscle
@@ -62,6 +63,16 @@ const PER_CASE = [
 ];
 
 /**
+ * Per-case settings besides the stiffness, shown in each case's row so the cases can compare
+ * them: the joint's insertion distance — the insertion's x in the segment frame
+ * (system.insertion[0], a "pair" field), which sets the moment arm.
+ */
+const CASE_EXTRAS = [
+  { id: 'insertion', label: 'Insertion distance (moment arm)', sym: 'P_x', unit: 'm', min: 0.01, max: 0.1, fields: ['system.insertion'],
+    get: (s) => s.system.insertion[0], set: (s, v) => { s.system.insertion = [v, s.system.insertion[1]]; } },
+];
+
+/**
  * The definitions bound to the core's schema. Each gets field(s) (the dotted path it edits in
  * scenario `s`, or null), applies(s), get(s) and set(s, v) (SI units).
  */
@@ -80,13 +91,17 @@ export function bindParams(schema) {
   };
   const shared = SHARED.map((p) => bind(p, 'shared'));
   const perCase = PER_CASE.map((p) => bind(p, 'case'));
-  const byId = Object.fromEntries([...shared, ...perCase].map((d) => [d.id, d]));
+  const caseExtras = CASE_EXTRAS.map((p) => bind(p, 'case'));
+  const byId = Object.fromEntries([...shared, ...perCase, ...caseExtras].map((d) => [d.id, d]));
   return {
     shared,
     perCase,
+    caseExtras,
     byId,
     /** The per-case (stiffness) control of scenario `s`, or undefined. */
     caseParam: (s) => perCase.find((d) => d.applies(s)),
+    /** The other per-case controls of scenario `s` (the joint's insertion distance). */
+    caseExtrasOf: (s) => caseExtras.filter((d) => d.applies(s)),
     /** Switch the excitation to another pattern (the core's defaults), keeping its onset and level. */
     setExcitationType(s, type) {
       const onset = byId.exc_onset.get(s);

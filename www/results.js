@@ -19,7 +19,24 @@ const METRICS = [
   { key: 'power_amplification', label: 'Power amplification (peak mass ÷ peak muscle power)', unit: '×', mass: true, get: (r) => amplification(r.summary) },
   { key: 'peak_mass_velocity', label: 'Peak mass velocity', unit: 'm/s', mass: true },
   { key: 'peak_tendon_energy', label: 'Peak tendon elastic energy', unit: 'J', get: (r) => r.derived.peakTendonEnergy },
+  // a joint's (joint: true), and a throw's (release: true)
+  { key: 'initial_moment_arm', label: 'Moment arm at the start, r₀', unit: 'm', joint: true, get: (r) => r.derived.initialMomentArm },
+  { key: 'peak_moment_arm', label: 'Largest moment arm', unit: 'm', joint: true, get: (r) => r.derived.peakMomentArm },
+  { key: 'peak_muscle_torque', label: 'Peak muscle torque', unit: 'N·m', joint: true, get: (r) => r.derived.peakMuscleTorque },
+  { key: 'final_joint_angle', label: 'Final joint angle', unit: 'rad', joint: true, degrees: true },
+  { key: 'time_to_90_degrees', label: 'Time to 90° of flexion', unit: 's', joint: true, none: 'not reached' },
+  { key: 'peak_joint_angular_velocity', label: 'Peak joint angular velocity', unit: 'rad/s', joint: true },
+  { key: 'peak_joint_power', label: 'Peak joint power (muscle torque × ω)', unit: 'W', joint: true },
+  { key: 'release_time', label: 'Release time', unit: 's', release: true, none: 'not released' },
+  { key: 'release_angle', label: 'Release angle θ', unit: 'rad', release: true, degrees: true },
+  { key: 'release_speed', label: 'Release speed', unit: 'm/s', release: true },
+  { key: 'release_velocity_angle', label: 'Release velocity above horizontal', unit: 'rad', release: true, degrees: true },
+  { key: 'release_range', label: 'Range (back to the joint\'s height)', unit: 'm', release: true },
+  { key: 'muscle_work_at_release', label: 'Muscle work until release', unit: 'J', release: true },
+  { key: 'load_kinetic_energy_at_release', label: 'Load kinetic energy at release', unit: 'J', release: true },
 ];
+
+const DEG = 180 / Math.PI;
 
 /** The figure of `metric` for `run`, or null when it is not meaningful. */
 function figure(run, metric) {
@@ -31,15 +48,22 @@ export function renderResults(container, runs) {
   clear(container);
   if (!runs.length) return;
   const anyMass = runs.some((r) => r.summary.peak_mass_power != null);
+  const anyJoint = runs.some((r) => r.isJoint);
+  const anyRelease = runs.some((r) => r.scenario.system.release_angle != null);
+  const shownMetric = (m) => (!m.mass || anyMass) && (!m.joint || anyJoint) && (!m.release || anyRelease);
   const head = h('tr', {}, h('th', { attrs: { scope: 'col' }, text: 'Quantity' }),
     runs.map((r) => h('th', { attrs: { scope: 'col' }, class: r.ghost ? 'hs-ghost' : '' },
       h('span', { class: 'hs-swatch', style: { background: r.color, opacity: r.ghost ? '0.45' : '1' } }), r.label)));
-  const rows = METRICS.filter((m) => !m.mass || anyMass).map((m) => h('tr', {},
+  const rows = METRICS.filter(shownMetric).map((m) => h('tr', {},
     h('th', { attrs: { scope: 'row' } }, m.label, m.unit ? h('span', { class: 'hs-unit', text: ` [${m.unit}]` }) : null),
     runs.map((r) => {
       const v = figure(r, m);
-      const title = !m.input && isUnstable(r.summary) ? NOT_SHOWN : null;
-      return h('td', { dataset: { metric: m.key, case: r.key, value: v == null ? '' : String(v) }, text: fmt(v), attrs: { title } });
+      const unstable = !m.input && isUnstable(r.summary);
+      const title = unstable ? NOT_SHOWN : null;
+      // an angle also in degrees; a figure the run has none of says why (a joint short of 90°, a load not let go)
+      const text = v == null && m.none && !unstable ? m.none : fmt(v);
+      return h('td', { dataset: { metric: m.key, case: r.key, value: v == null ? '' : String(v) }, attrs: { title } },
+        text, m.degrees && v != null ? h('span', { class: 'hs-deg', text: ` (${fmt(v * DEG)}°)` }) : null);
     })));
   const stop = h('tr', {}, h('th', { attrs: { scope: 'row' }, text: 'Stop reason' }),
     runs.map((r) => h('td', { class: 'hs-stop', dataset: { metric: 'stop_reason', case: r.key, value: r.summary.stop_reason },

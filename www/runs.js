@@ -1,6 +1,7 @@
 // A run record: one case's result from the core, with what the page derives from it once —
 // its tendon stiffness in N/m and how to name it, the muscle's architecture (for normalizing),
-// and the tendon energy and power peaks the answer quotes.
+// and the tendon energy and power peaks (and for a joint, the torque peak and the moment arm
+// at the start) the answer quotes.
 
 import { fmt } from './format.js';
 import { CASE_LETTERS } from './state.js';
@@ -50,11 +51,17 @@ export function makeRun(core, params, result, i, ghost) {
     architecture: core.architecture(s),
     /** the load has a mass iff the core writes its position */
     hasMass: Boolean(c.mass_position),
+    /** a segment on a pin joint (the core writes its angle) */
+    isJoint: Boolean(c.joint_angle),
     derived: {
       peakTendonEnergy: columnMax(c.tendon_energy),
       finalTendonEnergy: c.tendon_energy[c.tendon_energy.length - 1],
       peakTendonPower: columnMax(c.tendon_power),
       shortening: c.muscle_length[0] - result.summary.min_muscle_length,
+      // a joint's: the muscle's peak torque and the moment arm at the start
+      peakMuscleTorque: c.muscle_torque ? columnMax(c.muscle_torque) : null,
+      initialMomentArm: c.moment_arm ? c.moment_arm[0] : null,
+      peakMomentArm: c.moment_arm ? columnMax(c.moment_arm) : null,
     },
   };
 }

@@ -5,7 +5,7 @@
 
 import { h, foldGroup } from './dom.js';
 import { fmt } from './format.js';
-import { presetCases, withModel, withSystem, withIntegrator, loadPreset, presetLabel } from './state.js';
+import { presetCases, withModel, withSystem, withIntegrator, loadPreset, presetLabel, jointStart, isHinge } from './state.js';
 import { allowedRange, badTextMessage } from './messages.js';
 import { optionsOf, labelOf } from './labels.js';
 import { createSlider, createSelect, createCheckbox } from './controls.js';
@@ -107,6 +107,16 @@ export class Sidebar {
   switchSystem(type) {
     const { app } = this;
     const s0 = app.state.cases[0];
+    if (type === 'hinge' && !isHinge(s0)) {
+      // the joint's geometry is made for its muscle: start from the model's joint preset
+      let start = null;
+      app.request({
+        control: this.systemSelect, resetsControls: true,
+        apply: () => { start = jointStart(app.core, app.schema, s0.model.type); return start.cases; },
+        after: () => { app.state.preset = start.name; this.forgetMasses(); },
+      });
+      return;
+    }
     if (s0.system.mass != null) this.massBySystem[s0.system.type] = s0.system.mass;
     const remembered = this.massBySystem[type];
     const preset = loadPreset(app.schema, type, s0.model.type);
@@ -146,7 +156,7 @@ export class Sidebar {
       this.gravityCheck.set(g > 0);
       this.sliders.find((x) => x.def.id === 'gravity')?.ctl.setDisabled(!(g > 0));
     }
-    this.isometricNote.hidden = params.byId.mass.applies(s0);
+    this.isometricNote.hidden = ['mass', 'load_mass'].some((id) => params.byId[id].applies(s0));
     const excitation = schema.has(s0, 'model.excitation.type');
     this.courseActivationNote.hidden = excitation;
     this.excSelect.setVisible(excitation);

@@ -16,6 +16,22 @@ export const DEFAULT_STIFFNESS = [500, 10000];
 export const MAX_CASES = 4;
 export const CASE_LETTERS = ['A', 'B', 'C', 'D'];
 export const HASH_LIMIT = 8192;
+/**
+ * A joint preset's cases compare moment arms: each case's insertion distance as a multiple of
+ * the preset's (the page's choice), all with the preset's tendon. Added cases C and D take the
+ * last two factors, relative to case A.
+ */
+export const ARM_FACTORS = [1, 1.5, 0.75, 1.25];
+
+/** Whether `s` is the link segment on a pin joint (the `hinge` system). */
+export const isHinge = (s) => s.system.type === 'hinge';
+
+/** `s` with its insertion distance (system.insertion[0]) set to `x` [m], validated by the core. */
+export function withInsertion(core, s, x) {
+  const next = clone(s);
+  next.system.insertion = [x, s.system.insertion[1]];
+  return core.validateScenario(next);
+}
 
 /**
  * `s` with tendon stiffness `k` [N/m], converted by the core into the model's own parameter
@@ -34,13 +50,38 @@ export function withStiffness(core, schema, s, k) {
   }
 }
 
-/** The cases of a preset: the preset scenario with the default stiffnesses. */
+/**
+ * The cases of a preset: the preset scenario with the default stiffnesses; for a joint, with
+ * the preset's tendon and two moment arms (ARM_FACTORS).
+ */
 export function presetCases(core, schema, preset, stiffness = DEFAULT_STIFFNESS) {
+  const base = core.presetScenario(preset);
+  if (isHinge(base)) return armCases(core, base, `${preset} case`);
   return stiffness.map((k, i) => {
     const s = core.presetScenario(preset);
     s.name = `${preset} case ${CASE_LETTERS[i]}`;
     return withStiffness(core, schema, s, k);
   });
+}
+
+/** Cases A and B of a joint scenario `base`: its insertion distance × ARM_FACTORS[0] and [1]. */
+export function armCases(core, base, name) {
+  return ARM_FACTORS.slice(0, DEFAULT_STIFFNESS.length).map((f, i) => {
+    const s = withInsertion(core, base, base.system.insertion[0] * f);
+    s.name = `${name} ${CASE_LETTERS[i]}`;
+    return s;
+  });
+}
+
+/**
+ * The cases a model starts with on a joint: its joint preset's ({ name, cases }), or the core's
+ * default joint scenario for the model (name ''). A Hill muscle needs a geometry made for it
+ * (the assignment's 20 N muscle cannot hold a forearm), so a switch to the joint starts here.
+ */
+export function jointStart(core, schema, modelType) {
+  const preset = schema.presetsWhere((s) => isHinge(s) && s.model.type === modelType)[0];
+  if (preset) return { name: preset.name, cases: presetCases(core, schema, preset.name) };
+  return { name: '', cases: armCases(core, core.validateScenario(schema.defaults(modelType, 'hinge')), `${modelType} joint case`) };
 }
 
 export function defaultState(core, schema, preset = DEFAULT_PRESET) {
@@ -50,8 +91,12 @@ export function defaultState(core, schema, preset = DEFAULT_PRESET) {
 // what a new load keeps of the old one
 const KEPT_BY_LOAD = ['mass', 'gravity'];
 
-/** A system of `type` with the core's defaults, keeping the mass and gravity of `previous`; `mass` overrides the mass. */
+/**
+ * A system of `type` with the core's defaults, keeping the mass and gravity of `previous`
+ * (all of it when it is of the same type); `mass` overrides the mass.
+ */
 function systemOf(schema, type, previous, mass) {
+  if (previous.type === type && mass == null) return clone(previous);
   const next = schema.variant('system', type);
   for (const key of KEPT_BY_LOAD) if (key in next && previous[key] != null) next[key] = previous[key];
   if (mass != null && 'mass' in next) next.mass = mass;

@@ -7,6 +7,7 @@ import { fmt } from './format.js';
 import { Chart, alignRuns, DASH, fade, INK } from './charts.js';
 import { TIME_CHARTS, ASSIGNMENT_CHARTS } from './chart-specs.js';
 import { MassView } from './mass-view.js';
+import { HingeView } from './hinge-view.js';
 import { Playback } from './playback.js';
 import { Timeline } from './timeline.js';
 import { drawOperatingPoints, drawStiffnessMarkers } from './overlays.js';
@@ -15,7 +16,14 @@ import { composeAnswer } from './answer.js';
 import { renderAlgorithm } from './algorithm.js';
 import { download } from './export.js';
 import { Sweep } from './sweep.js';
+import { isHinge } from './state.js';
 import { forceLength, forceVelocity, fvColumn, fvNote, hasCurves } from './curves.js';
+
+// the question the answer answers: the assignment's, or for a joint the moment arm's
+const QUESTION = {
+  default: 'How does the series elasticity help the muscle generate power?',
+  hinge: 'What do the moment arm and the tendon do to the joint?',
+};
 
 const SWEEP_SERIES = [
   { label: 'peak muscle power [W]', stroke: INK, dash: DASH.solid },
@@ -39,6 +47,9 @@ export class Views {
     this.playback.onScrub = () => timeline.clearHover();
     stage.append(this.canvas, this.playback.el, this.readout);
     this.massView = new MassView(this.canvas, this.readout);
+    this.hingeView = new HingeView(this.canvas, this.readout);
+    this.hingeView.active = false;
+    this.anim = this.massView; // the one drawing: the joint's view for a joint, the mass view for any other load
 
     this.resultsBox = h('div', { class: 'hs-results-table' });
     section(main, 'Results', 'hs-results').append(this.resultsBox);
@@ -54,12 +65,13 @@ export class Views {
     });
 
     this.answerBox = h('div', { class: 'hs-answer' });
-    section(main, 'How does the series elasticity help the muscle generate power?', 'hs-question').append(
+    section(main, QUESTION.default, 'hs-question').append(
       h('p', { class: 'hs-note', text: 'Written from the runs on screen; it changes as you move the sliders.' }), this.answerBox);
+    this.questionTitle = main.querySelector('.hs-question .hs-h2');
 
     this.curveCharts = [];
     if (!app.compact) this.buildFullPage(main);
-    timeline.attach({ playback: this.playback, massView: this.massView, timeCharts: this.timeCharts, curveCharts: this.curveCharts });
+    timeline.attach({ playback: this.playback, massView: { draw: (t) => this.anim.draw(t) }, timeCharts: this.timeCharts, curveCharts: this.curveCharts });
     for (const chart of this.charts()) {
       chart.pngButton.addEventListener('click', () => chart.toPNG().then((blob) => download(blob, `hillsim-${chart.spec.id}.png`)));
     }
@@ -113,8 +125,8 @@ export class Views {
     renderResults(this.resultsBox, [...runs, ...pins]);
     this.answerBox.replaceChildren(...composeAnswer(runs).map((p) => h('p', { text: p })));
     if (this.algorithmBox) renderAlgorithm(this.algorithmBox, s0, runs[0].stiffness);
-    this.massView.setRuns(runs);
-    this.canvas.classList.toggle('hs-anim-tall', this.massView.vertical);
+    this.showAnimation(runs);
+    this.questionTitle.textContent = QUESTION[s0.system.type] ?? QUESTION.default;
     this.playback.setDuration(Math.max(...runs.map((r) => r.summary.stop_time)));
     // uPlot applies new data and scales before the next frame: place the cursor then
     this.timeline.requestDraw();
@@ -122,6 +134,27 @@ export class Views {
       if (sweep) this.sweep.start(s0, this.app.params.caseParam(s0));
       else this.sweepChart.redraw();
     }
+  }
+
+  /** The joint's view for a joint, the mass view for any other load; the canvas is sized for the one in use. */
+  showAnimation(runs) {
+    const joint = isHinge(runs[0].scenario);
+    const next = joint ? this.hingeView : this.massView;
+    const switched = next !== this.anim;
+    if (switched) {
+      this.anim.setActive(false);
+      this.anim = next;
+    }
+    next.setRuns(runs);
+    this.canvas.classList.toggle('hs-anim-tall', !joint && this.massView.vertical);
+    this.canvas.classList.toggle('hs-anim-joint', joint);
+    this.canvas.classList.toggle('hs-anim-flight', joint && this.hingeView.hasFlight);
+    this.canvas.setAttribute('aria-label', joint
+      ? 'Animation of the joint, drawn to scale: the segment, the muscle from its origin to its insertion, and the load'
+      : 'Animation of the musculotendon and its load, drawn to scale');
+    // after the class change, so the view measures the canvas's new height (a resize of the
+    // view in use is the ResizeObserver's)
+    if (switched) next.setActive(true);
   }
 
   updateTimeCharts(all) {
@@ -138,11 +171,14 @@ export class Views {
             stroke: run.ghost ? fade(run.color, 0.4) : run.color,
             width: run.ghost ? 1.25 : 2,
             dash: q.dash,
+            scale: q.scale,
           });
           data.push(align.column(ri, values));
         }
       });
-      chart.update(series, data, series.map((s) => s.label).join('|'));
+      // a chart of quantities these runs do not have (the joint's, for a mass) is left out
+      chart.card.hidden = !series.length;
+      if (series.length) chart.update(series, data, series.map((s) => s.label).join('|'));
     }
   }
 
@@ -191,5 +227,6 @@ export class Views {
     this.playback.destroy();
     for (const c of this.charts()) c.destroy();
     this.massView.destroy();
+    this.hingeView.destroy();
   }
 }
