@@ -63,7 +63,7 @@ pub enum Model {
 }
 
 /// What the musculotendon is attached to.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum System {
     /// Both ends fixed. `musculotendon_length` [m]; null = optimal length + tendon slack length.
@@ -75,6 +75,10 @@ pub enum System {
     Suspended { mass: f64, gravity: f64 },
     /// The link segment: a pin joint turned by the muscle (see `systems::hinge`).
     Hinge(crate::systems::hinge::HingeSpec),
+    /// The musculotendon length prescribed in time (see `systems::path`).
+    Path { length: crate::systems::path::LengthProgram },
+    /// An ideal isotonic lever (see `systems::isotonic`).
+    Isotonic(crate::systems::isotonic::IsotonicSpec),
 }
 
 /// The time integrator.
@@ -548,9 +552,11 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
             mass: reader.number("mass", 2.0, "kg", mass_range)?,
             gravity: reader.number("gravity", 9.81, "m/s²", Range::closed(0.0, 100.0))?,
         },
-        _ => System::Hinge(crate::systems::hinge::HingeSpec::read(reader)?),
+        "hinge" => System::Hinge(crate::systems::hinge::HingeSpec::read(reader)?),
+        "path" => System::Path { length: crate::systems::path::LengthProgram::read(&mut reader.child("length", "an object with \"type\": \"sine\" or \"points\"")?)? },
+        _ => System::Isotonic(crate::systems::isotonic::IsotonicSpec::read(reader)?),
     };
-    if let System::Hinge(spec) = system {
+    if let System::Hinge(spec) = &system {
         // the path at the initial angle must suit the muscle, as a fixed length must
         let length = spec.geometry(spec.initial_angle).length;
         return check_path_length(reader, model, "initial_angle", length).map_err(|e| match e {
@@ -567,6 +573,8 @@ fn read_system(reader: &mut ObjectReader, model: &Model) -> Result<System> {
     let fixed_length = match system {
         System::Isometric { musculotendon_length: Some(l) } => Some(("musculotendon_length", l)),
         System::Mass { initial_musculotendon_length: Some(l), .. } => Some(("initial_musculotendon_length", l)),
+        System::Isotonic(crate::systems::isotonic::IsotonicSpec { musculotendon_length: Some(l), .. }) => Some(("musculotendon_length", l)),
+        System::Path { ref length } => Some(("length", length.at(0.0).length)),
         _ => None,
     };
     if let Some((key, l)) = fixed_length {
@@ -680,7 +688,7 @@ pub struct PresetInfo {
 
 /// Model, system, integrator and excitation tags, as the readers take them.
 pub const MODEL_TYPES: [&str; 2] = ["course", "millard"];
-pub const SYSTEM_TYPES: [&str; 4] = ["isometric", "mass", "suspended", "hinge"];
+pub const SYSTEM_TYPES: [&str; 6] = ["isometric", "mass", "suspended", "hinge", "path", "isotonic"];
 pub const INTEGRATOR_METHODS: [&str; 3] = ["euler", "rk4", "dopri45"];
 pub const EXCITATION_TYPES: [&str; 3] = ["step", "ramp", "pulse_train"];
 

@@ -223,6 +223,25 @@ impl<'a> ObjectReader<'a> {
         }
     }
 
+    /// A list of at least one `[a, b]` pair of finite numbers, at most `max` of them (required).
+    pub fn points(&mut self, key: &'static str, max: usize) -> Result<Vec<[f64; 2]>> {
+        self.note(key, "points", || Value::Null, "", None, &[]);
+        let Some(value) = self.get(key) else {
+            return Err(Error::MissingField { field: self.field_path(key), expected: "a list of [t, value] pairs".into() });
+        };
+        let Some(items) = value.as_array().filter(|items| !items.is_empty() && items.len() <= max) else {
+            return Err(self.invalid(key, value, "", format!("must be a list of 1 to {max} [t, value] pairs")));
+        };
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| match item.as_array().map(|p| (p.len(), p.first().and_then(Value::as_f64), p.get(1).and_then(Value::as_f64))) {
+                Some((2, Some(a), Some(b))) if a.is_finite() && b.is_finite() => Ok([a, b]),
+                _ => Err(Error::InvalidField { field: format!("{}.{i}", self.field_path(key)), value: show(item), unit: "", allowed: "must be a pair [t, value] of finite numbers".into() }),
+            })
+            .collect()
+    }
+
     /// A whole number in [min, max], or `default` when absent.
     pub fn integer(&mut self, key: &'static str, default: u64, min: u64, max: u64) -> Result<u64> {
         self.note(key, "integer", || Value::from(default), "", Some(Range::closed(min as f64, max as f64)), &[]);

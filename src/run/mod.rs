@@ -136,7 +136,7 @@ impl<M: Muscle, S: System> Simulation<M, S> {
         let (y_muscle, rest) = y.split_at_mut(system_index);
         let start = system.start(&muscle, y_muscle, &mut rest[..work_index - system_index])?;
         let optimal_length = muscle.architecture().optimal_length;
-        let sim = Simulation {
+        let mut sim = Simulation {
             muscle,
             system,
             system_index,
@@ -148,6 +148,10 @@ impl<M: Muscle, S: System> Simulation<M, S> {
             last_state: vec![0.0; work_index + 2],
             cache_samples: true,
         };
+        // a switch already due at the start happens at once (a load below the resting force)
+        if sim.event(0.0, &y).is_some_and(|value| value >= 0.0) {
+            sim.apply_event(0.0, &mut y);
+        }
         Ok((sim, y, start))
     }
 

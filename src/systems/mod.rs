@@ -10,14 +10,18 @@
 //! - [`mass`]: a point mass on the path, horizontal (the assignment's Part 2);
 //! - [`suspended`]: a mass hanging under gravity from static equilibrium (the lecture's
 //!   x1, x2, x3 system, with x1 the path length and x3 the fiber length);
-//! - [`hinge`]: the link segment, a muscle turning a pin joint, lifting and throwing a load.
+//! - [`hinge`]: the link segment, a muscle turning a pin joint, lifting and throwing a load;
+//! - [`path`]: the musculotendon length prescribed in time (work loops);
+//! - [`isotonic`]: an ideal isotonic lever, afterloaded or quick-released.
 //!
 //! Adding a system: its file here, implementing [`System`], and one line in [`AnySystem`]'s
 //! registration below (plus its schema reader's arm in `scenario.rs`).
 
 pub mod hinge;
 pub mod isometric;
+pub mod isotonic;
 pub mod mass;
+pub mod path;
 pub mod suspended;
 
 use crate::error::Result;
@@ -166,17 +170,21 @@ register_systems! {
     Mass(mass::Mass),
     Suspended(suspended::Suspended),
     Hinge(hinge::Hinge),
+    Path(path::PrescribedPath),
+    Isotonic(isotonic::Isotonic),
 }
 
 impl AnySystem {
     /// The system a scenario describes, for a muscle of this architecture.
     pub fn from_spec(spec: &SystemSpec, architecture: Architecture) -> AnySystem {
         let rest = architecture.optimal_length + architecture.tendon_slack_length;
-        match *spec {
+        match spec.clone() {
             SystemSpec::Isometric { musculotendon_length } => AnySystem::Isometric(isometric::Isometric { length: musculotendon_length.unwrap_or(rest) }),
             SystemSpec::Mass { mass, initial_musculotendon_length } => AnySystem::Mass(mass::Mass::horizontal(mass, initial_musculotendon_length.unwrap_or(rest))),
             SystemSpec::Suspended { mass, gravity } => AnySystem::Suspended(suspended::Suspended::new(mass, gravity, rest)),
             SystemSpec::Hinge(spec) => AnySystem::Hinge(hinge::Hinge::new(spec)),
+            SystemSpec::Path { length } => AnySystem::Path(path::PrescribedPath { length }),
+            SystemSpec::Isotonic(spec) => AnySystem::Isotonic(isotonic::Isotonic::new(spec, rest)),
         }
     }
 }
