@@ -65,7 +65,7 @@ export function renderAlgorithm(container, s, stiffness) {
       massStep: loadStep(s.system),
       dtText: METHOD[s.integrator.method]?.(s.integrator) ?? s.integrator.method,
       loadPower: joint ? eq('P_joint = r·F_T·ω') : eq('P_mass = F_T · v_m'),
-      start: joint ? 'the joint at rest at θ(0), ' : '',
+      start: joint ? 'the joint at rest at θ(0)' : '',
     });
   }
 }
@@ -74,7 +74,7 @@ const STEPS = {
   course(container, s, stiffness, { massStep, dtText, loadPower, start }) {
     const m = s.model;
     container.append(h('ol', { class: 'hs-steps' },
-      h('li', {}, `Start at rest: ${start}`, eq(`L(0) = Lo = ${fmt(m.optimal_length)} m`), ', the tendon at ', eq('L_MT(0) − Lo'), ' (no force when that is its slack length), ', eq('t = 0'), '.'),
+      h('li', {}, `Start at rest${start ? ` (${start})` : ''}: `, eq(`L(0) = Lo = ${fmt(m.optimal_length)} m`), ', the tendon at ', eq('L_MT(0) − Lo'), ' (no force when that is its slack length), ', eq('t = 0'), '.'),
       h('li', {}, 'Activation: ', eq(`α(t) = 1 − exp(−t/τ)   (τ = ${fmt(m.tau)} s)`), '.'),
       h('li', {}, 'Tendon force from its stretch: ', eq('ΔL_T = (L_MT − L_MT(0)) − (L − Lo)'), ', ',
         eq(`F_T = K_SE · max(ΔL_T, 0)   (K_SE = ${fmt(stiffness)} N/m)`), '.'),
@@ -96,7 +96,7 @@ const STEPS = {
   millard(container, s, stiffness, { massStep, dtText, start }) {
     const m = s.model;
     container.append(h('ol', { class: 'hs-steps' },
-      h('li', {}, `Start in static equilibrium${start ? ` with ${start.replace(/, $/, '')}` : ''} at `, eq(`a(0) = ${fmt(m.initial_activation)}`), ' (the fiber length is solved so that tendon force balances fiber force).'),
+      h('li', {}, 'Start in static equilibrium at ', eq(`a(0) = ${fmt(m.initial_activation)}`), `${start ? `, ${start}` : ''} (the fiber length is solved so that tendon force balances fiber force).`),
       h('li', {}, 'Activation dynamics (OpenSim): ', eq('da/dt = (u − a)/τ(u, a)'), ' with ',
         eq(`τ = τ_act·(0.5 + 1.5a) = ${fmt(m.tau_act)} s·(…)`), ' when rising, ', eq(`τ_deact/(0.5 + 1.5a), τ_deact = ${fmt(m.tau_deact)} s`), ' when falling.'),
       h('li', {}, 'Tendon force from the tendon curve: ', eq('F_T = F0max · fT(L_T/L_ts)'), ', ',

@@ -103,7 +103,8 @@ const cliRun = (source, sets = []) => JSON.parse(cli(['run', source, ...sets.fla
 const SUPER = { '⁻': '-', '⁰': 0, '¹': 1, '²': 2, '³': 3, '⁴': 4, '⁵': 5, '⁶': 6, '⁷': 7, '⁸': 8, '⁹': 9 };
 /** Parse a number as the page shows it ("−1.234", "2.5·10⁻⁴"). */
 function parseShown(text) {
-  const t = text.replace(/−/g, '-').trim();
+  // an angle's cell adds its degrees: "1.501 (85.98°)"
+  const t = text.replace(/−/g, '-').replace(/\s*\(.*\)$/, '').trim();
   const m = /^(-?[\d.]+)·10([⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+)$/.exec(t);
   if (m) return Number(m[1]) * 10 ** Number([...m[2]].map((c) => SUPER[c]).join(''));
   return Number(t);
@@ -262,7 +263,7 @@ async function main() {
         for (const exc of d.scenario.model.excitation ? schema.names('excitation') : [null]) {
           const s = { ...d.scenario, integrator: schema.variant('integrator', method) };
           if (exc) s.model = { ...s.model, excitation: schema.variant('excitation', exc) };
-          for (const def of [...params.shared, ...params.perCase]) {
+          for (const def of [...params.shared, ...params.perCase, ...params.caseExtras]) {
             if (!def.applies(s) || def.derived) continue;
             const field = schema.field(s, def.field(s));
             assert(field?.range, `${def.id}: no range for ${def.field(s)}`);
@@ -811,6 +812,178 @@ async function main() {
     await closePage(p);
   });
 
+  // ---- the joint (the link segment, system `hinge`) ------------------------------------------------
+
+  const JOINT = ['peak_muscle_force', 'peak_muscle_power', 'muscle_work', 'final_joint_angle', 'time_to_90_degrees', 'peak_joint_angular_velocity', 'peak_joint_power'];
+  const RELEASE = ['release_time', 'release_angle', 'release_speed', 'release_velocity_angle', 'release_range', 'muscle_work_at_release', 'load_kinetic_energy_at_release'];
+  const insertionBox = (letter) => `.hs-case[data-case=${letter}] [data-param=insertion] input.hs-number`;
+  const insertionSet = (x, y = 0) => `system.insertion=[${x},${y}]`;
+  /** How many pixels of the animation canvas are near each case colour (A blue, B vermilion). */
+  const animColours = (page) => page.$eval('canvas.hs-anim', (c) => {
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    const near = (k, [r, g, b]) => Math.abs(data[k] - r) + Math.abs(data[k + 1] - g) + Math.abs(data[k + 2] - b) < 60;
+    const out = { A: 0, B: 0 };
+    for (let k = 0; k < data.length; k += 4) {
+      if (near(k, [0, 114, 178])) out.A += 1;
+      if (near(k, [213, 94, 0])) out.B += 1;
+    }
+    return out;
+  });
+  /** Case A's joint angle in the readout [rad]. */
+  const readoutAngle = async (page, letter = 'A') => {
+    const m = new RegExp(`${letter}: θ [^(]*\\((−?[\\d.]+) rad\\)`).exec(await page.textContent('.hs-readout'));
+    return m ? Number(m[1].replace('−', '-')) : NaN;
+  };
+
+  await check('joint: the system and its presets are offered; System → Joint starts from the model\'s joint preset, cases A and B differ in moment arm; numbers equal the CLI', async () => {
+    const p = await openPage(INDEX);
+    const options = await p.$$eval('.hs-scenario select', (ss) => ss.map((s) => [...s.options].map((o) => `${o.value}=${o.textContent}`)));
+    for (const name of ['elbow-flexion', 'course-elbow', 'throw']) {
+      const o = options[0].find((x) => x.startsWith(`${name}=`));
+      assert(o && !o.endsWith(`=${name}`), `preset ${name} missing or unlabelled: ${options[0]}`);
+    }
+    assert(options[2].includes('hinge=Joint (link segment)'), `systems: ${options[2]}`);
+    assert(!(await p.isVisible('[data-chart=joint_angle]')) && !(await p.isVisible('[data-param=load_mass]')), 'joint controls or charts shown for the horizontal mass');
+    await choose(p, 'system', 'hinge');
+    assert((await inputValue(p, '.hs-scenario select >> nth=0')) === 'course-elbow', `preset ${await inputValue(p, '.hs-scenario select >> nth=0')}`);
+    const [a, b] = [await inputValue(p, insertionBox('A')), await inputValue(p, insertionBox('B'))];
+    const preset = cliRun('course-elbow').scenario.system;
+    assert(Number(a) === preset.insertion[0] && rel(Number(b), 1.5 * preset.insertion[0]) < 1e-9, `insertion A ${a}, B ${b} (preset ${preset.insertion[0]})`);
+    const r = await readResults(p);
+    expectMatches(r, 'A', cliRun('course-elbow').summary, JOINT);
+    expectMatches(r, 'B', cliRun('course-elbow', [insertionSet(b, preset.insertion[1])]).summary, JOINT);
+    assert(await p.isVisible('[data-param=load_mass]') && (await inputValue(p, '[data-param=load_mass] input.hs-number')) === String(preset.load_mass), 'no load mass slider with the preset\'s mass');
+    assert(!(await p.isVisible('[data-param=mass]')), 'the mass slider is shown for the joint');
+    await closePage(p);
+  });
+
+  await check('joint: elbow-flexion preset equals the CLI; the animation draws both cases; the joint charts show both; the answer and algorithm cover the joint', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'preset', 'elbow-flexion');
+    const r = await readResults(p);
+    const b = await inputValue(p, insertionBox('B'));
+    expectMatches(r, 'A', cliRun('elbow-flexion').summary, JOINT);
+    expectMatches(r, 'B', cliRun('elbow-flexion', [insertionSet(b)]).summary, JOINT);
+    assert(await p.$eval('canvas.hs-anim', (c) => c.classList.contains('hs-anim-joint')), 'the canvas is not the joint\'s');
+    const px = await animColours(p);
+    assert(px.A > 200 && px.B > 200, `animation pixels in the case colours: ${JSON.stringify(px)}`);
+    for (const id of ['joint_angle', 'torque', 'moment_arm']) {
+      assert(await p.isVisible(`[data-chart=${id}] canvas`), `${id} chart not drawn`);
+      const legend = await p.$$eval(`[data-chart=${id}] .u-legend .u-label`, (ls) => ls.map((l) => l.textContent));
+      assert(legend.some((l) => l.startsWith('A ·')) && legend.some((l) => l.startsWith('B ·')), `${id}: legend ${legend}`);
+    }
+    const text = await answerText(p);
+    for (const key of ['A:peak_joint_angular_velocity', 'B:peak_joint_angular_velocity', 'A:peak_muscle_torque', 'B:peak_muscle_torque']) {
+      assert(text.includes(r[key].text), `answer lacks ${key} = ${r[key].text}: ${text.slice(0, 300)}`);
+    }
+    assert(/moment arm/.test(text) && /more torque/.test(text), `answer: ${text.slice(0, 300)}`);
+    assert(/What do the moment arm and the tendon do to the joint\?/.test(await p.textContent('.hs-question')), 'question heading');
+    const algo = await p.textContent('.hs-algorithm');
+    for (const eq of ['L_MT = |O − R(θ)·P|', 'r = −dL_MT/dθ', 'I·dω/dt = r·F_T − τ_g', 'I = I_com + m_s·c² + m_L·d²', 'τ_g = g·(m_s·c + m_L·d)·cos θ']) {
+      assert(algo.includes(eq), `algorithm lacks ${eq}`);
+    }
+    // the playback's end: the readout's angle is the CLI's final angle
+    await p.mouse.move(1, 1);
+    await p.focus('.hs-scrub');
+    await p.keyboard.press('End');
+    await settle(p);
+    const want = cliRun('elbow-flexion').summary.final_joint_angle;
+    assert(rel(await readoutAngle(p), want) < 5e-4, `readout ${await p.textContent('.hs-readout')} vs CLI final_joint_angle ${want}`);
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('joint: moving case B\'s insertion slider re-runs only B (the numbers change and equal the CLI); the load mass slider re-runs both; a link restores it', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'preset', 'elbow-flexion');
+    const before = await readResults(p);
+    const anim0 = await p.$eval('canvas.hs-anim', (c) => c.toDataURL());
+    let n = await updateCount(p);
+    await p.focus('.hs-case[data-case=B] [data-param=insertion] input[type=range]');
+    await p.keyboard.press('PageDown');
+    await waitUpdate(p, n);
+    const b = await inputValue(p, insertionBox('B'));
+    assert(Number(b) < 0.06 && Number(b) > 0.01, `insertion B did not go down: ${b}`);
+    let r = await readResults(p);
+    assert(r['B:peak_joint_angular_velocity'].value !== before['B:peak_joint_angular_velocity'].value, 'B\'s numbers did not change');
+    assert(r['A:peak_joint_angular_velocity'].value === before['A:peak_joint_angular_velocity'].value, 'A\'s numbers changed');
+    expectMatches(r, 'B', cliRun('elbow-flexion', [insertionSet(b)]).summary, JOINT);
+    assert(r['B:initial_moment_arm'].value !== before['B:initial_moment_arm'].value, 'the moment arm did not change');
+    assert((await p.$eval('canvas.hs-anim', (c) => c.toDataURL())) !== anim0, 'animation unchanged');
+    n = await updateCount(p);
+    await p.fill('[data-param=load_mass] input.hs-number', '1');
+    await waitUpdate(p, n);
+    r = await readResults(p);
+    expectMatches(r, 'A', cliRun('elbow-flexion', ['system.load_mass=1']).summary, JOINT);
+    expectMatches(r, 'B', cliRun('elbow-flexion', ['system.load_mass=1', insertionSet(b)]).summary, JOINT);
+    await p.waitForTimeout(300); // the hash is written shortly after the last change
+    const copy = await openPage(p.url());
+    assert(JSON.stringify(await readResults(copy)) === JSON.stringify(r), 'the link does not restore the joint\'s cases');
+    assert((await inputValue(copy, insertionBox('B'))) === b, 'the link does not restore B\'s insertion');
+    await closePage(copy);
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('throw: the release figures equal the CLI; the answer and the results show the range; the load flies in the animation', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'preset', 'throw');
+    const r = await readResults(p);
+    const preset = cliRun('throw').scenario.system;
+    const b = await inputValue(p, insertionBox('B'));
+    const A = cliRun('throw').summary;
+    const B = cliRun('throw', [insertionSet(b, preset.insertion[1])]).summary;
+    expectMatches(r, 'A', A, [...JOINT, ...RELEASE]);
+    expectMatches(r, 'B', B, [...JOINT, ...RELEASE]);
+    const text = await answerText(p);
+    for (const key of ['A:release_range', 'B:release_range', 'A:release_speed', 'B:release_speed']) {
+      assert(text.includes(r[key].text), `answer lacks ${key} = ${r[key].text}: ${text}`);
+    }
+    assert(/throws farthest/.test(text), `answer does not compare the ranges: ${text}`);
+    assert(await p.$eval('canvas.hs-anim', (c) => c.classList.contains('hs-anim-flight')), 'no flight panel');
+    const start = await p.$eval('canvas.hs-anim', (c) => c.toDataURL());
+    await p.mouse.move(1, 1);
+    await p.focus('.hs-scrub');
+    await p.keyboard.press('End');
+    await settle(p);
+    const readout = await p.textContent('.hs-readout');
+    const m = /A:.*?load in flight at \((−?[\d.]+), (−?[\d.]+)\) m/.exec(readout);
+    const cols = cliRun('throw').columns;
+    const last = cols.load_x.length - 1;
+    assert(m && rel(Number(m[1].replace('−', '-')), cols.load_x[last]) < 5e-4 && rel(Number(m[2].replace('−', '-')), cols.load_y[last]) < 5e-4,
+      `readout ${readout} vs CLI load (${cols.load_x[last]}, ${cols.load_y[last]})`);
+    assert((await p.$eval('canvas.hs-anim', (c) => c.toDataURL())) !== start, 'the animation did not move');
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('joint screenshots (elbow and throw at 1280 and 375 px): the arm stays on the canvas, no horizontal overflow', async () => {
+    for (const [preset, width] of [['elbow-flexion', 1280], ['elbow-flexion', 375], ['throw', 1280], ['throw', 375]]) {
+      const p = await openPage(INDEX, { width, height: 900 });
+      await choose(p, 'preset', preset);
+      await p.$eval('.hs-scrub', (el) => { el.value = '500'; el.dispatchEvent(new Event('input')); });
+      await settle(p);
+      await p.locator('.hs-stage').screenshot({ path: path.join(SHOTS, `${preset}-${width}.png`) });
+      await p.screenshot({ path: path.join(SHOTS, `${preset}-${width}-full.png`), fullPage: true });
+      const overflow = await p.evaluate(() => document.documentElement.scrollWidth);
+      assert(overflow <= width, `${preset}: page is ${overflow} px wide at ${width} px`);
+      const px = await animColours(p);
+      assert(px.A > 50 && px.B > 50, `${preset} at ${width} px: case colours in the animation ${JSON.stringify(px)}`);
+      expectClean(p, origin);
+      await closePage(p);
+    }
+  });
+
+  await check('embed.html?preset=elbow-flexion: the compact page shows the joint angle too; results equal the CLI', async () => {
+    const p = await openPage(`${origin}/embed.html?preset=elbow-flexion`, { width: 900, height: 800 });
+    const charts = await p.$$eval('[data-chart]:not([hidden])', (cs) => cs.map((c) => c.dataset.chart));
+    assert(charts.includes('joint_angle') && charts.length === 6, `charts ${charts}`);
+    const r = await readResults(p);
+    expectMatches(r, 'A', cliRun('elbow-flexion').summary, JOINT);
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
   await check('screenshots at 1280×900 and 375×800; no horizontal overflow at 375 px', async () => {
     const wide = await openPage(INDEX, { width: 1280, height: 900 });
     await wide.waitForSelector('[data-chart=sweep][data-done=true]', { timeout: 15000 });
@@ -831,8 +1004,9 @@ async function main() {
 
   await check('embed.html?preset=assignment-part1: compact page, results equal the CLI', async () => {
     const p = await openPage(`${origin}/embed.html?preset=assignment-part1`, { width: 900, height: 800 });
-    const charts = await p.$$eval('[data-chart]', (cs) => cs.map((c) => c.dataset.chart));
-    assert(charts.length === 5, `charts ${charts}`);
+    // the joint's angle chart is there for a joint only
+    const charts = await p.$$eval('[data-chart]:not([hidden])', (cs) => cs.map((c) => c.dataset.chart));
+    assert(charts.length === 5 && !charts.includes('joint_angle'), `charts ${charts}`);
     assert(!(await p.isVisible('.hs-banner')), `banner for a known preset: ${await p.textContent('.hs-banner')}`);
     const r = await readResults(p);
     expectMatches(r, 'A', cliRun('assignment-part1', ['k_se=500']).summary);
