@@ -199,6 +199,7 @@ export class HingeView extends CanvasView {
     const oy = p.y0 + titleH + MARGIN / 4 + (h - (b.y1 - b.y0) * scale) / 2 + b.y1 * scale;
     this.X = (x) => ox + x * scale;
     this.Y = (y) => oy - y * scale;
+    this.scale = scale;
     this.drawReference(p, oy);
     this.drawFrames(p.detail);
     this.runs.forEach((run, k) => this.drawCase(run, k, t, p));
@@ -281,7 +282,8 @@ export class HingeView extends CanvasView {
     const thin = p.detail ? 1 : 0.45;
     if (p.detail) {
       // the arc from θ = 0 to θ (canvas y points down: counter-clockwise is negative there)
-      const arcR = 22 + 10 * k;
+      // a fifth of the segment (22–60 px), each case's a little further out
+      const arcR = Math.max(22, Math.min(60, 0.2 * sc.length * this.scale)) + 10 * k;
       ctx.strokeStyle = run.color;
       ctx.lineWidth = 1.5;
       ctx.beginPath(); ctx.arc(jx, jy, arcR, 0, -theta, theta > 0); ctx.stroke();
@@ -398,12 +400,12 @@ export class HingeView extends CanvasView {
   /** The load: a disc whose area grows with its mass, with the case letter. */
   load(x, y, mass, run, detail) {
     const { ctx } = this;
-    const radius = Math.max(detail ? 5 : 3, Math.min(detail ? 14 : 6, 6 * Math.cbrt(mass)));
+    const radius = detail ? Math.max(8, Math.min(14, 2 + 6 * Math.cbrt(mass))) : Math.max(3, Math.min(6, 6 * Math.cbrt(mass)));
     ctx.fillStyle = '#555555';
     ctx.strokeStyle = run.color;
     ctx.lineWidth = detail ? 2.5 : 1.5;
     ctx.beginPath(); ctx.arc(x, y, radius, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
-    if (radius >= 8) {
+    if (detail) {
       ctx.fillStyle = '#ffffff';
       ctx.font = 'bold 10px system-ui, sans-serif';
       ctx.textAlign = 'center';
