@@ -61,6 +61,7 @@
 pub mod activation;
 pub mod curves;
 pub mod error;
+pub mod experiments;
 pub mod integrate;
 pub mod math;
 pub mod muscles;

@@ -58,6 +58,15 @@ impl Muscle for ConstantForce {
     fn tendon_length_at(&self, _force: f64) -> f64 {
         self.slack + self.force / self.stiffness
     }
+    fn force_length(&self, _l: f64) -> (f64, f64) {
+        (1.0, 0.0)
+    }
+    fn steady_velocity(&mut self, _a: f64, _l: f64, _f: f64) -> f64 {
+        0.0
+    }
+    fn path_length_at_rest(&self, fiber_length: f64) -> f64 {
+        fiber_length + self.slack + self.force / self.stiffness
+    }
     fn start_at(&self, _length: f64, _y: &mut [f64]) -> Result<Initialization> {
         Ok(Initialization::Given)
     }

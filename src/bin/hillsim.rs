@@ -45,6 +45,22 @@ enum Command {
     },
     /// List the presets and the short --set keys.
     Presets,
+    /// Run a classic experiment (a family of runs) on a base scenario's muscle and print the
+    /// derived table (CSV) or the table with every run's summary and the model curves (JSON).
+    Experiment {
+        /// force-velocity, force-length, quick-release, work-loop or stretch-shortening (see `hillsim experiments`).
+        name: String,
+        /// The base scenario whose muscle (and integrator) the experiment uses: a preset or a file.
+        #[arg(long, default_value = "millard-isometric")]
+        base: String,
+        /// Override a field of the base scenario (as in `run`); it applies to every run of the family.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        #[arg(long, value_enum, default_value_t = Format::Csv)]
+        format: Format,
+    },
+    /// List the experiments.
+    Experiments,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -115,6 +131,16 @@ fn run(cli: Cli) -> Result<String, String> {
             }
             Ok(out)
         }
+        Command::Experiment { name, base, set, format } => {
+            let outcome = hillsim::experiments::run(&name, &load(&base, &set)?).map_err(|e| e.to_string())?;
+            #[allow(unreachable_patterns)]
+            match format {
+                Format::Csv => Ok(outcome.to_csv()),
+                Format::Json => Ok(serde_json::to_string(&outcome.to_json_value()).map_err(|e| e.to_string())? + "\n"),
+                _ => Err("an experiment is written as csv or json".into()),
+            }
+        }
+        Command::Experiments => Ok(hillsim::experiments::EXPERIMENTS.iter().map(|e| format!("{:<20} {}\n", e.name, e.description)).collect()),
         Command::Presets => {
             let mut out = String::from("presets:\n");
             for name in PRESET_NAMES {

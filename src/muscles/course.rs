@@ -157,6 +157,19 @@ impl Muscle for CourseMuscle {
         -self.sample(t, y, Path { length, lengthening_speed: 0.0 }).muscle_velocity
     }
 
+    fn force_length(&self, norm_fiber_length: f64) -> (f64, f64) {
+        (course::active_force_length(norm_fiber_length), 0.0)
+    }
+
+    fn steady_velocity(&mut self, activation: f64, norm_fiber_length: f64, norm_force: f64) -> f64 {
+        let p = &self.params;
+        course::hill_shortening_velocity(activation * course::active_force_length(norm_fiber_length), norm_force, p.hill_a, p.hill_b)
+    }
+
+    fn path_length_at_rest(&self, fiber_length: f64) -> f64 {
+        fiber_length + self.params.tendon_slack_length
+    }
+
     fn tendon_length_at(&self, force: f64) -> f64 {
         self.params.tendon_slack_length + larger(0.0, force) / self.params.k_se
     }

@@ -109,6 +109,24 @@ pub trait Muscle: Clone {
     /// The tendon length [m] at which the tendon carries `force` [N].
     fn tendon_length_at(&self, force: f64) -> f64;
 
+    /// The model's force-length relations at a fiber length [l_opt]: (active fL, passive fPE),
+    /// normalized to the maximum isometric force along the fiber.
+    fn force_length(&self, norm_fiber_length: f64) -> (f64, f64);
+
+    /// The model's force-velocity relation: the fiber's shortening velocity [l_opt/s] when it
+    /// carries the normalized force `norm_force` [F0, along the fiber] at `activation` and
+    /// `norm_fiber_length` [l_opt].
+    fn steady_velocity(&mut self, activation: f64, norm_fiber_length: f64, norm_force: f64) -> f64;
+
+    /// The path length [m] on which the relaxed muscle's fiber is `fiber_length` [m] long with
+    /// the tendon at slack (where length-controlled experiments set the muscle).
+    fn path_length_at_rest(&self, fiber_length: f64) -> f64;
+
+    /// cos φ of the fiber at `fiber_length` [m] (1 without pennation).
+    fn cos_pennation(&self, _fiber_length: f64) -> f64 {
+        1.0
+    }
+
     /// Elastic energy stored in the tendon [J].
     fn tendon_energy(&self, sample: &MuscleSample) -> f64;
 
@@ -163,6 +181,10 @@ macro_rules! register_muscles {
             #[inline(always)] fn derivatives(&self, y: &[f64], sample: &MuscleSample, path: Path, dy: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.derivatives(y, sample, path, dy)),* } }
             fn clamp_speed(&mut self, t: f64, y: &[f64], length: f64, force: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.clamp_speed(t, y, length, force)),* } }
             fn tendon_length_at(&self, force: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.tendon_length_at(force)),* } }
+            fn force_length(&self, l: f64) -> (f64, f64) { match self { $(AnyMuscle::$variant(m) => m.force_length(l)),* } }
+            fn steady_velocity(&mut self, a: f64, l: f64, f: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.steady_velocity(a, l, f)),* } }
+            fn path_length_at_rest(&self, fiber_length: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.path_length_at_rest(fiber_length)),* } }
+            fn cos_pennation(&self, fiber_length: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.cos_pennation(fiber_length)),* } }
             fn start_at(&self, length: f64, y: &mut [f64]) -> Result<Initialization> { match self { $(AnyMuscle::$variant(m) => m.start_at(length, y)),* } }
             fn start_holding(&self, force: f64, y: &mut [f64]) -> Result<Option<HeldStart>> { match self { $(AnyMuscle::$variant(m) => m.start_holding(force, y)),* } }
             #[inline] fn tendon_energy(&self, sample: &MuscleSample) -> f64 { match self { $(AnyMuscle::$variant(m) => m.tendon_energy(sample)),* } }

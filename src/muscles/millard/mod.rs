@@ -13,9 +13,11 @@ use crate::error::{Error, Result};
 use crate::math::larger;
 use crate::output::{ColumnInfo, Initialization};
 use crate::scenario::Architecture;
+use crate::curves::millard::{ActiveForceLengthParams, CurveKind, FiberForceLengthParams, ForceVelocityShape, TendonShape};
 use crate::schema::{format_number, ObjectReader, Range};
 use musculotendon::{Equilibrium, EquilibriumStatus, Millard, MillardParams};
 use serde::Serialize;
+use serde_json::Value;
 
 /// The Millard 2013 model with its activation start and excitation pattern.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -30,21 +32,119 @@ pub struct MillardModel {
 
 impl MillardModel {
     /// Read the model's fields (after its `type`), with their defaults, units and ranges.
+    ///
+    /// Every property of OpenSim's `Millard2012EquilibriumMuscle` is a field, with OpenSim's
+    /// name, unit and default. Where hillsim had its own name first, that name is the field and
+    /// OpenSim's is accepted for it ([`OPENSIM_NAMES`]); giving both is an error. The four curve
+    /// objects are nested objects (`active_force_length_curve`, ...).
     pub fn read(reader: &mut ObjectReader) -> Result<MillardModel> {
         let d = MillardParams::default();
+        let lengths = "optimal lengths";
+        let max_isometric_force = reader.number("max_isometric_force", d.max_isometric_force, "N", Range::closed(1e-3, 1e6))?;
+        let optimal_fiber_length = reader.number("optimal_fiber_length", d.optimal_fiber_length, "m", Range::closed(1e-4, 10.0))?;
+        let tendon_slack_length = reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(1e-4, 10.0))?;
+        let maximum_pennation_angle = reader.number("maximum_pennation_angle", d.maximum_pennation_angle, "rad", PENNATION_LIMIT)?;
+        let pennation_angle_at_optimal = reader.number("pennation_angle_at_optimal", d.pennation_angle_at_optimal, "rad", Range::below(0.0, maximum_pennation_angle))?;
+        let max_contraction_velocity = reader.number("max_contraction_velocity", d.max_contraction_velocity, "optimal lengths/s", Range::closed(0.1, 1e3))?;
+        let fiber_damping = reader.number("fiber_damping", d.fiber_damping, "", Range::closed(0.0, 10.0))?;
+        let rigid_tendon = boolean_or_alias(reader, "rigid_tendon", "ignore_tendon_compliance", d.rigid_tendon)?;
+        let ignore_activation_dynamics = reader.boolean("ignore_activation_dynamics", d.ignore_activation_dynamics)?;
+        let time_range = Range::closed(1e-4, 10.0);
+        let tau_act = number_or_alias(reader, "tau_act", "activation_time_constant", d.tau_act, "s", time_range)?;
+        let tau_deact = number_or_alias(reader, "tau_deact", "deactivation_time_constant", d.tau_deact, "s", time_range)?;
+        let minimum_activation = reader.number("minimum_activation", d.minimum_activation, "", Range::below(0.0, 1.0))?;
+        let strain_range = Range::closed(1e-3, 1.0);
+        let mut tendon_strain_at_one_norm_force = reader.number("tendon_strain_at_one_norm_force", d.tendon_strain_at_one_norm_force, "", strain_range)?;
+        let fmax_range = Range::closed(1.05, 3.0);
+        let mut max_eccentric_force_multiplier = reader.number("max_eccentric_force_multiplier", d.max_eccentric_force_multiplier, "", fmax_range)?;
+
+        // the curve objects (read from an empty object when absent, so that the schema lists their fields)
+        let empty = Value::Object(Default::default());
+        let active_force_length_curve = {
+            let mut r = curve_reader(reader, "active_force_length_curve", &empty)?;
+            let a = ActiveForceLengthParams::default();
+            let value = ActiveForceLengthParams {
+                min_norm_active_fiber_length: r.number("min_norm_active_fiber_length", a.min_norm_active_fiber_length, lengths, Range::below(0.0, 1.0))?,
+                transition_norm_fiber_length: r.number("transition_norm_fiber_length", a.transition_norm_fiber_length, lengths, Range::below(0.0, 1.0))?,
+                max_norm_active_fiber_length: r.number("max_norm_active_fiber_length", a.max_norm_active_fiber_length, lengths, Range::above(1.0, 10.0))?,
+                shallow_ascending_slope: r.number("shallow_ascending_slope", a.shallow_ascending_slope, "", Range::closed(0.0, 100.0))?,
+                minimum_value: r.number("minimum_value", a.minimum_value, "", Range::below(0.0, 1.0))?,
+            };
+            r.finish()?;
+            value
+        };
+        let force_velocity_curve = {
+            let mut r = curve_reader(reader, "force_velocity_curve", &empty)?;
+            let v = ForceVelocityShape::default();
+            let slope = Range::closed(0.0, 100.0);
+            let near = Range::closed(MIN_NEAR_VMAX_SLOPE, 100.0);
+            let value = ForceVelocityShape {
+                concentric_slope_at_vmax: r.number("concentric_slope_at_vmax", v.concentric_slope_at_vmax, "", slope)?,
+                concentric_slope_near_vmax: r.number("concentric_slope_near_vmax", v.concentric_slope_near_vmax, "", near)?,
+                isometric_slope: r.number("isometric_slope", v.isometric_slope, "", Range::above(1.0, 100.0))?,
+                eccentric_slope_at_vmax: r.number("eccentric_slope_at_vmax", v.eccentric_slope_at_vmax, "", slope)?,
+                eccentric_slope_near_vmax: r.number("eccentric_slope_near_vmax", v.eccentric_slope_near_vmax, "", near)?,
+                concentric_curviness: r.number("concentric_curviness", v.concentric_curviness, "", Range::closed(0.0, 1.0))?,
+                eccentric_curviness: r.number("eccentric_curviness", v.eccentric_curviness, "", Range::closed(0.0, 1.0))?,
+            };
+            // OpenSim's name of max_eccentric_force_multiplier, in its own object
+            if let Some(x) = r.optional_number("max_eccentric_velocity_force_multiplier", "", fmax_range)? {
+                both_given(reader, "max_eccentric_force_multiplier", &r.path_of("max_eccentric_velocity_force_multiplier"), x)?;
+                max_eccentric_force_multiplier = x;
+            }
+            r.finish()?;
+            value
+        };
+        let fiber_force_length_curve = {
+            let mut r = curve_reader(reader, "fiber_force_length_curve", &empty)?;
+            let f = FiberForceLengthParams::default();
+            let strain = Range::above(-1.0, 10.0);
+            let stiffness = Range::above(0.0, 1e6);
+            let value = FiberForceLengthParams {
+                strain_at_zero_force: r.number("strain_at_zero_force", f.strain_at_zero_force, "", strain)?,
+                strain_at_one_norm_force: r.number("strain_at_one_norm_force", f.strain_at_one_norm_force, "", strain)?,
+                stiffness_at_low_force: r.optional_number("stiffness_at_low_force", "", stiffness)?,
+                stiffness_at_one_norm_force: r.optional_number("stiffness_at_one_norm_force", "", stiffness)?,
+                curviness: r.optional_number("curviness", "", Range::closed(0.0, 1.0))?,
+            };
+            r.finish()?;
+            value
+        };
+        let tendon_force_length_curve = {
+            let mut r = curve_reader(reader, "tendon_force_length_curve", &empty)?;
+            let open_unit = Range { min: 0.0, min_inclusive: false, max: 1.0, max_inclusive: false };
+            let value = TendonShape {
+                stiffness_at_one_norm_force: r.optional_number("stiffness_at_one_norm_force", "", Range::above(0.0, 1e6))?,
+                norm_force_at_toe_end: r.optional_number("norm_force_at_toe_end", "", open_unit)?,
+                curviness: r.optional_number("curviness", "", Range::closed(0.0, 1.0))?,
+            };
+            // OpenSim's name of tendon_strain_at_one_norm_force, in its own object
+            if let Some(x) = r.optional_number("strain_at_one_norm_force", "", strain_range)? {
+                both_given(reader, "tendon_strain_at_one_norm_force", &r.path_of("strain_at_one_norm_force"), x)?;
+                tendon_strain_at_one_norm_force = x;
+            }
+            r.finish()?;
+            value
+        };
         let params = MillardParams {
-            max_isometric_force: reader.number("max_isometric_force", d.max_isometric_force, "N", Range::closed(1e-3, 1e6))?,
-            optimal_fiber_length: reader.number("optimal_fiber_length", d.optimal_fiber_length, "m", Range::closed(1e-4, 10.0))?,
-            tendon_slack_length: reader.number("tendon_slack_length", d.tendon_slack_length, "m", Range::closed(1e-4, 10.0))?,
-            pennation_angle_at_optimal: reader.number("pennation_angle_at_optimal", d.pennation_angle_at_optimal, "rad", Range::below(0.0, musculotendon::MAXIMUM_PENNATION_ANGLE))?,
-            max_contraction_velocity: reader.number("max_contraction_velocity", d.max_contraction_velocity, "optimal lengths/s", Range::closed(0.1, 1e3))?,
-            fiber_damping: reader.number("fiber_damping", d.fiber_damping, "", Range::closed(0.0, 10.0))?,
-            rigid_tendon: reader.boolean("rigid_tendon", d.rigid_tendon)?,
-            tau_act: reader.number("tau_act", d.tau_act, "s", Range::closed(1e-4, 10.0))?,
-            tau_deact: reader.number("tau_deact", d.tau_deact, "s", Range::closed(1e-4, 10.0))?,
-            minimum_activation: reader.number("minimum_activation", d.minimum_activation, "", Range::below(0.0, 1.0))?,
-            tendon_strain_at_one_norm_force: reader.number("tendon_strain_at_one_norm_force", d.tendon_strain_at_one_norm_force, "", Range::closed(1e-3, 1.0))?,
-            max_eccentric_force_multiplier: reader.number("max_eccentric_force_multiplier", d.max_eccentric_force_multiplier, "", Range::closed(1.05, 3.0))?,
+            max_isometric_force,
+            optimal_fiber_length,
+            tendon_slack_length,
+            pennation_angle_at_optimal,
+            max_contraction_velocity,
+            fiber_damping,
+            rigid_tendon,
+            tau_act,
+            tau_deact,
+            minimum_activation,
+            tendon_strain_at_one_norm_force,
+            max_eccentric_force_multiplier,
+            ignore_activation_dynamics,
+            maximum_pennation_angle,
+            active_force_length_curve,
+            force_velocity_curve,
+            fiber_force_length_curve,
+            tendon_force_length_curve,
         };
         // the undamped elastic model divides by activation: it needs a positive floor
         if params.fiber_damping < musculotendon::MIN_DAMPING && !params.rigid_tendon && params.minimum_activation < 0.01 {
@@ -55,13 +155,94 @@ impl MillardModel {
                 "must be at least 0.01 when fiber_damping is 0 and the tendon is elastic (the undamped model is singular at zero activation)".into(),
             ));
         }
-        let initial_activation = reader.number("initial_activation", 0.01, "", Range::closed(0.0, 1.0))?;
+        // the curves OpenSim would build from these properties, as the muscle changes them
+        if let Err(problem) = params.curve_params().in_muscle(params.curve_mode()).check() {
+            return Err(Error::InvalidField { field: reader.path_of(&curve_field(problem.curve, problem.property)), value: format_number(problem.value), unit: "", allowed: problem.allowed });
+        }
+        let initial_activation = number_or_alias(reader, "initial_activation", "default_activation", 0.01, "", Range::closed(0.0, 1.0))?;
         if initial_activation < params.minimum_activation {
             return Err(reader.error("initial_activation", initial_activation, "", format!("must be in [minimum_activation = {}, 1]", format_number(params.minimum_activation))));
         }
         let excitation = Excitation::read_optional(reader)?;
         Ok(MillardModel { params, initial_activation, excitation })
     }
+}
+
+/// The largest maximum pennation angle: below π/2, where the fiber would stand across the tendon.
+const PENNATION_LIMIT: Range = Range { min: 0.0, min_inclusive: false, max: std::f64::consts::FRAC_PI_2, max_inclusive: false };
+
+/// OpenSim's smallest slope near vmax (`SimTK::SqrtEps`).
+const MIN_NEAR_VMAX_SLOPE: f64 = 1.490_116_119_384_765_6e-8;
+
+/// The fields whose OpenSim name differs from hillsim's: (OpenSim's path in the model object,
+/// hillsim's). Either is read; the complete scenario writes hillsim's.
+pub const OPENSIM_NAMES: [(&str, &str); 6] = [
+    ("ignore_tendon_compliance", "rigid_tendon"),
+    ("activation_time_constant", "tau_act"),
+    ("deactivation_time_constant", "tau_deact"),
+    ("default_activation", "initial_activation"),
+    ("force_velocity_curve.max_eccentric_velocity_force_multiplier", "max_eccentric_force_multiplier"),
+    ("tendon_force_length_curve.strain_at_one_norm_force", "tendon_strain_at_one_norm_force"),
+];
+
+/// hillsim's path (in the model object) of OpenSim's property `property` of curve `curve`.
+pub fn curve_field(curve: CurveKind, property: &str) -> String {
+    let object = match curve {
+        CurveKind::ActiveForceLength => "active_force_length_curve",
+        CurveKind::ForceVelocity => "force_velocity_curve",
+        CurveKind::FiberForceLength => "fiber_force_length_curve",
+        CurveKind::TendonForceLength => "tendon_force_length_curve",
+    };
+    let path = format!("{object}.{property}");
+    OPENSIM_NAMES.iter().find(|(opensim, _)| *opensim == path).map_or(path, |(_, ours)| ours.to_string())
+}
+
+/// The reader of the nested curve object `key` (an empty one when it is absent).
+fn curve_reader<'a: 'b, 'b>(reader: &mut ObjectReader<'a>, key: &'static str, empty: &'b Value) -> Result<ObjectReader<'b>> {
+    match reader.optional_child(key)? {
+        Some(child) => Ok(child),
+        None => ObjectReader::new(&reader.path_of(key), empty),
+    }
+}
+
+/// The error for a field given under both its names.
+fn both_given(reader: &ObjectReader, ours: &str, theirs: &str, value: f64) -> Result<()> {
+    if reader.has_key(ours) {
+        return Err(Error::InvalidField {
+            field: theirs.to_string(),
+            value: format_number(value),
+            unit: "",
+            allowed: format!("must not be given with {} (the same property under hillsim's name): give one", reader.path_of(ours)),
+        });
+    }
+    Ok(())
+}
+
+/// The number `key`, or OpenSim's name for it, `alias` (not both).
+fn number_or_alias(reader: &mut ObjectReader, key: &'static str, alias: &'static str, default: f64, unit: &'static str, range: Range) -> Result<f64> {
+    let value = reader.number(key, default, unit, range)?;
+    match reader.optional_number(alias, unit, range)? {
+        Some(x) => both_given(reader, key, &reader.path_of(alias), x).map(|_| x),
+        None => Ok(value),
+    }
+}
+
+/// The boolean `key`, or OpenSim's name for it, `alias` (not both).
+fn boolean_or_alias(reader: &mut ObjectReader, key: &'static str, alias: &'static str, default: bool) -> Result<bool> {
+    let value = reader.boolean(key, default)?;
+    if !reader.has_key(alias) {
+        return Ok(value);
+    }
+    let x = reader.boolean(alias, default)?;
+    if reader.has_key(key) {
+        return Err(Error::InvalidField {
+            field: reader.path_of(alias),
+            value: x.to_string(),
+            unit: "",
+            allowed: format!("must not be given with {} (the same property under hillsim's name): give one", reader.path_of(key)),
+        });
+    }
+    Ok(x)
 }
 
 /// Millard ready to run: the musculotendon, its excitation, and where the last damped velocity
@@ -82,7 +263,16 @@ impl MillardMuscle {
     ];
 
     pub fn new(model: &MillardModel) -> MillardMuscle {
-        MillardMuscle { muscle: Millard::new(model.params), excitation: model.excitation.clone(), initial_activation: model.initial_activation, warm: AffineWarmStart::default() }
+        // without activation dynamics the activation is the excitation, from the start
+        let initial_activation = if model.params.ignore_activation_dynamics { model.excitation.at(0.0) } else { model.initial_activation };
+        MillardMuscle { muscle: Millard::new(model.params), excitation: model.excitation.clone(), initial_activation, warm: AffineWarmStart::default() }
+    }
+
+    /// The activation at `t` with states `y` (before the clamp to [a_min, 1]): the state, or
+    /// the excitation when activation dynamics are ignored.
+    #[inline]
+    fn activation_at(&self, t: f64, y: &[f64]) -> f64 {
+        if self.muscle.params.ignore_activation_dynamics { self.excitation.at(t) } else { y[0] }
     }
 
     fn check(&self, eq: Equilibrium, what: impl FnOnce() -> String) -> Result<Equilibrium> {
@@ -138,7 +328,7 @@ impl Muscle for MillardMuscle {
     #[inline]
     fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample {
         let muscle = &self.muscle;
-        let (activation, fiber_length) = (y[0], if muscle.is_rigid() { 0.0 } else { y[1] });
+        let (activation, fiber_length) = (self.activation_at(t, y), if muscle.is_rigid() { 0.0 } else { y[1] });
         let out = muscle.evaluate(activation, fiber_length, path.length, path.lengthening_speed, &mut self.warm);
         // cos φ from the geometry (square roots only), not cos(acos(·)): exact the same
         // on every platform, where libm's cos and acos may round differently
@@ -166,10 +356,29 @@ impl Muscle for MillardMuscle {
 
     fn clamp_speed(&mut self, t: f64, y: &[f64], length: f64, force: f64) -> f64 {
         if self.muscle.is_rigid() {
-            return self.muscle.rigid_speed_at_force(y[0], length, force, &mut self.warm);
+            let activation = self.activation_at(t, y);
+            return self.muscle.rigid_speed_at_force(activation, length, force, &mut self.warm);
         }
         // the tendon's length holds its force: the path moves as the fiber does along it
         -self.sample(t, y, Path { length, lengthening_speed: 0.0 }).muscle_velocity_along_tendon
+    }
+
+    fn force_length(&self, norm_fiber_length: f64) -> (f64, f64) {
+        let curves = &self.muscle.curves;
+        (curves.active_force_length.value(norm_fiber_length), curves.fiber_force_length.value(norm_fiber_length))
+    }
+
+    fn steady_velocity(&mut self, activation: f64, norm_fiber_length: f64, norm_force: f64) -> f64 {
+        // OpenSim's ṽ is lengthening positive, in v_max: shortening in l_opt/s is −ṽ·v_max
+        -self.muscle.fiber_velocity_at_force(activation, norm_fiber_length, norm_force, &mut self.warm) * self.muscle.params.max_contraction_velocity
+    }
+
+    fn path_length_at_rest(&self, fiber_length: f64) -> f64 {
+        fiber_length * self.muscle.cos_pennation(fiber_length) + self.muscle.params.tendon_slack_length
+    }
+
+    fn cos_pennation(&self, fiber_length: f64) -> f64 {
+        self.muscle.cos_pennation(fiber_length)
     }
 
     fn tendon_length_at(&self, force: f64) -> f64 {
@@ -179,7 +388,8 @@ impl Muscle for MillardMuscle {
     #[inline]
     fn derivatives(&self, y: &[f64], sample: &MuscleSample, _path: Path, dy: &mut [f64]) {
         // (the sample holds the excitation at t already)
-        dy[0] = self.muscle.activation.derivative(y[0], sample.excitation);
+        // (without activation dynamics the activation state is unused and stands still)
+        dy[0] = if self.muscle.params.ignore_activation_dynamics { 0.0 } else { self.muscle.activation.derivative(y[0], sample.excitation) };
         if !self.muscle.is_rigid() {
             dy[1] = -sample.muscle_velocity;
         }

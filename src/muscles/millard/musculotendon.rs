@@ -6,7 +6,7 @@
 //! rest of hillsim is converted to the project's convention, **shortening positive**.
 
 use crate::curves::bezier::{AffineWarmStart, QuinticBezierCurve};
-use crate::curves::millard::{CurveMode, MillardCurves};
+use crate::curves::millard::{ActiveForceLengthParams, CurveMode, FiberForceLengthParams, ForceVelocityShape, MillardCurveParams, MillardCurves, TendonShape};
 use crate::activation::FirstOrderActivation;
 use crate::math::{larger, smaller};
 use serde::Serialize;
@@ -44,7 +44,24 @@ pub struct MillardParams {
     /// Tendon strain at one normalized force ε0 [-] (0.049).
     pub tendon_strain_at_one_norm_force: f64,
     /// Force-velocity multiplier at the maximum lengthening velocity [-] (1.4). Above 1.
+    /// OpenSim's `ForceVelocityCurve/max_eccentric_velocity_force_multiplier`.
     pub max_eccentric_force_multiplier: f64,
+    /// Activation follows the excitation, without dynamics (false): a = clamp(u, a_min, 1).
+    pub ignore_activation_dynamics: bool,
+    /// The largest pennation angle [rad] (acos 0.1); it sets the shortest fiber,
+    /// l_opt·sin φ_opt / sin φ_max.
+    pub maximum_pennation_angle: f64,
+    /// `ActiveForceLengthCurve`'s properties as given (the muscle sets its minimum for its
+    /// formulation: see [`MillardCurveParams::in_muscle`]).
+    pub active_force_length_curve: ActiveForceLengthParams,
+    /// `ForceVelocityCurve`'s slopes and curvinesses as given (the multiplier is
+    /// `max_eccentric_force_multiplier`).
+    pub force_velocity_curve: ForceVelocityShape,
+    /// `FiberForceLengthCurve`'s properties (`None`: computed as OpenSim computes it).
+    pub fiber_force_length_curve: FiberForceLengthParams,
+    /// `TendonForceLengthCurve`'s optional properties (the strain is
+    /// `tendon_strain_at_one_norm_force`).
+    pub tendon_force_length_curve: TendonShape,
 }
 
 impl Default for MillardParams {
@@ -62,6 +79,12 @@ impl Default for MillardParams {
             minimum_activation: 0.01,
             tendon_strain_at_one_norm_force: 0.049,
             max_eccentric_force_multiplier: 1.4,
+            ignore_activation_dynamics: false,
+            maximum_pennation_angle: MAXIMUM_PENNATION_ANGLE,
+            active_force_length_curve: ActiveForceLengthParams::default(),
+            force_velocity_curve: ForceVelocityShape::default(),
+            fiber_force_length_curve: FiberForceLengthParams::default(),
+            tendon_force_length_curve: TendonShape::default(),
         }
     }
 }
@@ -80,15 +103,30 @@ impl MillardParams {
     pub fn pennation_height(&self) -> f64 {
         self.optimal_fiber_length * self.pennation_angle_at_optimal.sin()
     }
+
+    /// The properties of the four curve objects, as given.
+    pub fn curve_params(&self) -> MillardCurveParams {
+        MillardCurveParams {
+            active_force_length: self.active_force_length_curve,
+            force_velocity: self.force_velocity_curve.with_multiplier(self.max_eccentric_force_multiplier),
+            fiber_force_length: self.fiber_force_length_curve,
+            tendon_force_length: self.tendon_force_length_curve.with_strain(self.tendon_strain_at_one_norm_force),
+        }
+    }
 }
 
 /// OpenSim's minimum fiber length: the larger of the active-force-length curve's left end
-/// (0.4441 l_opt) and the length at which pennation reaches its maximum.
+/// (`min_norm_active_fiber_length`, 0.4441 by default, times l_opt) and the length at which
+/// pennation reaches its maximum (`MuscleFixedWidthPennationModel`: h/sin φ_max, or 1 % of
+/// l_opt when φ_max is 0).
 pub fn minimum_fiber_length(p: &MillardParams) -> f64 {
-    let min_active = 0.4441 * p.optimal_fiber_length;
-    let min_pennated = p.pennation_height() / MAXIMUM_PENNATION_ANGLE.sin();
+    let min_active = p.active_force_length_curve.min_norm_active_fiber_length * p.optimal_fiber_length;
+    let min_pennated = if p.maximum_pennation_angle > SIGNIFICANT_REAL { p.pennation_height() / p.maximum_pennation_angle.sin() } else { 0.01 * p.optimal_fiber_length };
     min_active.max(min_pennated).max(1e-12)
 }
+
+/// OpenSim's `SimTK::SignificantReal` (ε^(7/8)).
+const SIGNIFICANT_REAL: f64 = 1.8189894035458617e-14;
 
 /// Residual (normalized force) at which the damped velocity solve stops: 2e-10 N at F0 = 20 N.
 /// Tighter costs iterations and does not move the agreement with OpenSim's tight runs.
@@ -157,6 +195,8 @@ pub struct Millard {
     height: f64,
     /// Minimum fiber length [m].
     pub min_fiber_length: f64,
+    /// sin φ_max.
+    max_sin_pennation: f64,
     /// Velocity scale l_opt·v_max [m/s].
     velocity_scale: f64,
     /// The rigid-tendon fiber last evaluated (see [`Millard::rigid_fiber`]).
@@ -184,11 +224,12 @@ impl Millard {
     pub fn new(params: MillardParams) -> Millard {
         let mode = params.curve_mode();
         Millard {
-            curves: MillardCurves::shared(mode, params.tendon_strain_at_one_norm_force, params.max_eccentric_force_multiplier),
+            curves: MillardCurves::shared_for(mode, &params.curve_params()),
             activation: FirstOrderActivation { tau_act: params.tau_act, tau_deact: params.tau_deact, minimum_activation: params.minimum_activation },
             mode,
             height: params.pennation_height(),
             min_fiber_length: minimum_fiber_length(&params),
+            max_sin_pennation: params.maximum_pennation_angle.sin(),
             velocity_scale: params.optimal_fiber_length * params.max_contraction_velocity,
             last_rigid_fiber: Cell::new(None),
             params,
@@ -210,7 +251,7 @@ impl Millard {
             return 1.0;
         }
         // at or below the minimum length the angle is held at its maximum
-        let sin_phi = smaller(MAXIMUM_PENNATION_ANGLE.sin(), self.height / larger(self.min_fiber_length, fiber_length));
+        let sin_phi = smaller(self.max_sin_pennation, self.height / larger(self.min_fiber_length, fiber_length));
         (1.0 - sin_phi * sin_phi).sqrt()
     }
 
@@ -284,6 +325,19 @@ impl Millard {
         };
         // d(l_f)/dt = cos φ · d(l_mt)/dt for the fixed-width model
         norm_v * self.velocity_scale / larger(1e-9, fiber.cos_phi)
+    }
+
+    /// The normalized fiber velocity ṽ (lengthening positive, OpenSim's) at which the fiber
+    /// carries `norm_force` [F0 along the fiber] at activation `activation` and fiber length
+    /// `norm_fiber_length` [l_opt]: a·fL·fV(ṽ) + fPE + β·ṽ = f, solved as the model does.
+    pub fn fiber_velocity_at_force(&self, activation: f64, norm_fiber_length: f64, norm_force: f64, warm: &mut AffineWarmStart) -> f64 {
+        let a = self.activation.clamp(activation);
+        let (fl, fpe) = (self.curves.active_force_length.value(norm_fiber_length), self.curves.fiber_force_length.value(norm_fiber_length));
+        if self.damped() {
+            self.solve_damped_velocity(a * fl, fpe, norm_force, self.params.fiber_damping, 1.0, warm).0
+        } else {
+            self.curves.force_velocity_inverse.value((norm_force - fpe) / larger(1e-12, a * fl))
+        }
     }
 
     /// The tendon length [m] at which the tendon carries `force` [N] (the slack length for a
