@@ -8,9 +8,10 @@ use serde::Serialize;
 /// Most values one sweep may take.
 pub const MAX_SWEEP_POINTS: usize = 10_000;
 
-/// Summary figures of each run of a sweep, one entry per value. A point that could not run
-/// has NaN figures and its error; a figure a system does not have (the mass's, on an
-/// isometric run) is NaN.
+/// Summary figures of each run of a sweep, one entry per value. A value the swept field does
+/// not take fails the whole sweep (it names the field); a valid point whose run cannot start
+/// (no equilibrium, a load the muscle cannot hold) has NaN figures and its error. A figure a
+/// system does not have (the mass's, on an isometric run) is NaN.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Sweep {
     /// The swept field (an alias such as `k_se`, a dotted path, or `tendon_stiffness` [N/m]).
@@ -28,6 +29,9 @@ pub struct Sweep {
     pub warnings: Vec<Vec<WarningCode>>,
     /// Why a point could not run (None where it ran).
     pub error: Vec<Option<String>>,
+    /// The system's own summary figures (`Summary::figures`, e.g. `peak_joint_power`), one
+    /// value per point, NaN where a point lacks the figure.
+    pub figures: std::collections::BTreeMap<&'static str, Vec<f64>>,
 }
 
 /// The key that sets the tendon stiffness [N/m] whichever the model (see
@@ -56,7 +60,8 @@ pub fn sweep(scenario: &Scenario, key: &str, values: &[f64]) -> Result<Sweep> {
     let mut out = Sweep { key: key.to_string(), ..Sweep::default() };
     for &value in values {
         out.values.push(value);
-        let run = with_value(scenario, key, value).and_then(|s| crate::simulate(&s));
+        // a value the field does not take is the request's error; a run that cannot start is the point's
+        let run = crate::simulate(&with_value(scenario, key, value)?);
         let (figures, stop, warnings, error) = match &run {
             Ok(run) => {
                 let s = &run.summary;
@@ -67,6 +72,16 @@ pub fn sweep(scenario: &Scenario, key: &str, values: &[f64]) -> Result<Sweep> {
         };
         for (column, figure) in [&mut out.peak_muscle_power, &mut out.peak_mass_power, &mut out.power_amplification, &mut out.muscle_work, &mut out.peak_tendon_force, &mut out.stop_time].into_iter().zip(figures) {
             column.push(figure);
+        }
+        // the system's figures: a new name starts with NaN for the points before it
+        let point = out.values.len() - 1;
+        if let Ok(run) = &run {
+            for (&name, &value) in &run.summary.figures {
+                out.figures.entry(name).or_insert_with(|| vec![f64::NAN; point]).push(value);
+            }
+        }
+        for values in out.figures.values_mut() {
+            values.resize(point + 1, f64::NAN);
         }
         out.stop_reason.push(stop);
         out.warnings.push(warnings);

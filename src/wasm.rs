@@ -199,7 +199,7 @@ fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, J
     if depth > MAX_NESTING {
         return Err(js_error(crate::Error::InvalidField {
             field: path.to_string(),
-            value: "a nested value".into(),
+            value: "a value nested too deeply".into(),
             unit: "",
             allowed: format!("must be nested at most {MAX_NESTING} levels deep"),
         }));
@@ -372,8 +372,9 @@ pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsValue> {
 /// dotted path, or `tendon_stiffness` [N/m] for either model). Returns `{ key, values,
 /// peak_muscle_power, peak_mass_power, power_amplification, muscle_work, peak_tendon_force,
 /// stop_time }` as `Float64Array`s (NaN where a point did not run, or for a figure the system
-/// lacks), with `stop_reason` (code or null), `warnings` (codes) and `error` (text or null)
-/// per point.
+/// lacks), `figures: { name: Float64Array }` with the system's own figures (a joint's
+/// `peak_joint_power`, ...), and `stop_reason` (code or null), `warnings` (codes) and `error`
+/// (text or null) per point.
 #[wasm_bindgen]
 pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
@@ -397,6 +398,11 @@ pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, J
     ] {
         out.set(&name.into(), &float64_array(data));
     }
+    let figures: PlainObject = Object::new().unchecked_into();
+    for (name, data) in &result.figures {
+        figures.set(&(*name).into(), &float64_array(data));
+    }
+    out.set(&"figures".into(), &figures);
     Ok(out.into())
 }
 

@@ -150,15 +150,25 @@ fn sweep_gives_the_numbers_of_the_single_runs() {
 
 #[test]
 fn a_sweep_reports_each_point_and_goes_on_past_a_bad_one() {
-    // a stiffness the validator refuses (0) is one point's error, not the sweep's
-    let base = scenario("assignment-part1", &[]);
-    let sweep = hillsim::sweep::sweep(&base, "k_se", &[500.0, 0.0, 2000.0]).unwrap();
+    // a mass the muscle cannot hold is one point's error, not the sweep's
+    let hanging = scenario("millard-suspended", &[]);
+    let sweep = hillsim::sweep::sweep(&hanging, "mass", &[1.0, 100.0, 2.0]).unwrap();
     assert!(sweep.error[0].is_none() && sweep.error[2].is_none());
-    assert!(sweep.error[1].as_deref().is_some_and(|e| e.contains("model.k_se")), "{:?}", sweep.error);
+    assert!(sweep.error[1].as_deref().is_some_and(|e| e.contains("cannot hold the 100 kg mass")), "{:?}", sweep.error);
     assert!(sweep.peak_tendon_force[1].is_nan() && sweep.stop_reason[1].is_none());
     assert_eq!(sweep.stop_reason[0], Some(hillsim::StopReason::TimeLimit));
+    // a value the field does not take is the request's error, naming the field
+    let base = scenario("assignment-part1", &[]);
+    let refused = hillsim::sweep::sweep(&base, "k_se", &[500.0, 0.0]).unwrap_err();
+    assert_eq!(refused.field(), Some("model.k_se"));
+    let sweep = hillsim::sweep::sweep(&base, "k_se", &[500.0]).unwrap();
     // an isometric run has no mass: its mass figures are NaN, not 0
     assert!(sweep.peak_mass_power[0].is_nan() && sweep.power_amplification[0].is_nan());
+    // a system's own figures, per point
+    let joint = hillsim::sweep::sweep(&scenario("elbow-flexion", &[]), "system.load_mass", &[1.0, 2.0]).unwrap();
+    let single = hillsim::simulate(&scenario("elbow-flexion", &["system.load_mass=1"])).unwrap();
+    assert_eq!(joint.figures["final_joint_angle"][0].to_bits(), single.summary.figures["final_joint_angle"].to_bits());
+    assert!(!joint.figures.contains_key("release_range"));
     // the tendon stiffness of either model, by the same key
     let millard = scenario("millard-isometric", &[]);
     let by_stiffness = hillsim::sweep::sweep(&millard, "tendon_stiffness", &[5000.0]).unwrap();
