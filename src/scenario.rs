@@ -504,6 +504,12 @@ fn resolve_alias(key: &str, scenario: &Value) -> String {
         "f0" => "model.max_isometric_force".into(),
         "lo" if is_millard => "model.optimal_fiber_length".into(),
         "tendon_strain" => "model.tendon_strain_at_one_norm_force".into(),
+        // OpenSim's name of a Millard field set under hillsim's (the scenario holds that one)
+        _ if is_millard && key.strip_prefix("model.").is_some_and(|k| crate::muscles::millard::OPENSIM_NAMES.iter().any(|(theirs, _)| *theirs == k)) => {
+            let k = &key["model.".len()..];
+            let ours = crate::muscles::millard::OPENSIM_NAMES.iter().find(|(theirs, _)| *theirs == k).map_or(k, |(_, ours)| ours);
+            format!("model.{ours}")
+        }
         _ => SET_ALIASES.iter().find(|(alias, _)| *alias == key).map(|(_, path)| path.to_string()).unwrap_or_else(|| key.to_string()),
     }
 }

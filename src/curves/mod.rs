@@ -35,7 +35,7 @@ pub fn sample_for_scenario(scenario: &Scenario, curve: &str, x: &[f64]) -> Resul
             _ => Err(unknown(&COURSE_CURVE_NAMES)),
         },
         Model::Millard(m) => {
-            let curves = millard::MillardCurves::for_muscle(m.params.curve_mode(), m.params.tendon_strain_at_one_norm_force, m.params.max_eccentric_force_multiplier);
+            let curves = millard::MillardCurves::for_params(m.params.curve_mode(), &m.params.curve_params());
             let chosen = curves.by_name(curve).ok_or_else(|| unknown(&millard::CURVE_NAMES))?;
             Ok(x.iter().map(|&v| chosen.value_and_derivative(v)).unzip())
         }

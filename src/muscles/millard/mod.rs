@@ -156,7 +156,9 @@ impl MillardModel {
             ));
         }
         // the curves OpenSim would build from these properties, as the muscle changes them
-        if let Err(problem) = params.curve_params().in_muscle(params.curve_mode()).check() {
+        // (with OpenSim's default force-velocity slopes every multiplier hillsim always took)
+        let legacy_multiplier = params.force_velocity_curve == ForceVelocityShape::default();
+        if let Err(problem) = params.curve_params().in_muscle(params.curve_mode()).check(legacy_multiplier) {
             return Err(Error::InvalidField { field: reader.path_of(&curve_field(problem.curve, problem.property)), value: format_number(problem.value), unit: "", allowed: problem.allowed });
         }
         let initial_activation = number_or_alias(reader, "initial_activation", "default_activation", 0.01, "", Range::closed(0.0, 1.0))?;
