@@ -110,7 +110,7 @@ impl Rk4 {
         stats.rhs_evaluations += 4;
         stats.record(h);
         axpy(stage, y, h / 6.0, [1.0, 2.0, 2.0, 1.0], [k1, k2, k3, k4]);
-        y.copy_from_slice(stage);
+        crate::math::copy_small(y, stage);
     }
 }
 
@@ -214,9 +214,11 @@ pub struct Dopri45 {
     y0: Vec<f64>,
     y1: Vec<f64>,
     step: DopriStep,
-    /// Coefficients q of the 5th-order extension of the last step, once made (five rows of n).
+    /// Coefficients q of the 5th-order extension of the last step, once made (five rows of n),
+    /// and the slopes at its two inner nodes.
     quintic: Vec<f64>,
     quintic_made: bool,
+    inner: [Vec<f64>; 2],
 }
 
 /// Smallest step before the integrator gives up [s].
@@ -238,6 +240,7 @@ impl Dopri45 {
             step: DopriStep::default(),
             quintic: vec![0.0; 5 * dim],
             quintic_made: false,
+            inner: [zeros(), zeros()],
         }
     }
 
@@ -314,7 +317,7 @@ impl Dopri45 {
                 self.next_step = if last && h < self.next_step { self.next_step } else { h * factor };
                 // (the last stage of a cut step is the left limit: not the next step's first)
                 self.fsal = if last { None } else { Some(t_new) };
-                self.y0.copy_from_slice(y);
+                crate::math::copy_small(&mut self.y0, y);
                 self.step = DopriStep { t0: t, h };
                 self.quintic_made = false;
                 return Some(self.step);
@@ -339,7 +342,7 @@ impl Dopri45 {
     /// Shampine's 4th-order continuous extension at fraction `theta` of the last step.
     fn shampine(&self, theta: f64, out: &mut [f64]) {
         let powers = [theta, theta * theta, theta * theta * theta, theta * theta * theta * theta];
-        out.copy_from_slice(&self.y0);
+        crate::math::copy_small(out, &self.y0);
         for (stage, k) in self.k.iter().enumerate() {
             let weight: f64 = (0..4).map(|j| P[stage][j] * powers[j]).sum();
             if weight != 0.0 {
@@ -362,11 +365,11 @@ impl Dopri45 {
     pub fn interpolate(&mut self, ode: &mut impl Ode, t: f64, out: &mut [f64]) {
         let theta = self.theta(t);
         if theta == 1.0 || t >= self.step.t0 + self.step.h {
-            out.copy_from_slice(&self.y1);
+            crate::math::copy_small(out, &self.y1);
             return;
         }
         if theta == 0.0 {
-            out.copy_from_slice(&self.y0);
+            crate::math::copy_small(out, &self.y0);
             return;
         }
         if !self.quintic_made {
@@ -385,8 +388,8 @@ impl Dopri45 {
     fn make_extension(&mut self, ode: &mut impl Ode) {
         let n = self.y0.len();
         let DopriStep { t0, h } = self.step;
-        let mut inner = [vec![0.0; n], vec![0.0; n]];
-        let mut at = vec![0.0; n];
+        // (the stage buffer is free between steps)
+        let (mut inner, mut at) = (std::mem::take(&mut self.inner), std::mem::take(&mut self.stage));
         for (node, slope) in EXTENSION_NODES.iter().zip(inner.iter_mut()) {
             self.shampine(*node, &mut at);
             ode.rhs(t0 + node * h, &at, slope);
@@ -398,6 +401,7 @@ impl Dopri45 {
                 self.quintic[m * n + i] = (0..5).map(|k| row[k] * data[k]).sum();
             }
         }
+        (self.inner, self.stage) = (inner, at);
     }
 
     /// Hairer's starting-step heuristic from the first derivative.

@@ -129,3 +129,12 @@ mod tests {
         assert!(tiny > 0.0 && tiny < f64::MIN_POSITIVE && ulps(tiny, (-740.0f64).exp()) <= 1);
     }
 }
+
+/// `target ← source` for the few values of a state: an inlined loop, where `copy_from_slice`
+/// calls `memcpy` (a call costs more than copying a handful of numbers).
+#[inline(always)]
+pub fn copy_small(target: &mut [f64], source: &[f64]) {
+    for (t, s) in target.iter_mut().zip(source) {
+        *t = *s;
+    }
+}

@@ -111,7 +111,7 @@ impl Muscle for CourseMuscle {
         Architecture { optimal_length: p.optimal_length, tendon_slack_length: p.tendon_slack_length, max_isometric_force: p.max_isometric_force }
     }
 
-    #[inline]
+    #[inline(always)]
     fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample {
         let p = &self.params;
         let alpha = self.activation.at(t);
@@ -174,7 +174,7 @@ impl Muscle for CourseMuscle {
         self.params.tendon_slack_length + larger(0.0, force) / self.params.k_se
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, y: &[f64], sample: &MuscleSample, path: Path, dy: &mut [f64]) {
         let p = &self.params;
         dy[0] = if p.force_state {

@@ -194,7 +194,7 @@ macro_rules! register_muscles {
             #[inline] fn path_too_short(&self, length: f64) -> bool { match self { $(AnyMuscle::$variant(m) => m.path_too_short(length)),* } }
             fn stiffness_bound(&self) -> f64 { match self { $(AnyMuscle::$variant(m) => m.stiffness_bound()),* } }
             #[inline] fn columns(&self) -> &'static [ColumnInfo] { match self { $(AnyMuscle::$variant(m) => m.columns()),* } }
-            #[inline] fn record(&self, sample: &MuscleSample, out: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.record(sample, out)),* } }
+            #[inline(always)] fn record(&self, sample: &MuscleSample, out: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.record(sample, out)),* } }
             fn notes(&self, time: &[f64], tendon_force: &[f64]) -> Vec<Warning> { match self { $(AnyMuscle::$variant(m) => m.notes(time, tendon_force)),* } }
         }
 

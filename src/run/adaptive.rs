@@ -98,7 +98,7 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
                 sim.apply_event(t_event, &mut y);
                 integrator.reset();
             }
-            None => y.copy_from_slice(integrator.end_state()),
+            None => crate::math::copy_small(&mut y, integrator.end_state()),
         }
         if sim.path_overrun(t, &y) {
             let (code, note) = sim.overrun_note(t);

@@ -156,37 +156,37 @@ impl<M: Muscle, S: System> Simulation<M, S> {
     }
 
     /// The system's states within `y`.
-    #[inline]
+    #[inline(always)]
     fn system_states<'a>(&self, y: &'a [f64]) -> &'a [f64] {
         &y[self.system_index..self.work_index]
     }
 
     /// The path's length at (t, y) [m].
-    #[inline]
+    #[inline(always)]
     fn path_length(&self, t: f64, y: &[f64]) -> f64 {
         self.system.drive(t, self.system_states(y)).length()
     }
 
     /// Evaluate the muscle at (t, y).
-    #[inline]
+    #[inline(always)]
     pub fn sample(&mut self, t: f64, y: &[f64]) -> MuscleSample {
         // asked twice for the same point: RK4's first stage after the output row, and the
         // adaptive driver after a step whose last stage was evaluated there
         if let Some((ct, cached)) = &self.last_sample {
-            if *ct == t && self.last_state[..] == y[..] {
+            if *ct == t && self.last_state.iter().zip(y).all(|(a, b)| a == b) {
                 return *cached;
             }
         }
         let sample = self.evaluate(t, y);
         if self.cache_samples {
             self.last_sample = Some((t, sample));
-            self.last_state.copy_from_slice(y);
+            crate::math::copy_small(&mut self.last_state, y);
         }
         sample
     }
 
     /// Evaluate the muscle at (t, y), without the cache.
-    #[inline]
+    #[inline(always)]
     fn evaluate(&mut self, t: f64, y: &[f64]) -> MuscleSample {
         let y_muscle = &y[..self.system_index];
         let path = match self.system.drive(t, self.system_states(y)) {
@@ -243,7 +243,7 @@ impl<M: Muscle, S: System> Simulation<M, S> {
         self.system.at_limit(self.system_states(y))
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives_from(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
         let (m, w) = (self.system_index, self.work_index);
         self.muscle.derivatives(&y[..m], sample, sample.path, &mut dy[..m]);
@@ -263,7 +263,7 @@ impl<M: Muscle, S: System> Ode for Simulation<M, S> {
     fn error_dim(&self) -> usize {
         self.dim()
     }
-    #[inline]
+    #[inline(always)]
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let sample = self.sample(t, y);
         self.derivatives_from(y, &sample, dy);

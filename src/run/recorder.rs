@@ -15,6 +15,8 @@ use super::RunOptions;
 
 /// Most figures a system may ask the recorder to take peaks of over every step.
 pub(super) const MAX_SYSTEM_PEAKS: usize = 8;
+/// Most columns a model and a system may add together.
+pub(super) const MAX_PART_COLUMNS: usize = 32;
 
 /// Collects output rows; [`Recorder::finish`] (in `summary.rs`) builds the run.
 pub(super) struct Recorder {
@@ -24,7 +26,7 @@ pub(super) struct Recorder {
     pub(super) data: Vec<f64>,
     capacity: usize,
     pub(super) rows: usize,
-    /// One row as it is built.
+    /// The system's columns of a step between rows (for its peaks).
     row: Vec<f64>,
     /// Where the model's and the system's columns start in a row.
     model_at: usize,
@@ -114,7 +116,10 @@ impl Recorder {
         columns.extend(sim.muscle.columns());
         let system_at = columns.len();
         columns.extend(sim.system.columns());
-        let system_peak_columns: Vec<usize> = sim.system.peaks().iter().filter_map(|name| columns.iter().position(|c| c.name == *name)).take(MAX_SYSTEM_PEAKS).collect();
+        assert!(columns.len() - model_at <= MAX_PART_COLUMNS, "a model and a system may add at most {MAX_PART_COLUMNS} columns together");
+        // (the system's peaks are among its own columns)
+        let system_peak_columns: Vec<usize> =
+            sim.system.peaks().iter().filter_map(|name| columns[system_at..].iter().position(|c| c.name == *name).map(|i| i + system_at)).take(MAX_SYSTEM_PEAKS).collect();
         // the expected row count (+ the first row and a stop between grid points), capped: the
         // buffer grows if a run needs more
         let rows = match options.integrator {
@@ -135,7 +140,7 @@ impl Recorder {
         let architecture = sim.muscle.architecture();
         Recorder {
             data: vec![0.0; columns.len() * capacity],
-            row: vec![0.0; columns.len()],
+            row: vec![0.0; columns.len() - system_at],
             model_at,
             system_at,
             system_peak_columns,
@@ -178,10 +183,10 @@ impl Recorder {
     pub(super) fn observe_between_rows<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>, t: f64, y: &[f64], s: &MuscleSample) {
         if !self.system_peak_columns.is_empty() {
             // the system's values of this step, for its peaks
-            sim.system.record(t, sim.system_states(y), s, &mut self.row[self.system_at..]);
+            sim.system.record(t, sim.system_states(y), s, &mut self.row);
         }
         let row = &self.row;
-        self.between_rows.observe(t, s, self.system_peak_columns.iter().map(|&k| row[k]));
+        self.between_rows.observe(t, s, self.system_peak_columns.iter().map(|&k| row[k - self.system_at]));
         self.between_history[self.between_steps % BETWEEN_HISTORY] = (t, self.between_rows);
         self.between_steps += 1;
         // a row was written since the open interval began: this step opens the next one
@@ -243,19 +248,39 @@ impl Recorder {
             s.active_force_length_multiplier,
             s.force_velocity_multiplier,
         ];
-        let row = &mut self.row;
-        row[..self.model_at].copy_from_slice(&common);
-        sim.muscle.record(s, &mut row[self.model_at..self.system_at]);
-        sim.system.record(t, sim.system_states(y), s, &mut row[self.system_at..]);
-        if !(s.residual.is_finite() && row.iter().all(|v| v.is_finite())) {
+        // the parts' own columns, after the common ones (a fixed array: no heap, one check below)
+        let mut parts = [0.0; MAX_PART_COLUMNS];
+        let (model, system) = (self.system_at - self.model_at, self.columns.len() - self.system_at);
+        if model > 0 {
+            sim.muscle.record(s, &mut parts[..model]);
+        }
+        if system > 0 {
+            sim.system.record(t, sim.system_states(y), s, &mut parts[model..model + system]);
+        }
+        let parts = &parts[..model + system];
+        // (folded without a branch a value, in separate loops: a chained iterator cost more than
+        // the checks themselves)
+        let mut finite = s.residual.is_finite();
+        for value in &common {
+            finite &= value.is_finite();
+        }
+        for value in parts {
+            finite &= value.is_finite();
+        }
+        if !finite {
             return false;
         }
         if self.rows == self.capacity {
             self.grow();
         }
+        // each value to its column (column k is the k-th run of `capacity` rows)
         let (at, capacity) = (self.rows, self.capacity);
-        for (k, &value) in self.row.iter().enumerate() {
-            self.data[k * capacity + at] = value;
+        let (common_data, parts_data) = self.data.split_at_mut(COMMON_COLUMNS.len() * capacity);
+        for (k, &value) in common.iter().enumerate() {
+            common_data[k * capacity + at] = value;
+        }
+        for (k, &value) in parts.iter().enumerate() {
+            parts_data[k * capacity + at] = value;
         }
         self.rows += 1;
         if self.initial_tendon_energy.is_nan() {

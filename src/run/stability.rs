@@ -78,7 +78,7 @@ impl StabilityWatch {
         // the states around the window's changes: one more than there are changes
         let slot = &mut self.states[self.stored % (Self::WINDOW + 1)];
         slot.0 = t;
-        slot.1.copy_from_slice(y);
+        crate::math::copy_small(&mut slot.1, y);
         self.stored += 1;
         let previous = self.previous.replace(force)?;
         let (slot, change) = (self.seen % Self::WINDOW, force - previous);

@@ -19,12 +19,12 @@ impl System for Isometric {
         0
     }
 
-    #[inline]
+    #[inline(always)]
     fn drive(&self, _t: f64, _y: &[f64]) -> Drive {
         Drive::Path(Path { length: self.length, lengthening_speed: 0.0 })
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, _y: &[f64], _sample: &MuscleSample, _dy: &mut [f64]) {}
 
     fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], _y: &mut [f64]) -> Result<Start> {

@@ -43,12 +43,12 @@ impl System for Mass {
         2
     }
 
-    #[inline]
+    #[inline(always)]
     fn drive(&self, _t: f64, y: &[f64]) -> Drive {
         Drive::Path(Path { length: y[0], lengthening_speed: y[1] })
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) {
         dy[0] = y[1];
         dy[1] = self.gravity - sample.tendon_force / self.mass;
@@ -66,7 +66,7 @@ impl System for Mass {
         Self::COLUMNS
     }
 
-    #[inline]
+    #[inline(always)]
     fn record(&self, _t: f64, _y: &[f64], sample: &MuscleSample, out: &mut [f64]) {
         let (mass, gravity, force, path) = (self.mass, self.gravity, sample.tendon_force, sample.path);
         let velocity = -path.lengthening_speed;

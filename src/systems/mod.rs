@@ -146,7 +146,7 @@ macro_rules! register_systems {
             #[inline(always)] fn derivatives(&self, y: &[f64], sample: &MuscleSample, dy: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.derivatives(y, sample, dy)),* } }
             fn start<M: Muscle>(&mut self, muscle: &M, y_muscle: &mut [f64], y: &mut [f64]) -> Result<Start> { match self { $(AnySystem::$variant(s) => s.start(muscle, y_muscle, y)),* } }
             #[inline] fn columns(&self) -> &'static [ColumnInfo] { match self { $(AnySystem::$variant(s) => s.columns()),* } }
-            #[inline] fn record(&self, t: f64, y: &[f64], sample: &MuscleSample, out: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.record(t, y, sample, out)),* } }
+            #[inline(always)] fn record(&self, t: f64, y: &[f64], sample: &MuscleSample, out: &mut [f64]) { match self { $(AnySystem::$variant(s) => s.record(t, y, sample, out)),* } }
             fn breakpoints(&self, t_end: f64) -> Vec<f64> { match self { $(AnySystem::$variant(s) => s.breakpoints(t_end)),* } }
             #[inline] fn event(&self, t: f64, y: &[f64], sample: &MuscleSample) -> Option<f64> { match self { $(AnySystem::$variant(s) => s.event(t, y, sample)),* } }
             fn apply_event<M: Muscle>(&mut self, t: f64, y: &mut [f64], muscle: &M, sample: &MuscleSample, muscle_work: f64) { match self { $(AnySystem::$variant(s) => s.apply_event(t, y, muscle, sample, muscle_work)),* } }

@@ -327,7 +327,7 @@ impl Muscle for MillardMuscle {
         Architecture { optimal_length: p.optimal_fiber_length, tendon_slack_length: p.tendon_slack_length, max_isometric_force: p.max_isometric_force }
     }
 
-    #[inline]
+    #[inline(always)]
     fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample {
         let muscle = &self.muscle;
         let (activation, fiber_length) = (self.activation_at(t, y), if muscle.is_rigid() { 0.0 } else { y[1] });
@@ -387,7 +387,7 @@ impl Muscle for MillardMuscle {
         self.muscle.tendon_length_at_force(force)
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, y: &[f64], sample: &MuscleSample, _path: Path, dy: &mut [f64]) {
         // (the sample holds the excitation at t already)
         // (without activation dynamics the activation state is unused and stands still)
