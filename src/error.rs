@@ -16,6 +16,9 @@ pub enum Error {
     Json { message: String },
     /// The run could not start, e.g. no static equilibrium was found.
     Numerical { message: String },
+    /// An OpenSim model file (.osim) could not be read: `field` names the muscle and the
+    /// property (`soleus_r/optimal_fiber_length`), or `file` or `muscle`.
+    Osim { field: String, message: String },
 }
 
 impl Error {
@@ -24,7 +27,8 @@ impl Error {
         match self {
             Error::InvalidField { field, .. }
             | Error::UnknownField { field, .. }
-            | Error::MissingField { field, .. } => Some(field),
+            | Error::MissingField { field, .. }
+            | Error::Osim { field, .. } => Some(field),
             _ => None,
         }
     }
@@ -39,6 +43,7 @@ impl Error {
             Error::MissingField { .. } => "missing_field",
             Error::Json { .. } => "json",
             Error::Numerical { .. } => "numerical",
+            Error::Osim { .. } => "osim",
         }
     }
 }
@@ -56,6 +61,7 @@ impl fmt::Display for Error {
             Error::MissingField { field, expected } => write!(f, "{field} is missing: expected {expected}"),
             Error::Json { message } => write!(f, "scenario is not valid JSON: {message}"),
             Error::Numerical { message } => write!(f, "{message}"),
+            Error::Osim { field, message } => write!(f, "{field}: {message}"),
         }
     }
 }

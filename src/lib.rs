@@ -53,7 +53,9 @@
 //! - [`integrate`]: Euler, RK4, adaptive Dormand–Prince 5(4) with dense output
 //! - [`scenario`]: the JSON schema, presets, validation and `--set` overrides; [`schema`]: the
 //!   strict field reader, which also describes the schema (`schemaInfo()`)
-//! - [`output`]: columns, warnings, stop reasons and the run summary
+//! - [`osim`]: OpenSim model files (.osim): their muscles, a Millard muscle as a model
+//! - [`output`]: columns, warnings, stop reasons and the run summary; [`sto`]: a run as an
+//!   OpenSim Storage (.sto) file
 //! - [`sweep`]: one scenario re-run over many values of a field
 //! - [`math`]: `exp` with the same bits natively and in wasm
 //! - `wasm` (feature `wasm`): the JS binding, the only code that knows about wasm-bindgen
@@ -65,10 +67,12 @@ pub mod experiments;
 pub mod integrate;
 pub mod math;
 pub mod muscles;
+pub mod osim;
 pub mod output;
 pub mod run;
 pub mod scenario;
 pub mod schema;
+pub mod sto;
 pub mod sweep;
 pub mod systems;
 

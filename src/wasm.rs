@@ -447,6 +447,24 @@ pub fn schema_info() -> Result<JsValue, JsValue> {
     to_js(&crate::scenario::schema_info())
 }
 
+/// The muscles of an OpenSim model file's text (.osim, 4.x or 3.x): `{ model_name, version,
+/// muscles: [{ name, type, supported, error, model }] }`, where `model` is a scenario's model
+/// object for each supported (Millard) muscle and `error` says why a muscle is not supported.
+/// Throws (`kind` "osim", `field` "file") for a file that is no model or far too large.
+#[wasm_bindgen(js_name = osimMuscles)]
+pub fn osim_muscles(xml_text: &str) -> Result<JsValue, JsValue> {
+    to_js(&crate::osim::read(xml_text).map_err(js_error)?)
+}
+
+/// The complete scenario of muscle `muscle_name` of an OpenSim model file's text: the preset's
+/// scenario with the muscle as its model, or (`preset` null) an isometric contraction at
+/// l_opt·cos φ + l_ts. Throws (`kind` "osim", `field` naming the muscle and property) when the
+/// muscle is not there or hillsim does not run it.
+#[wasm_bindgen(js_name = osimScenario)]
+pub fn osim_scenario(xml_text: &str, muscle_name: &str, preset: Option<String>) -> Result<JsValue, JsValue> {
+    to_js(&crate::osim::scenario(xml_text, muscle_name, preset.as_deref()).map_err(js_error)?)
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {

@@ -26,11 +26,28 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Csv)]
         format: Format,
     },
-    /// Print the complete scenario JSON of a preset or file, after overrides.
+    /// Print the complete scenario JSON of a preset or file, after overrides. With --osim and
+    /// --muscle: that muscle of an OpenSim model file in the preset's scenario (without a
+    /// preset, isometric at l_opt·cos φ + l_ts).
     Scenario {
-        scenario: String,
+        /// A preset or a scenario JSON file; with --osim, an optional preset.
+        scenario: Option<String>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// An OpenSim model file (.osim, 4.x or 3.x).
+        #[arg(long, value_name = "FILE", requires = "muscle")]
+        osim: Option<String>,
+        /// The muscle of the --osim file (a Millard2012EquilibriumMuscle).
+        #[arg(long, value_name = "NAME", requires = "osim")]
+        muscle: Option<String>,
+    },
+    /// List the muscles of an OpenSim model file (.osim): name, type, F0, l_opt, l_ts, pennation,
+    /// damping, tendon, and whether hillsim runs it (or why not).
+    Osim {
+        file: String,
+        /// Output format: a table, or JSON with every property of each muscle.
+        #[arg(long, value_enum, default_value_t = Listing::Table)]
+        format: Listing,
     },
     /// Print a Millard curve as CSV x,value,derivative at each X (OpenSim's argument and sign).
     Curve {
@@ -66,6 +83,14 @@ enum Command {
 #[derive(Clone, Copy, ValueEnum)]
 enum Format {
     Csv,
+    Json,
+    /// OpenSim Storage (version 1), OpenSim's output names where it has them
+    Sto,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Listing {
+    Table,
     Json,
 }
 
@@ -110,9 +135,27 @@ fn run(cli: Cli) -> Result<String, String> {
                     value["scenario"] = scenario.to_value();
                     serde_json::to_string(&value).map_err(|e| e.to_string())? + "\n"
                 }
+                Format::Sto => run.to_sto(if scenario.name.is_empty() { "hillsim" } else { &scenario.name }),
             })
         }
-        Command::Scenario { scenario, set } => Ok(load(&scenario, &set)?.to_json() + "\n"),
+        Command::Scenario { scenario, set, osim: Some(file), muscle: Some(muscle) } => {
+            let preset = match scenario.as_deref() {
+                Some(name) if !PRESET_NAMES.contains(&name) => return Err(format!("preset = \"{name}\" is not allowed: with --osim, give a preset ({}) or none", PRESET_NAMES.join(", "))),
+                other => other,
+            };
+            let base = hillsim::osim::scenario(&read_osim(&file)?, &muscle, preset).map_err(|e| e.to_string())?;
+            let scenario = if set.is_empty() { base } else { base.with_overrides(&set).map_err(|e| e.to_string())? };
+            Ok(scenario.to_json() + "\n")
+        }
+        Command::Scenario { scenario: Some(scenario), set, .. } => Ok(load(&scenario, &set)?.to_json() + "\n"),
+        Command::Scenario { scenario: None, .. } => Err(format!("scenario is missing: give a preset ({}), a scenario file, or --osim FILE --muscle NAME", PRESET_NAMES.join(", "))),
+        Command::Osim { file, format } => {
+            let listing = hillsim::osim::read(&read_osim(&file)?).map_err(|e| e.to_string())?;
+            match format {
+                Listing::Json => Ok(serde_json::to_string_pretty(&listing).map_err(|e| e.to_string())? + "\n"),
+                Listing::Table => Ok(muscle_table(&listing)),
+            }
+        }
         Command::Curve { name, mode, x } => {
             let mode = match mode {
                 Mode::Damped => CurveMode::Damped,
@@ -153,6 +196,44 @@ fn run(cli: Cli) -> Result<String, String> {
             Ok(out)
         }
     }
+}
+
+/// The text of an OpenSim model file, refused before reading when it is far too large.
+fn read_osim(path: &str) -> Result<String, String> {
+    let size = std::fs::metadata(path).map_err(|e| format!("cannot read model file {path:?}: {e}"))?.len();
+    if size > hillsim::osim::MAX_FILE_BYTES as u64 {
+        return Err(format!("file: is {size} bytes: at most {} bytes are read", hillsim::osim::MAX_FILE_BYTES));
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read model file {path:?}: {e}"))?;
+    String::from_utf8(bytes).map_err(|e| format!("file: is not UTF-8 text (byte {})", e.utf8_error().valid_up_to()))
+}
+
+/// The muscles of a model file as a table.
+fn muscle_table(file: &hillsim::osim::OsimFile) -> String {
+    use hillsim::scenario::Model;
+    let version = file.version.map_or(String::new(), |v| format!(", version {v}"));
+    let supported = file.muscles.iter().filter(|m| m.supported).count();
+    let mut out = format!("model {:?}{version}: {} muscles, {supported} supported\n", file.model_name, file.muscles.len());
+    out.push_str(&format!("{:<24} {:<30} {:>10} {:>8} {:>8} {:>9} {:>7} {:<7} {}\n", "name", "type", "F0 [N]", "l_opt [m]", "l_ts [m]", "pennation", "damping", "tendon", "supported"));
+    for m in &file.muscles {
+        let row = match &m.model {
+            Some(Model::Millard(model)) => {
+                let p = &model.params;
+                format!(
+                    "{:>10} {:>9} {:>8} {:>9} {:>7} {:<7} yes",
+                    format_number(hillsim::schema::round_to_digits(p.max_isometric_force, 6)),
+                    format_number(p.optimal_fiber_length),
+                    format_number(hillsim::schema::round_to_digits(p.tendon_slack_length, 6)),
+                    format!("{:.4}", p.pennation_angle_at_optimal),
+                    format_number(p.fiber_damping),
+                    if p.rigid_tendon { "rigid" } else { "elastic" }
+                )
+            }
+            _ => format!("{:>10} {:>9} {:>8} {:>9} {:>7} {:<7} no: {}", "-", "-", "-", "-", "-", "-", m.error.as_deref().unwrap_or("")),
+        };
+        out.push_str(&format!("{:<24} {:<30} {row}\n", m.name, m.kind));
+    }
+    out
 }
 
 /// Largest |X| `hillsim curve` takes (the curves' own domains are within [-10, 10]).
