@@ -48,7 +48,7 @@ impl CourseActivation {
     }
 
     /// α on one piece at time t.
-    #[inline(always)]
+    #[inline]
     fn on_piece([start, alpha, u, slope]: [f64; 4], tau: f64, t: f64) -> f64 {
         let decay = crate::math::exp(-(t - start) / tau);
         if slope == 0.0 {
@@ -61,7 +61,7 @@ impl CourseActivation {
     }
 
     /// α(t) [-].
-    #[inline(always)]
+    #[inline]
     pub fn at(&self, t: f64) -> f64 {
         if t <= 0.0 {
             return self.pieces[0][1];
@@ -74,7 +74,7 @@ impl CourseActivation {
 /// OpenSim 4.6's `MuscleFirstOrderActivationDynamicModel`.
 ///
 /// da/dt = (u − a)/τ(u, a) with τ = τ_act·(0.5 + 1.5a) when u > a and
-/// τ_deact/(0.5 + 1.5a) otherwise. Both `a` and `u` are clamped to [a_min, 1] first.
+/// τ_deact/(0.5 + 1.5a) otherwise; a is clamped to [a_min, 1] and u to [0, 1] first.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FirstOrderActivation {
     /// Activation time constant [s] (0.010). Must be positive.
@@ -105,10 +105,15 @@ impl FirstOrderActivation {
     }
 
     /// da/dt [1/s] at activation `activation` and excitation `excitation`.
+    ///
+    /// As OpenSim 4.6 does, only the activation is held to [a_min, 1]; the excitation is held to
+    /// [0, 1], so an excitation below a_min drives the state below a_min (the force sees the
+    /// clamped activation), and the next rise starts from there (measured against OpenSim's
+    /// work loops, tests/data/opensim/workloop/).
     #[inline]
     pub fn derivative(&self, activation: f64, excitation: f64) -> f64 {
         let a = self.clamp(activation);
-        let u = self.clamp(excitation);
+        let u = excitation.clamp(0.0, 1.0);
         // the time constant depends on direction and on the current activation
         let tau = if u > a {
             self.tau_act * (0.5 + 1.5 * a)
@@ -307,8 +312,11 @@ mod tests {
         // rising from a = 0.01: tau = 0.010 * (0.5 + 0.015)
         let rate = act.derivative(0.01, 1.0);
         assert!((rate - 0.99 / (0.010 * 0.515)).abs() < 1e-9);
-        // falling from a = 1: tau = 0.040 / 2
+        // falling from a = 1 toward u = 0 (not toward a_min: OpenSim 4.6 holds u to [0, 1] only,
+        // as its work loops show, tests/experiments.rs): tau = 0.040 / 2
         let rate = act.derivative(1.0, 0.0);
-        assert!((rate - (0.01 - 1.0) / 0.02).abs() < 1e-9);
+        assert!((rate - (0.0 - 1.0) / 0.02).abs() < 1e-9);
+        // below a_min the state falls on, at the rate a_min sets
+        assert!((act.derivative(0.005, 0.0) - (0.0 - 0.01) / (0.040 / 0.515)).abs() < 1e-9);
     }
 }

@@ -11,7 +11,7 @@ use crate::scenario::{Scenario, System};
 
 pub const DESCRIPTION: &str = "isometric contractions from 0.5 to 1.7 optimal lengths: peak active and passive force against the model's force-length curves";
 
-const DEFINITION: &str = "At each length the path is set where the relaxed fiber has that length. The passive force is the tendon force of the relaxed muscle (excitation 0, the model's minimum activation); the active force is the peak tendon force under full excitation less the passive force. Both are taken along the fiber (÷ cos φ) and normalized to F0, and plotted at the fiber length measured at the peak. model_active and model_passive are the model's curves at that length.";
+const DEFINITION: &str = "At each length the path is set where the relaxed fiber has that length (a length the model cannot start at is a row of NaN). The passive force is the tendon force of the relaxed muscle (excitation 0, the model's minimum activation); the active force is the peak tendon force under full excitation less the passive force. Both are taken along the fiber (÷ cos φ) and normalized to F0, and plotted at the fiber length measured at the peak. model_active and model_passive are the model's curves at that length.";
 
 /// The protocol's run length [s]: long enough for the force to settle.
 const DURATION: f64 = 1.0;
@@ -22,11 +22,22 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
     let targets = evenly(0.5, 1.7, 13);
     let relaxed = Excitation::Step { t_on: 0.0, before: 0.0, value: 0.0 };
     let (mut measured_length, mut total, mut passive, mut active, mut norm_active, mut norm_passive, mut model_active, mut model_passive) = (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
-    let (mut summaries, mut traces) = (Vec::new(), Vec::new());
+    let (mut summaries, mut traces, mut skipped) = (Vec::new(), Vec::new(), Vec::new());
     for &target in &targets {
         let system = System::Isometric { musculotendon_length: Some(protocol.rest_path(target)) };
-        let rest = protocol.simulate(system.clone(), Some(relaxed.clone()), 0.05)?;
-        let run = protocol.simulate(system, Some(Excitation::default()), DURATION)?;
+        // a length the model cannot start at (the course muscle starts at its optimal length,
+        // so its path must be longer than that) is a row of NaN, not the end of the experiment
+        let (rest, run) = match (protocol.simulate(system.clone(), Some(relaxed.clone()), 0.05), protocol.simulate(system, Some(Excitation::default()), DURATION)) {
+            (Ok(rest), Ok(run)) => (rest, run),
+            (Err(error), _) | (_, Err(error)) if matches!(error, crate::error::Error::InvalidField { .. }) => {
+                for values in [&mut measured_length, &mut total, &mut passive, &mut active, &mut norm_active, &mut norm_passive, &mut model_active, &mut model_passive] {
+                    values.push(f64::NAN);
+                }
+                skipped.push(target);
+                continue;
+            }
+            (Err(error), _) | (_, Err(error)) => return Err(error),
+        };
         let s = &run.summary;
         let passive_force = *series(&rest, "tendon_force").last().unwrap_or(&f64::NAN);
         let time = series(&run, "time");
@@ -44,6 +55,9 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
         model_passive.push(fpe);
         summaries.push(s.clone());
         traces.push(Trace { label: format!("{target:.1} l_opt"), run });
+    }
+    if skipped.len() == targets.len() {
+        return Err(crate::error::Error::Numerical { message: "the muscle cannot be set at any of the force-length experiment's lengths".into() });
     }
     let lengths = evenly(0.4, 1.8, 141);
     let (fl, fpe): (Vec<f64>, Vec<f64>) = lengths.iter().map(|&l| protocol.muscle.force_length(l)).unzip();

@@ -15,7 +15,7 @@ pub const DESCRIPTION: &str = "afterloaded isotonic contractions at loads from 0
 const DEFINITION: &str = "Each load is lifted from optimal fiber length under full excitation. The velocity is taken at the peak of the musculotendon's shortening velocity after lift-off: the fiber's velocity at that moment (norm_fiber_velocity, in optimal lengths per second), the musculotendon's beside it. model_norm_velocity is the model's own force-velocity relation at the activation, fiber length and fiber force of that moment; the curve is that relation at full activation and optimal length.";
 
 /// The protocol's run length [s].
-const DURATION: f64 = 0.3;
+const DURATION: f64 = 0.5;
 
 pub fn run(base: &Scenario) -> Result<Outcome> {
     let mut protocol = Protocol::new(base);

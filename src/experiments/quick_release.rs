@@ -30,10 +30,8 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
         let system = System::Isotonic(IsotonicSpec { load_force: load, musculotendon_length: Some(held), release_time: Some(RELEASE_TIME) });
         let run = protocol.simulate(system, Some(Excitation::default()), DURATION)?;
         let f = &run.summary.figures;
-        // the force held just before the release
-        let time = super::series(&run, "time");
-        let i = time.partition_point(|&t| t < RELEASE_TIME).saturating_sub(1);
-        let force = super::series(&run, "tendon_force")[i];
+        // the force held when the lever let go
+        let force = f.get("force_at_release").copied().unwrap_or(f64::NAN);
         let step = f.get("release_length_step").copied().unwrap_or(f64::NAN);
         let model_step = protocol.muscle.tendon_length_at(force) - protocol.muscle.tendon_length_at(load);
         before.push(force);

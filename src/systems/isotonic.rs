@@ -43,8 +43,9 @@ pub struct Isotonic {
     pub load_force: f64,
     pub held_length: f64,
     pub release_time: Option<f64>,
-    /// When the clamp took over [s], and the path's length step then [m] (shortening positive).
-    released: Option<(f64, f64)>,
+    /// When the clamp took over [s], the path's length step then [m] (shortening positive),
+    /// and the tendon force just before [N].
+    released: Option<(f64, f64, f64)>,
 }
 
 impl Isotonic {
@@ -123,7 +124,7 @@ impl System for Isotonic {
             y[1] += muscle.tendon_energy(sample) - muscle.tendon_energy(&after);
         }
         y[0] -= step;
-        self.released = Some((t, step));
+        self.released = Some((t, step, sample.tendon_force));
     }
 
     fn energy_columns(&self) -> Option<&'static [&'static str]> {
@@ -131,10 +132,11 @@ impl System for Isotonic {
     }
 
     fn summarize(&self, run: &Finished, summary: &mut Summary) {
-        let Some((time, step)) = self.released else { return };
+        let Some((time, step, force)) = self.released else { return };
         let figures = &mut summary.figures;
         figures.insert("lift_off_time", time);
         figures.insert("release_length_step", step);
+        figures.insert("force_at_release", force);
         // the shortening measured as a physiologist does: at the peak of the path's shortening
         // velocity after lift-off, with the fiber's velocity at that moment beside it
         let (Some(path_speed), Some(fiber_speed)) = ((run.column)("musculotendon_velocity"), (run.column)("muscle_velocity")) else { return };
