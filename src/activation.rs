@@ -48,7 +48,7 @@ impl CourseActivation {
     }
 
     /// α on one piece at time t.
-    #[inline]
+    #[inline(always)]
     fn on_piece([start, alpha, u, slope]: [f64; 4], tau: f64, t: f64) -> f64 {
         let decay = crate::math::exp(-(t - start) / tau);
         if slope == 0.0 {
@@ -61,7 +61,7 @@ impl CourseActivation {
     }
 
     /// α(t) [-].
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, t: f64) -> f64 {
         if t <= 0.0 {
             return self.pieces[0][1];

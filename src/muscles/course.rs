@@ -111,7 +111,7 @@ impl Muscle for CourseMuscle {
         Architecture { optimal_length: p.optimal_length, tendon_slack_length: p.tendon_slack_length, max_isometric_force: p.max_isometric_force }
     }
 
-    #[inline(always)]
+    #[inline]
     fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample {
         let p = &self.params;
         let alpha = self.activation.at(t);

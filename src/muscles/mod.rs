@@ -177,7 +177,7 @@ macro_rules! register_muscles {
         impl Muscle for AnyMuscle {
             #[inline] fn state_count(&self) -> usize { match self { $(AnyMuscle::$variant(m) => m.state_count()),* } }
             #[inline] fn architecture(&self) -> Architecture { match self { $(AnyMuscle::$variant(m) => m.architecture()),* } }
-            #[inline(always)] fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample { match self { $(AnyMuscle::$variant(m) => m.sample(t, y, path)),* } }
+            #[inline] fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample { match self { $(AnyMuscle::$variant(m) => m.sample(t, y, path)),* } }
             #[inline(always)] fn derivatives(&self, y: &[f64], sample: &MuscleSample, path: Path, dy: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.derivatives(y, sample, path, dy)),* } }
             fn clamp_speed(&mut self, t: f64, y: &[f64], length: f64, force: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.clamp_speed(t, y, length, force)),* } }
             fn tendon_length_at(&self, force: f64) -> f64 { match self { $(AnyMuscle::$variant(m) => m.tendon_length_at(force)),* } }

@@ -168,7 +168,7 @@ impl<M: Muscle, S: System> Simulation<M, S> {
     }
 
     /// Evaluate the muscle at (t, y).
-    #[inline(always)]
+    #[inline]
     pub fn sample(&mut self, t: f64, y: &[f64]) -> MuscleSample {
         // asked twice for the same point: RK4's first stage after the output row, and the
         // adaptive driver after a step whose last stage was evaluated there
@@ -186,7 +186,7 @@ impl<M: Muscle, S: System> Simulation<M, S> {
     }
 
     /// Evaluate the muscle at (t, y), without the cache.
-    #[inline(always)]
+    #[inline]
     fn evaluate(&mut self, t: f64, y: &[f64]) -> MuscleSample {
         let y_muscle = &y[..self.system_index];
         let path = match self.system.drive(t, self.system_states(y)) {
@@ -263,7 +263,7 @@ impl<M: Muscle, S: System> Ode for Simulation<M, S> {
     fn error_dim(&self) -> usize {
         self.dim()
     }
-    #[inline(always)]
+    #[inline]
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let sample = self.sample(t, y);
         self.derivatives_from(y, &sample, dy);
