@@ -118,12 +118,24 @@ fn adaptive_error_falls_with_tolerance() {
     assert!(errors[2] < 1e-5);
 }
 
+/// When the activation state, held below a_min by a zero excitation since t = 0, climbs back to
+/// a_min after an excitation step to 1 at `t_on`: OpenSim 4.6 holds the activation, not the
+/// excitation, to [a_min, 1], so the state falls at −a_min·(0.5 + 1.5·a_min)/τ_deact before the
+/// step and climbs at (1 − a_min)/(τ_act·(0.5 + 1.5·a_min)) until it is back at a_min.
+fn rise_start(t_on: f64, tau_act: f64, tau_deact: f64, a_min: f64) -> f64 {
+    let fall = a_min * (0.5 + 1.5 * a_min) / tau_deact;
+    let climb = (1.0 - a_min) / (tau_act * (0.5 + 1.5 * a_min));
+    t_on + t_on * fall / climb
+}
+
 #[test]
 fn a_step_in_excitation_mid_run_is_integrated_from_the_left_and_right() {
     // the excitation steps 0 → 1 at 0.3 s: the step ending there sees it from the left (no
     // rejections to find it, no error from it), and the rise after follows the closed form
     let (t_on, tau, a0) = (0.3, 0.010, 0.01);
-    let run = run("millard-isometric", &["rigid_tendon=true", "t_end=0.6", "tolerance=1e-10", "model.excitation={\"type\":\"step\",\"t_on\":0.3,\"before\":0,\"value\":1}"]);
+    // (before = a_min: the state rests at a_min; an excitation below it would take the state
+    // below a_min, as OpenSim does: see the test after this one)
+    let run = run("millard-isometric", &["rigid_tendon=true", "t_end=0.6", "tolerance=1e-10", "model.excitation={\"type\":\"step\",\"t_on\":0.3,\"before\":0.01,\"value\":1}"]);
     let stats = run.summary.integrator_stats;
     assert!(stats.rejected_steps <= 1 && stats.min_step >= 1e-7, "{stats:?}");
     for (t, a) in col(&run, "time").iter().zip(col(&run, "activation")) {
@@ -137,12 +149,31 @@ fn a_step_in_excitation_mid_run_is_integrated_from_the_left_and_right() {
 }
 
 #[test]
+fn an_excitation_below_the_minimum_activation_delays_the_next_rise() {
+    // OpenSim 4.6 holds the activation, not the excitation, to [a_min, 1]: under a zero
+    // excitation the state falls below a_min (the force sees a_min), and after the step to 1 it
+    // climbs back to a_min before the rise of the closed form begins
+    let (t_on, tau, a0) = (0.3, 0.010, 0.01);
+    let run = run("millard-isometric", &["rigid_tendon=true", "t_end=0.6", "tolerance=1e-10", "model.excitation={\"type\":\"step\",\"t_on\":0.3,\"before\":0,\"value\":1}"]);
+    let start = rise_start(t_on, tau, 0.040, a0);
+    assert!((start - t_on - 2.0e-4).abs() < 1e-6, "{start}");
+    for (t, a) in col(&run, "time").iter().zip(col(&run, "activation")) {
+        if *t <= start {
+            assert_eq!(*a, a0, "t = {t}");
+        } else if *a < 0.999 {
+            let exact = start + tau * (-2.0 * ((1.0 - a) / (1.0 - a0)).ln() - 1.5 * (a - a0));
+            assert!((t - exact).abs() < 1e-8, "a = {a}: t = {t}, closed form {exact}");
+        }
+    }
+}
+
+#[test]
 fn rk4_splits_a_step_at_an_excitation_edge() {
     // the edge at 0.30005 s lies inside a 0.1 ms step: taken in two there, RK4 keeps its order
     // and the rise follows the closed form (straddling the jump, its stages mixed both
     // excitations and the rise was off by 3e-5 s)
     let (t_on, tau, a0) = (0.30005, 0.010, 0.01);
-    let run = run("millard-isometric", &["rigid_tendon=true", "t_end=0.6", "integrator={\"method\":\"rk4\",\"dt\":1e-4}", "output_dt=null", "model.excitation={\"type\":\"step\",\"t_on\":0.30005,\"before\":0,\"value\":1}"]);
+    let run = run("millard-isometric", &["rigid_tendon=true", "t_end=0.6", "integrator={\"method\":\"rk4\",\"dt\":1e-4}", "output_dt=null", "model.excitation={\"type\":\"step\",\"t_on\":0.30005,\"before\":0.01,\"value\":1}"]);
     let mut worst: f64 = 0.0;
     for (t, a) in col(&run, "time").iter().zip(col(&run, "activation")) {
         if *t <= t_on {
