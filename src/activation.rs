@@ -242,10 +242,7 @@ impl Excitation {
                 }
             }
         }
-        times.retain(|&t| t > 0.0 && t < t_end);
-        times.sort_by(f64::total_cmp);
-        times.dedup();
-        times
+        crate::math::sorted_times(times, t_end)
     }
 }
 

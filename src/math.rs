@@ -138,3 +138,13 @@ pub fn copy_small(target: &mut [f64], source: &[f64]) {
         *t = *s;
     }
 }
+
+/// The times in (0, t_end), in order, each once. Sorted as their bit patterns, which order
+/// positive numbers as `total_cmp` does, by a heap sort (`slice::sort_by` would add ~6 KB of
+/// wasm); equal keys are equal bits, so the order is the same whatever the sort.
+pub fn sorted_times(mut times: Vec<f64>, t_end: f64) -> Vec<f64> {
+    times.retain(|&t| t > 0.0 && t < t_end);
+    let mut bits = std::collections::BinaryHeap::from_iter(times.iter().map(|t| t.to_bits())).into_sorted_vec();
+    bits.dedup();
+    bits.into_iter().map(f64::from_bits).collect()
+}

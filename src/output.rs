@@ -215,9 +215,16 @@ pub struct Summary {
 impl Summary {
     /// Add a warning (once: the same message twice is one warning).
     pub fn warn(&mut self, code: WarningCode, message: String) {
-        if !self.warnings.iter().any(|w| w.message == message) {
-            self.warnings.push(Warning { code, message });
-        }
+        push_warning(&mut self.warnings, code, message);
+    }
+}
+
+/// Add a warning to `warnings` unless the same message is there. One out-of-line copy for the
+/// recorder's and the summary's ~20 call sites (inlined, each was ~200 bytes of wasm).
+#[inline(never)]
+pub(crate) fn push_warning(warnings: &mut Vec<Warning>, code: WarningCode, message: String) {
+    if !warnings.iter().any(|w| w.message == message) {
+        warnings.push(Warning { code, message });
     }
 }
 

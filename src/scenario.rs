@@ -245,7 +245,11 @@ impl Scenario {
     }
 
     pub fn to_value(&self) -> Value {
-        serde_json::to_value(self).unwrap_or(Value::Null)
+        // through the JSON text rather than `serde_json::to_value`: the scenario's `Serialize` is
+        // then instantiated for one serializer only (the text one, which every JS result uses),
+        // not a second time for `Value` (~10 KB of wasm). The same value: every field is finite
+        // (validated) and the text keeps each f64 exact (float_roundtrip).
+        serde_json::to_string(self).ok().and_then(|text| serde_json::from_str(&text).ok()).unwrap_or(Value::Null)
     }
 
     /// Read and validate scenario JSON text.
@@ -498,7 +502,8 @@ pub const SET_ALIASES: [(&str, &str); 19] = [
 ];
 
 fn resolve_alias(key: &str, scenario: &Value) -> String {
-    let is_millard = scenario.pointer("/model/type").and_then(Value::as_str) == Some("millard");
+    // (`get`s rather than `pointer("/model/type")`: the pointer parser is ~3 KB of wasm)
+    let is_millard = scenario.get("model").and_then(|m| m.get("type")).and_then(Value::as_str) == Some("millard");
     match key {
         // the same physical parameter has the model's own field name
         "f0" => "model.max_isometric_force".into(),
@@ -700,35 +705,23 @@ pub const EXCITATION_TYPES: [&str; 3] = ["step", "ramp", "pulse_train"];
 
 /// The schema described (see [`SchemaInfo`]).
 pub fn schema_info() -> SchemaInfo {
-    use crate::schema::catalog;
-    let tagged = |key: &str, tag: &str| serde_json::json!({ key: tag });
-    let part = |name: &'static str, read: &dyn Fn(&Value) -> Result<()>, key: &str| {
-        let value = tagged(key, name);
-        let (_, fields) = catalog(|| read(&value));
-        PartInfo { name, fields }
-    };
-    let models = MODEL_TYPES.iter().map(|&m| part(m, &|v| ObjectReader::new("model", v).and_then(|mut r| read_model(&mut r)).map(drop), "type")).collect();
-    let systems = SYSTEM_TYPES
-        .iter()
-        .map(|&s| part(s, &|v| ObjectReader::new("system", v).and_then(|mut r| read_system(&mut r, &Model::Course(CourseParams::default()))).map(drop), "type"))
-        .collect();
-    let integrators = INTEGRATOR_METHODS.iter().map(|&m| part(m, &|v| ObjectReader::new("integrator", v).and_then(|mut r| read_integrator(&mut r)).map(drop), "method")).collect();
-    let excitations = EXCITATION_TYPES.iter().map(|&e| part(e, &|v| ObjectReader::new("model.excitation", v).and_then(|mut r| Excitation::read(&mut r)).map(drop), "type")).collect();
     let mut defaults = Vec::new();
     for model in MODEL_TYPES {
         for system in SYSTEM_TYPES {
-            let value = serde_json::json!({ "model": { "type": model }, "system": { "type": system } });
-            if let (Ok(scenario), fields) = catalog(|| Scenario::from_value(&value)) {
+            let value = object(vec![("model", tagged("type", model)), ("system", tagged("type", system))]);
+            let mut scenario = None;
+            let fields = fields_read(value, &mut |v| Scenario::from_value(v).map(|s| scenario = Some(s)));
+            if let Some(scenario) = scenario {
                 defaults.push(DefaultScenario { model, system, scenario, fields });
             }
         }
     }
     SchemaInfo {
         schema: SCHEMA_VERSION,
-        models,
-        systems,
-        integrators,
-        excitations,
+        models: parts("type", &MODEL_TYPES, &|v| ObjectReader::new("model", v).and_then(|mut r| read_model(&mut r)).map(drop)),
+        systems: parts("type", &SYSTEM_TYPES, &|v| ObjectReader::new("system", v).and_then(|mut r| read_system(&mut r, &Model::Course(CourseParams::default()))).map(drop)),
+        integrators: parts("method", &INTEGRATOR_METHODS, &|v| ObjectReader::new("integrator", v).and_then(|mut r| read_integrator(&mut r)).map(drop)),
+        excitations: parts("type", &EXCITATION_TYPES, &|v| ObjectReader::new("model.excitation", v).and_then(|mut r| Excitation::read(&mut r)).map(drop)),
         defaults,
         presets: PRESET_NAMES.iter().filter_map(|&name| Scenario::preset(name).ok().map(|scenario| PresetInfo { name, scenario })).collect(),
         set_aliases: SET_ALIASES.to_vec(),
@@ -736,4 +729,37 @@ pub fn schema_info() -> SchemaInfo {
         warning_codes: crate::output::WarningCode::ALL.to_vec(),
         stop_reasons: crate::output::StopReason::ALL.iter().map(|&s| (s, s.describe())).collect(),
     }
+}
+
+// (the helpers below are out of line and take `dyn` readers: inlined or generic, each part's
+// map inserts, drops and catalog were another copy in the wasm)
+
+/// Each tag's part: the fields `read` asks for in `{key: tag}`.
+#[inline(never)]
+fn parts(key: &str, tags: &[&'static str], read: &dyn Fn(&Value) -> Result<()>) -> Vec<PartInfo> {
+    tags.iter().map(|&name| PartInfo { name, fields: fields_read(tagged(key, name), &mut |v| read(v)) }).collect()
+}
+
+/// The fields `read` asks for in `value` (see [`crate::schema::catalog`]); its result is dropped.
+#[inline(never)]
+fn fields_read(value: Value, read: &mut dyn FnMut(&Value) -> Result<()>) -> Vec<crate::schema::FieldInfo> {
+    let (_, fields) = crate::schema::catalog(|| read(&value));
+    fields
+}
+
+/// `{key: tag}`.
+#[inline(never)]
+fn tagged(key: &str, tag: &str) -> Value {
+    object(vec![(key, Value::from(tag))])
+}
+
+/// An object of these entries.
+#[inline(never)]
+fn object(entries: Vec<(&str, Value)>) -> Value {
+    // (inserted one by one: collecting into the map would bring in a sort)
+    let mut map = serde_json::Map::new();
+    for (key, value) in entries {
+        map.insert(key.to_string(), value);
+    }
+    Value::Object(map)
 }

@@ -43,18 +43,28 @@ pub fn catalog<T>(read: impl FnOnce() -> T) -> (T, Vec<FieldInfo>) {
     (out, fields)
 }
 
-fn note_field(info: impl FnOnce() -> FieldInfo) {
-    if !CATALOG_ON.with(|on| on.get()) {
-        return;
-    }
-    CATALOG.with(|c| {
-        if let Some(fields) = c.borrow_mut().as_mut() {
-            let info = info();
-            if !fields.iter().any(|f| f.path == info.path) {
-                fields.push(info);
-            }
+/// A field's default as a reader knows it, made into JSON only while a catalog is taken.
+#[derive(Clone, Copy)]
+enum FieldDefault<'d> {
+    Null,
+    Number(f64),
+    Pair([f64; 2]),
+    Integer(u64),
+    Boolean(bool),
+    Text(&'d str),
+}
+
+impl FieldDefault<'_> {
+    fn to_json(self) -> Value {
+        match self {
+            FieldDefault::Null => Value::Null,
+            FieldDefault::Number(x) => Value::from(x),
+            FieldDefault::Pair(pair) => Value::from(pair.to_vec()),
+            FieldDefault::Integer(n) => Value::from(n),
+            FieldDefault::Boolean(b) => Value::from(b),
+            FieldDefault::Text(text) => Value::from(text),
         }
-    });
+    }
 }
 
 /// An allowed interval for a number, with open or closed ends.
@@ -123,7 +133,9 @@ fn show(value: &Value) -> String {
         Value::String(s) if is_non_finite_word(s) => s.clone(),
         // numbers as the messages write them elsewhere: 1e6, not 1000000.0
         Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), format_number),
-        other => other.to_string(),
+        // (the same text as `Display`, which would also bring in the pretty printer's copy of
+        // `Value`'s serializer)
+        other => serde_json::to_string(other).unwrap_or_default(),
     };
     if text.chars().count() > 60 {
         format!("{}…", text.chars().take(60).collect::<String>())
@@ -171,8 +183,23 @@ impl<'a> ObjectReader<'a> {
 
     /// Write the field down while a [`catalog`] is being taken (a no-op otherwise).
     #[inline]
-    fn note(&self, key: &str, kind: &'static str, default: impl FnOnce() -> Value, unit: &'static str, range: Option<Range>, options: &[&'static str]) {
-        note_field(|| FieldInfo { path: self.field_path(key), kind, default: default(), unit, range, options: options.to_vec() });
+    fn note(&self, key: &str, kind: &'static str, default: FieldDefault, unit: &'static str, range: Option<Range>, options: &[&'static str]) {
+        if CATALOG_ON.with(|on| on.get()) {
+            self.write_down(key, kind, default, unit, range, options);
+        }
+    }
+
+    /// [`ObjectReader::note`]'s work, out of line: one copy for every kind of field.
+    #[inline(never)]
+    fn write_down(&self, key: &str, kind: &'static str, default: FieldDefault, unit: &'static str, range: Option<Range>, options: &[&'static str]) {
+        let path = self.field_path(key);
+        CATALOG.with(|c| {
+            if let Some(fields) = c.borrow_mut().as_mut() {
+                if !fields.iter().any(|f| f.path == path) {
+                    fields.push(FieldInfo { path, kind, default: default.to_json(), unit, range, options: options.to_vec() });
+                }
+            }
+        });
     }
 
     fn field_path(&self, key: &str) -> String {
@@ -190,14 +217,16 @@ impl<'a> ObjectReader<'a> {
     }
 
     /// A number in `range`, or `default` when absent.
+    // (out of line: inlined into the ~35 readers' calls, each was another ~200 bytes of wasm)
+    #[inline(never)]
     pub fn number(&mut self, key: &'static str, default: f64, unit: &'static str, range: Range) -> Result<f64> {
-        self.note(key, "number", || Value::from(default), unit, Some(range), &[]);
+        self.note(key, "number", FieldDefault::Number(default), unit, Some(range), &[]);
         Ok(self.optional_number(key, unit, range)?.unwrap_or(default))
     }
 
     /// A number in `range`, or `None` when absent or null.
     pub fn optional_number(&mut self, key: &'static str, unit: &'static str, range: Range) -> Result<Option<f64>> {
-        self.note(key, "optional_number", || Value::Null, unit, Some(range), &[]);
+        self.note(key, "optional_number", FieldDefault::Null, unit, Some(range), &[]);
         let Some(value) = self.get(key) else { return Ok(None) };
         let Some(x) = value.as_f64() else {
             let allowed = match value {
@@ -214,7 +243,7 @@ impl<'a> ObjectReader<'a> {
 
     /// Two numbers `[a, b]`, each in `range` (a point [m], or an interval), or `default` when absent.
     pub fn pair(&mut self, key: &'static str, default: [f64; 2], unit: &'static str, range: Range) -> Result<[f64; 2]> {
-        self.note(key, "pair", || Value::from(default.to_vec()), unit, Some(range), &[]);
+        self.note(key, "pair", FieldDefault::Pair(default), unit, Some(range), &[]);
         let Some(value) = self.get(key) else { return Ok(default) };
         let numbers = value.as_array().filter(|items| items.len() == 2).map(|items| [items[0].as_f64(), items[1].as_f64()]);
         match numbers {
@@ -225,7 +254,7 @@ impl<'a> ObjectReader<'a> {
 
     /// A list of at least one `[a, b]` pair of finite numbers, at most `max` of them (required).
     pub fn points(&mut self, key: &'static str, max: usize) -> Result<Vec<[f64; 2]>> {
-        self.note(key, "points", || Value::Null, "", None, &[]);
+        self.note(key, "points", FieldDefault::Null, "", None, &[]);
         let Some(value) = self.get(key) else {
             return Err(Error::MissingField { field: self.field_path(key), expected: "a list of [t, value] pairs".into() });
         };
@@ -244,7 +273,7 @@ impl<'a> ObjectReader<'a> {
 
     /// A whole number in [min, max], or `default` when absent.
     pub fn integer(&mut self, key: &'static str, default: u64, min: u64, max: u64) -> Result<u64> {
-        self.note(key, "integer", || Value::from(default), "", Some(Range::closed(min as f64, max as f64)), &[]);
+        self.note(key, "integer", FieldDefault::Integer(default), "", Some(Range::closed(min as f64, max as f64)), &[]);
         let Some(value) = self.get(key) else { return Ok(default) };
         match value.as_f64() {
             Some(x) if x.fract() == 0.0 && x >= min as f64 && x <= max as f64 => Ok(x as u64),
@@ -253,7 +282,7 @@ impl<'a> ObjectReader<'a> {
     }
 
     pub fn boolean(&mut self, key: &'static str, default: bool) -> Result<bool> {
-        self.note(key, "boolean", || Value::from(default), "", None, &[]);
+        self.note(key, "boolean", FieldDefault::Boolean(default), "", None, &[]);
         let Some(value) = self.get(key) else { return Ok(default) };
         value
             .as_bool()
@@ -261,7 +290,7 @@ impl<'a> ObjectReader<'a> {
     }
 
     pub fn string(&mut self, key: &'static str, default: &str, max_len: usize) -> Result<String> {
-        self.note(key, "string", || Value::from(default), "", None, &[]);
+        self.note(key, "string", FieldDefault::Text(default), "", None, &[]);
         let Some(value) = self.get(key) else { return Ok(default.to_string()) };
         match value.as_str() {
             Some(s) if s.chars().count() <= max_len => Ok(s.to_string()),
@@ -271,7 +300,7 @@ impl<'a> ObjectReader<'a> {
 
     /// A required string naming one of `options` (the variant tag of an object).
     pub fn tag(&mut self, key: &'static str, options: &[&'static str]) -> Result<&'a str> {
-        self.note(key, "tag", || Value::Null, "", None, options);
+        self.note(key, "tag", FieldDefault::Null, "", None, options);
         let allowed = format!("must be one of {}", options.iter().map(|o| format!("\"{o}\"")).collect::<Vec<_>>().join(", "));
         let Some(value) = self.get(key) else {
             return Err(Error::MissingField { field: self.field_path(key), expected: allowed.replace("must be ", "") });

@@ -94,10 +94,7 @@ pub fn run<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions) -> 
 fn breakpoints<M: Muscle, S: System>(sim: &Simulation<M, S>, t_end: f64) -> Vec<f64> {
     let mut times = sim.muscle.breakpoints(t_end);
     times.extend(sim.system.breakpoints(t_end));
-    times.retain(|&t| t > 0.0 && t < t_end);
-    times.sort_by(f64::total_cmp);
-    times.dedup();
-    times
+    crate::math::sorted_times(times, t_end)
 }
 
 /// Whether the muscle has shortened to the run's stop length.

@@ -86,6 +86,9 @@ impl Default for BetweenRows {
 }
 
 impl BetweenRows {
+    /// Placeholder for history slots not yet written (never read: see `forget_between_rows_after`).
+    const ZERO: BetweenRows = BetweenRows { tendon_force: (0.0, 0.0), muscle_force: 0.0, muscle_power: (0.0, 0.0), muscle_velocity: 0.0, min_muscle_length: 0.0, residual: 0.0, system: [0.0; MAX_SYSTEM_PEAKS] };
+
     fn observe(&mut self, t: f64, s: &MuscleSample, system: impl Iterator<Item = f64>) {
         if s.tendon_force > self.tendon_force.1 {
             self.tendon_force = (t, s.tendon_force);
@@ -153,7 +156,7 @@ impl Recorder {
             residuals: Vec::with_capacity(capacity),
             clamps: Vec::with_capacity(capacity),
             between_rows: BetweenRows::default(),
-            between_history: [(f64::NEG_INFINITY, BetweenRows::default()); BETWEEN_HISTORY],
+            between_history: [(0.0, BetweenRows::ZERO); BETWEEN_HISTORY],
             between_steps: 0,
             interval_peaks: Vec::new(),
             interval_rows: usize::MAX,
@@ -162,9 +165,7 @@ impl Recorder {
     }
 
     pub(super) fn warn(&mut self, code: WarningCode, message: String) {
-        if !self.warnings.iter().any(|w| w.message == message) {
-            self.warnings.push(Warning { code, message });
-        }
+        crate::output::push_warning(&mut self.warnings, code, message);
     }
 
     /// Drop the rows after time `t` (an unstable stretch of a fixed-step run); keeps row 0.

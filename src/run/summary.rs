@@ -10,7 +10,7 @@ use crate::integrate::StepStats;
 use crate::math::{larger, smaller};
 use crate::muscles::Muscle;
 use crate::muscles::millard::musculotendon::EquilibriumStatus;
-use crate::output::{Initialization, Run, StopReason, Summary, WarningCode};
+use crate::output::{ColumnInfo, Initialization, Run, StopReason, Summary, WarningCode};
 use crate::scenario::Integrator;
 use crate::schema::{format_number, round_to_digits};
 use crate::systems::{Finished, System};
@@ -24,7 +24,7 @@ impl Recorder {
         self.compact();
         let (data, rows) = (std::mem::take(&mut self.data), self.rows);
         let columns = std::mem::take(&mut self.columns);
-        let get = |name: &str| columns.iter().position(|c| c.name == name).map(|i| &data[i * rows..(i + 1) * rows]);
+        let get = |name: &str| column_of(&columns, &data, rows, name);
         // the energy balance tells an inaccurate (too coarse) solution from a good one
         if stop != StopReason::Unstable {
             if let Some(note) = sim.system.energy_columns().and_then(|energies| self.energy_balance_note(options, &get, energies)) {
@@ -181,6 +181,13 @@ impl Recorder {
             format_number(round_to_digits(at, 4))
         ))
     }
+}
+
+/// The values of the column `name`, if the run has it (out of line: inlined, each of the
+/// summary's ~15 lookups was another copy of the search).
+#[inline(never)]
+fn column_of<'a>(columns: &[&'static ColumnInfo], data: &'a [f64], rows: usize, name: &str) -> Option<&'a [f64]> {
+    columns.iter().position(|c| c.name == name).map(|i| &data[i * rows..(i + 1) * rows])
 }
 
 /// (index, value) of the largest finite entry.
