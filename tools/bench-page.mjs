@@ -10,6 +10,8 @@
 // - `sweep()` of the wasm core for 100 log-spaced K_SE values on assignment-part2, timed inside
 //   the page (index.html served over a local HTTP server, so the page's own module instance is
 //   imported and reused).
+// - the Experiments view: per experiment and model, the re-run latency (request → result drawn)
+//   for single slider steps and during a drag, and the main thread's share (drawing the result).
 // Anything that is not there yet (dist/hillsim.html, index.html, the marks, a slider) is skipped
 // with a note in the output instead of failing the whole benchmark.
 
@@ -221,6 +223,88 @@ try {
     if (errors.length) entry.page_errors = errors.slice(0, 10);
     (result.pages ??= []).push(entry);
     await context.close();
+  }
+
+  // ---- the Experiments view: re-run latency per experiment, both models ----------------------
+  // index.html over http (the experiments run in its worker). For each experiment: (a) single
+  // steps of a model slider (a key press, then wait until the newest result is drawn): request →
+  // drawn; (b) a mouse drag of the same slider: request → drawn of each result shown (latest wins:
+  // includes waiting for the run in progress), the main thread's drawing per result, and the
+  // page's own update (re-simulating the cases) meanwhile.
+  if (fs.existsSync(path.join(root, 'www', 'experiments.js'))) {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+    const page = await context.newPage();
+    const errors = errorsOf(page);
+    const EXP = '[data-panel=experiments]';
+    const shown = () => page.$eval(EXP, (el) => Number(el.dataset.shown || 0));
+    const waitShown = (n, name) => page.waitForFunction(([sel, k, nm]) => {
+      const el = document.querySelector(sel);
+      return el.dataset.state === 'done' && el.dataset.experiment === nm && Number(el.dataset.shown || 0) > k;
+    }, [EXP, n, name], { timeout: 30000 });
+    const measures = (name) => page.evaluate((nm) => performance.getEntriesByName(nm).map((e) => e.duration), name);
+    const stats = (d) => ({ n: d.length, p50_ms: quantile(d, 0.5), p95_ms: quantile(d, 0.95), max_ms: d.length ? Math.max(...d) : null });
+    const models = [['course (assignment-part2)', 'assignment-part2', 'tau'], ['Millard (millard-isometric)', 'millard-isometric', 'tau_act']];
+    try {
+      await page.goto(`${origin}/index.html`);
+      await readyTime(page);
+      const names = await page.$$eval(`${EXP} select option`, (os) => os.map((o) => o.value));
+      result.experiments = { where: null, runs: [] };
+      for (const [label, preset, param] of models) {
+        await page.selectOption('.hs-scenario select >> nth=0', preset);
+        await page.waitForTimeout(500);
+        const slider = page.locator(`[data-param=${param}] input[type=range]`);
+        for (const name of names) {
+          let n = await shown();
+          await page.selectOption(`${EXP} select`, name);
+          await waitShown(n, name);
+          result.experiments.where = (await page.textContent(`${EXP} .hs-status`)).match(/\(([^)]+)\)/)?.[1] ?? null;
+          await page.evaluate(() => { performance.clearMeasures('hillsim:experiment'); performance.clearMeasures('hillsim:experiment-draw'); });
+          // (a) one step at a time
+          const steps = quick ? 5 : 12;
+          for (let i = 0; i < steps; i++) {
+            n = await shown();
+            await slider.focus();
+            await page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight');
+            await waitShown(n, name);
+          }
+          const single = await measures('hillsim:experiment');
+          const singleDraw = await measures('hillsim:experiment-draw');
+          // (b) a drag
+          await page.evaluate(() => {
+            performance.clearMeasures('hillsim:experiment'); performance.clearMeasures('hillsim:experiment-draw'); performance.clearMeasures('hillsim:update');
+          });
+          await slider.scrollIntoViewIfNeeded();
+          const box = await slider.boundingBox();
+          const y = box.y + box.height / 2;
+          n = await shown();
+          await page.mouse.move(box.x + box.width * 0.2, y);
+          await page.mouse.down();
+          const moves = quick ? 20 : 40;
+          for (let i = 1; i <= moves; i++) {
+            await page.mouse.move(box.x + box.width * (0.2 + (0.5 * i) / moves), y);
+            await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+          }
+          await page.mouse.up();
+          await waitShown(n, name);
+          await page.waitForFunction((sel) => document.querySelector(sel).dataset.state === 'done', EXP);
+          const drag = await measures('hillsim:experiment');
+          const entry = {
+            model: label, experiment: name,
+            step: stats(single), step_draw: stats(singleDraw),
+            drag: stats(drag), drag_draw: stats(await measures('hillsim:experiment-draw')), drag_update: stats(await measures('hillsim:update')),
+          };
+          result.experiments.runs.push(entry);
+          const f = (x) => (x == null ? '—' : x.toFixed(1));
+          console.log(`experiments ${label} ${name}: step p50 ${f(entry.step.p50_ms)} / p95 ${f(entry.step.p95_ms)} ms; drag ${entry.drag.n} shown, p50 ${f(entry.drag.p50_ms)} / p95 ${f(entry.drag.p95_ms)} ms; main-thread draw p95 ${f(entry.drag_draw.p95_ms)} ms; page update p95 ${f(entry.drag_update.p95_ms)} ms`);
+        }
+      }
+    } catch (e) {
+      note(`experiments: ${e.message.split('\n')[0]}`);
+    }
+    if (errors.length) result.experiments_errors = errors.slice(0, 10);
+    await context.close();
+  } else {
+    note('www/experiments.js does not exist; experiment latencies skipped');
   }
 } finally {
   await browser.close();

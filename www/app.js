@@ -26,6 +26,7 @@ export class App {
     this.schema = schemaOf(core);
     this.params = bindParams(this.schema);
     this.compact = Boolean(options.compact);
+    this.wasm = options.wasm; // what the core was loaded from: the experiments' worker loads it too
     this.pending = [];
     this.frame = 0;
     this.errorControls = new Set(); // controls showing a message about a value not in use

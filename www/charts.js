@@ -30,11 +30,14 @@ const SWATCH = { width: 28, height: 8 }; // legend line sample [css px]
 function lineSwatch(series) {
   const { width, height } = SWATCH;
   const svg = svgElement('svg', { width, height, viewBox: `0 0 ${width} ${height}`, 'aria-hidden': 'true', class: 'hs-swatch-line' });
-  svg.append(svgElement('line', {
-    x1: 0, y1: height / 2, x2: width, y2: height / 2,
-    stroke: series.stroke, 'stroke-width': Math.max(2, series.width ?? 2),
-    'stroke-dasharray': series.dash?.length ? series.dash.join(' ') : null,
-  }));
+  if (!series.marker || series.join) {
+    svg.append(svgElement('line', {
+      x1: 0, y1: height / 2, x2: width, y2: height / 2,
+      stroke: series.stroke, 'stroke-width': Math.max(series.marker ? 1 : 2, series.width ?? 2),
+      'stroke-dasharray': series.dash?.length ? series.dash.join(' ') : null,
+    }));
+  }
+  if (series.marker) svg.append(svgElement('circle', { cx: width / 2, cy: height / 2, r: 3.5, fill: series.marker, stroke: series.stroke, 'stroke-width': 1.5 }));
   return svg;
 }
 
@@ -44,13 +47,35 @@ function svgElement(tag, attrs) {
   return el;
 }
 
+/**
+ * uPlot paths for measured points (mode 2): a filled circle at each point, joined by a line
+ * when `join`. uPlot's own point markers are not drawn in mode 2.
+ */
+const markerPaths = (join) => (u, si) => {
+  const [xs, ys] = u.data[si];
+  const { facets } = u.series[si];
+  const r = 4.5 * uPlot.pxRatio;
+  const dots = new Path2D();
+  const line = new Path2D();
+  for (let i = 0; i < xs.length; i += 1) {
+    const x = u.valToPos(xs[i], facets[0].scale, true);
+    const y = u.valToPos(ys[i], facets[1].scale, true);
+    if (join) line[i ? 'lineTo' : 'moveTo'](x, y);
+    dots.moveTo(x + r, y);
+    dots.arc(x, y, r, 0, 2 * Math.PI);
+  }
+  if (join) line.addPath(dots);
+  return { stroke: join ? line : dots, fill: dots };
+};
+
 // differences of nearly equal lengths leave ~1e-17 m of rounding: show that as 0
 const valueText = (u, v) => (v == null ? '—' : fmt(Math.abs(v) < 1e-12 ? 0 : v));
 
 export class Chart {
   /**
    * @param {HTMLElement} parent  where the card is appended
-   * @param {object} spec  {id, title, xLabel, yLabel, height, xLog, yRange, syncKey, note, drawHook, onCursor, y2Label}
+   * @param {object} spec  {id, title, xLabel, yLabel, height, xLog, yRange, syncKey, note, drawHook, onCursor, y2Label,
+   *   xy: each series has its own x (uPlot mode 2, data [null, [x, y], …]: loops, scattered points)}
    */
   constructor(parent, spec) {
     this.spec = spec;
@@ -93,7 +118,8 @@ export class Chart {
   }
 
   /**
-   * Show `series` ([{label, stroke, width, dash, scale}]) with `data` ([x, y1, y2, …]).
+   * Show `series` ([{label, stroke, width, dash, scale, marker: fill colour of measured points, join}])
+   * with `data` ([x, y1, y2, …], or for an `xy` chart [null, [x1, y1], [x2, y2], …]).
    * Same layout as last time → setData only; new layout → rebuild the uPlot instance.
    */
   update(series, data, layoutKey) {
@@ -110,9 +136,10 @@ export class Chart {
   /** Replace uPlot's legend markers (CSS boxes, which cannot show a long dash) by line samples. */
   drawSwatches(series) {
     const markers = this.plot.querySelectorAll('.u-legend .u-series .u-marker');
-    // the first legend row is the x value, which has no line
+    // a live legend's first row is the x value, which has no line
+    const first = markers.length - series.length;
     series.forEach((sr, i) => {
-      const marker = markers[i + 1];
+      const marker = markers[i + first];
       if (marker) marker.replaceChildren(lineSwatch(sr));
     });
   }
@@ -140,13 +167,15 @@ export class Chart {
     const hooks = { draw: [], setCursor: [] };
     if (s.drawHook) hooks.draw.push((u) => s.drawHook(u));
     if (s.onCursor) hooks.setCursor.push((u) => s.onCursor(u));
+    const xy = s.xy;
     return {
+      mode: xy ? 2 : 1,
       width: this.width || this.plot.clientWidth || 400,
       height: this.height(),
       scales,
       axes,
       series: [
-        { label: s.xShort || s.xLabel, value: valueText },
+        xy ? {} : { label: s.xShort || s.xLabel, value: valueText },
         ...series.map((sr) => ({
           label: sr.label,
           stroke: sr.stroke,
@@ -156,9 +185,11 @@ export class Chart {
           spanGaps: true,
           points: { show: false },
           value: valueText,
+          ...(xy ? { facets: [{ scale: 'x', auto: true }, { scale: sr.scale ?? 'y', auto: true }] } : {}),
+          ...(sr.marker ? { fill: sr.marker, paths: markerPaths(sr.join) } : {}),
         })),
       ],
-      cursor: {
+      cursor: xy ? { show: false } : {
         sync: s.syncKey ? { key: s.syncKey, setSeries: false } : undefined,
         drag: { x: false, y: false, setScale: false },
         y: false, // time charts: a vertical line only
@@ -166,7 +197,7 @@ export class Chart {
         focus: { prox: -1 },
       },
       legend: {
-        live: true,
+        live: !xy,
         // no CSS border: drawSwatches puts a sample of each line in its marker, so series never differ by colour alone
         markers: { width: 0, fill: 'transparent' },
       },

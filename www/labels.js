@@ -17,6 +17,7 @@ export const LABELS = {
   system: { isometric: 'Isometric (both ends fixed)', mass: 'Horizontal mass', suspended: 'Suspended mass', hinge: 'Joint (link segment)' },
   integrator: { euler: 'Forward Euler (the course)', rk4: 'Runge–Kutta 4', dopri45: 'Dormand–Prince 5(4), adaptive' },
   excitation: { step: 'Step', ramp: 'Ramp', pulse_train: 'Pulse train' },
+  experiment: { 'force-velocity': 'Force–velocity', 'force-length': 'Force–length', 'quick-release': 'Quick release', 'work-loop': 'Work loop', 'stretch-shortening': 'Stretch–shortening' },
 };
 
 /** The label of `name` of a kind ('preset', 'model', …). */

@@ -18,6 +18,7 @@ import { download } from './export.js';
 import { Sweep } from './sweep.js';
 import { isHinge } from './state.js';
 import { forceLength, forceVelocity, fvColumn, fvNote, hasCurves } from './curves.js';
+import { ExperimentsView } from './experiments.js';
 
 // the question the answer answers: the assignment's, or for a joint the moment arm's
 const QUESTION = {
@@ -94,6 +95,8 @@ export class Views {
     });
     this.curveCharts.push(this.flChart, this.fvChart);
 
+    this.experiments = new ExperimentsView(app, main);
+
     const sweepBox = h('div', { class: 'hs-grid hs-grid-wide' });
     section(main, 'Stiffness sweep', 'hs-sweep').append(sweepBox);
     this.sweepChart = new Chart(sweepBox, {
@@ -122,6 +125,7 @@ export class Views {
     const s0 = runs[0].scenario;
     this.updateTimeCharts([...runs, ...pins]);
     this.updateCurves(s0);
+    this.experiments?.setScenario(s0);
     renderResults(this.resultsBox, [...runs, ...pins]);
     this.answerBox.replaceChildren(...composeAnswer(runs).map((p) => h('p', { text: p })));
     if (this.algorithmBox) renderAlgorithm(this.algorithmBox, s0, runs[0].stiffness);
@@ -223,6 +227,7 @@ export class Views {
 
   destroy() {
     this.sweep?.stop();
+    this.experiments?.destroy();
     this.timeline.destroy();
     this.playback.destroy();
     for (const c of this.charts()) c.destroy();

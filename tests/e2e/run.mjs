@@ -9,6 +9,7 @@
 //                                                    are: no `make build`, no `cargo build`)
 //   HILLSIM_CLI=/path/to/hillsim ...                 (compare with that CLI binary, built from the same
 //                                                    sources as www/pkg; implies no `cargo build`)
+//   HILLSIM_E2E_ONLY=experiments ...                 (only the checks whose names match the regex)
 
 import fs from 'node:fs';
 import os from 'node:os';
@@ -32,7 +33,10 @@ const NO_BUILD = Boolean(process.env.HILLSIM_E2E_NO_BUILD);
 
 let passed = 0;
 const failures = [];
+// HILLSIM_E2E_ONLY=regex: run only the checks whose names match (the pages they share still load)
+const ONLY = process.env.HILLSIM_E2E_ONLY ? new RegExp(process.env.HILLSIM_E2E_ONLY) : null;
 async function check(name, fn) {
+  if (ONLY && !ONLY.test(name)) return;
   const t0 = Date.now();
   try {
     await fn();
@@ -234,6 +238,71 @@ async function download(page, click) {
 function parseCSV(text) {
   const lines = text.trim().split('\n');
   return { header: lines[0].split(','), second: lines[1], rows: lines.slice(2).map((l) => l.split(',')) };
+}
+
+// ---- the Experiments view ---------------------------------------------------------------------
+
+const EXPERIMENTS = ['force-velocity', 'force-length', 'quick-release', 'work-loop', 'stretch-shortening'];
+const EXP = '[data-panel=experiments]';
+const expShown = (page) => page.$eval(EXP, (el) => Number(el.dataset.shown || 0));
+/** Choose an experiment (or pass null to keep it) and wait until its newest run is on screen. */
+async function expWait(page, name, before) {
+  await page.waitForFunction(([sel, n, k]) => {
+    const el = document.querySelector(sel);
+    return el.dataset.state === 'done' && (!n || el.dataset.experiment === n) && Number(el.dataset.shown || 0) > k;
+  }, [EXP, name, before], { timeout: 20000 });
+  await settle(page);
+}
+async function expChoose(page, name) {
+  const n = await expShown(page);
+  await page.selectOption(`${EXP} select`, name);
+  await expWait(page, name, n);
+}
+/** Case A's scenario as the page's URL hash has it (written 150 ms after a change). */
+async function caseA(page, previousHash = '') {
+  await page.waitForFunction((h) => location.hash.startsWith('#s=') && location.hash !== h, previousHash, { timeout: 5000 });
+  const hash = await page.evaluate(() => location.hash);
+  return { hash, scenario: JSON.parse(decodeURIComponent(hash.slice(3))).cases[0] };
+}
+/** `hillsim experiment NAME --base (scenario file) --format csv` → { header, units, rows }. */
+function cliExperiment(name, scenario) {
+  const file = path.join(TMP, `exp-${name}.json`);
+  fs.writeFileSync(file, JSON.stringify(scenario));
+  const { header, second, rows } = parseCSV(cli(['experiment', name, '--base', file, '--format', 'csv']));
+  return { header, units: second.replace(/^# unit:\s*/, '').split(','), rows: rows.map((r) => r.map(Number)) };
+}
+/** The page's experiment table (unrounded and shown) equals the CLI's, column by column, with its units. */
+async function expectExperimentMatches(page, name, scenario) {
+  const want = cliExperiment(name, scenario);
+  const got = await page.$$eval(`${EXP} .hs-exp-table`, ([t]) => ({
+    head: [...t.querySelectorAll('thead th')].map((th) => th.textContent),
+    cells: [...t.querySelectorAll('td[data-col]')].map((td) => ({ col: td.dataset.col, row: Number(td.dataset.row), value: Number(td.dataset.value), text: td.textContent })),
+  }));
+  want.header.forEach((col, j) => {
+    const unit = want.units[j];
+    const head = got.head.find((x) => x.startsWith(col.replace(/_/g, ' ')));
+    assert(head && (unit === '-' || head.endsWith(`[${unit}]`)), `${name}: column ${col} [${unit}] shown as "${head}"`);
+  });
+  assert(got.cells.length === want.rows.length * want.header.length, `${name}: ${got.cells.length} cells, the CLI has ${want.rows.length}×${want.header.length}`);
+  for (const c of got.cells) {
+    const j = want.header.indexOf(c.col);
+    const w = want.rows[c.row][j];
+    const scale = Math.max(...want.rows.map((r) => Math.abs(r[j])).filter(Number.isFinite), 1e-300);
+    if (Number.isNaN(w)) { assert(Number.isNaN(c.value) && c.text === '—', `${name} ${c.col}[${c.row}]: page ${c.value} "${c.text}", CLI NaN`); continue; }
+    assert(Math.abs(c.value - w) <= 1e-6 * Math.abs(w) + 1e-9 * scale, `${name} ${c.col}[${c.row}]: page ${c.value} ≠ CLI ${w}`);
+    assert(Math.abs(parseShown(c.text) - w) <= 5e-4 * Math.abs(w) + 1e-9 * scale, `${name} ${c.col}[${c.row}]: shown "${c.text}" ≠ CLI ${w} to 4 digits`);
+  }
+  return want;
+}
+/** Every experiment chart is drawn, with units on both axes. */
+async function expectExperimentCharts(page, name) {
+  const charts = await page.$$eval(`${EXP} [data-chart]`, (cs) => cs.map((c) => ({ id: c.dataset.chart, axes: c.dataset.axes, canvas: Boolean(c.querySelector('canvas')), legend: c.querySelectorAll('.u-legend .u-series').length })));
+  assert(charts.length >= 2, `${name}: ${charts.length} charts`);
+  for (const c of charts) {
+    assert(c.canvas && c.legend > 0, `${name} ${c.id}: not drawn (${c.legend} legend rows)`);
+    assert((c.axes.match(/\[[^\]]+\]/g) || []).length >= 2, `${name} ${c.id}: axes without units: ${c.axes}`);
+  }
+  return charts.map((c) => c.id);
 }
 
 // ---- the tests -------------------------------------------------------------------------------
@@ -1087,6 +1156,90 @@ async function main() {
     await closePage(p);
   });
 
+  for (const [model, preset] of [['course', null], ['Millard', 'millard-isometric']]) {
+    await check(`experiments (${model} model): each one shows its charts with units, its text, and numbers equal to \`hillsim experiment\`; it runs in a worker`, async () => {
+      const p = await openPage(INDEX);
+      let { hash, scenario } = await caseA(p);
+      if (preset) {
+        await p.selectOption('.hs-scenario select >> nth=0', preset);
+        ({ scenario } = await caseA(p, hash));
+      }
+      assert(scenario.model.type === (preset ? 'millard' : 'course'), `case A model ${scenario.model.type}`);
+      const options = await p.$$eval(`${EXP} select option`, (os) => os.map((o) => [o.value, o.title]));
+      assert(JSON.stringify(options.map((o) => o[0])) === JSON.stringify(EXPERIMENTS) && options.every((o) => o[1].length > 20), `options ${JSON.stringify(options)}`);
+      for (const name of EXPERIMENTS) {
+        await expChoose(p, name);
+        const charts = await expectExperimentCharts(p, name);
+        if (name === 'work-loop') assert(charts.includes('exp-loops'), `work-loop charts ${charts}`);
+        if (name !== 'stretch-shortening') assert(charts.includes('exp-derived'), `${name} charts ${charts}`);
+        const want = await expectExperimentMatches(p, name, scenario);
+        const text = await p.textContent(`${EXP} .hs-answer`);
+        assert(text.length > 80, `${name}: explanation "${text}"`);
+        // the text is written from the numbers: for the work loop, the most positive net work
+        if (name === 'work-loop') {
+          const w = want.rows.map((r) => r[want.header.indexOf('net_work')]);
+          const best = Math.max(...w);
+          assert(text.includes(`${Number(best.toPrecision(4))} J`.replace('-', '−')), `work-loop text lacks the most positive work ${best}: ${text}`);
+        }
+        assert(/\(worker\)/.test(await p.textContent(`${EXP} .hs-status`)), `${name}: status "${await p.textContent(`${EXP} .hs-status`)}"`);
+      }
+      await p.screenshot({ path: path.join(SHOTS, `experiments-${model.toLowerCase()}.png`), fullPage: true });
+      assert((await cspViolations(p)).length === 0, `CSP violations: ${(await cspViolations(p)).join(', ')}`);
+      expectClean(p, origin);
+      await closePage(p);
+    });
+  }
+
+  await check('experiments: a slider re-runs the chosen experiment (only the newest settings are shown), the main thread stays responsive, numbers equal the CLI', async () => {
+    const p = await openPage(INDEX);
+    let { hash } = await caseA(p);
+    await p.selectOption('.hs-scenario select >> nth=0', 'millard-isometric');
+    ({ hash } = await caseA(p, hash));
+    await expChoose(p, 'work-loop');
+    const first = await p.$eval(`${EXP} td[data-col=net_work]`, (td) => td.dataset.value);
+    // drag τ_act end to end: each frame's update (all cases re-simulated, charts drawn) stays short
+    await p.evaluate(() => { window.__updates = []; new PerformanceObserver((l) => { for (const e of l.getEntries()) if (e.name === 'hillsim:update') window.__updates.push(e.duration); }).observe({ type: 'measure' }); });
+    const n = await expShown(p);
+    const box = await p.locator('[data-param=tau_act] input[type=range]').boundingBox();
+    const y = box.y + box.height / 2;
+    await p.mouse.move(box.x + 3, y);
+    await p.mouse.down();
+    for (let i = 1; i <= 30; i += 1) {
+      await p.mouse.move(box.x + 3 + ((box.width - 6) * i) / 30 * 0.6, y);
+      await p.evaluate(() => new Promise((r) => requestAnimationFrame(r)));
+    }
+    await p.mouse.up();
+    await expWait(p, 'work-loop', n);
+    // the hash is written 150 ms after the last change; by then the newest run is on its way
+    await p.waitForTimeout(400);
+    await p.waitForFunction((sel) => document.querySelector(sel).dataset.state === 'done', EXP);
+    const updates = await p.evaluate(() => window.__updates.sort((a, b) => a - b));
+    assert(updates.length >= 10, `${updates.length} updates during the drag`);
+    const p95 = updates[Math.floor(updates.length * 0.95)];
+    // the experiment runs in the worker: the main thread only draws its results
+    const draws = await p.evaluate(() => performance.getEntriesByName('hillsim:experiment-draw').map((e) => e.duration).sort((a, b) => a - b));
+    const drawn = draws.length;
+    const draw95 = draws[Math.floor(drawn * 0.95)];
+    assert(drawn >= 3 && draw95 < 30, `${drawn} results drawn, p95 ${draw95?.toFixed(1)} ms of main-thread drawing`);
+    hash = await p.evaluate(() => location.hash);
+    const scenario = JSON.parse(decodeURIComponent(hash.slice(3))).cases[0];
+    assert(scenario.model.tau_act !== 0.01, `τ_act did not change (${scenario.model.tau_act})`);
+    // the last one shown is the newest: the settings in use
+    await expectExperimentMatches(p, 'work-loop', scenario);
+    assert((await p.$eval(`${EXP} td[data-col=net_work]`, (td) => td.dataset.value)) !== first, 'net work unchanged');
+    console.log(`     ${updates.length} updates during the drag (p95 ${p95.toFixed(1)} ms); ${drawn} work-loop results drawn (main thread p95 ${draw95.toFixed(1)} ms)`);
+    // a typed value re-runs too, and a model change (Model → course) runs the course model's experiment
+    const m = await expShown(p);
+    await typeInto(p, '[data-param=f0] input.hs-number', '35');
+    await expWait(p, 'work-loop', m);
+    ({ hash } = await caseA(p, hash));
+    const s2 = JSON.parse(decodeURIComponent(hash.slice(3))).cases[0];
+    assert(s2.model.max_isometric_force === 35, `F0 ${s2.model.max_isometric_force}`);
+    await expectExperimentMatches(p, 'work-loop', s2);
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
   await check('dist/hillsim.html (one file, ≤ 500 KB) works from file:// with no network', async () => {
     execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: ['ignore', 'ignore', 'inherit'] });
     const file = path.join(ROOT, 'dist', 'hillsim.html');
@@ -1104,6 +1257,25 @@ async function main() {
     await waitUpdate(p, n);
     expectMatches(await readResults(p), 'A', cliRun('assignment-part2', ['k_se=500', 'tau=0.03']).summary);
     await p.screenshot({ path: path.join(SHOTS, 'dist-file-1280.png') });
+    const foreign = p.requests.filter((u) => !/^(file|data|blob):/.test(u));
+    assert(!foreign.length, `network requests: ${foreign.join(', ')}`);
+    assert(!p.errors.length, p.errors.join(' | '));
+    await closePage(p);
+  });
+
+  await check('dist/hillsim.html from file://: the experiments run in a blob: worker and equal the CLI', async () => {
+    const file = path.join(ROOT, 'dist', 'hillsim.html');
+    // the size budget is the check above's: this one needs the file only
+    try { execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: 'ignore' }); } catch { /* over budget: still written */ }
+    assert(fs.existsSync(file), 'dist/hillsim.html was not written');
+    const p = await openPage(pathToFileURL(file).href);
+    const { scenario } = await caseA(p);
+    await expChoose(p, 'quick-release');
+    await expectExperimentCharts(p, 'quick-release');
+    await expectExperimentMatches(p, 'quick-release', scenario);
+    const status = await p.textContent(`${EXP} .hs-status`);
+    assert(/\(worker\)/.test(status), `status "${status}"`);
+    assert(p.requests.some((u) => u.startsWith('blob:')), 'no blob: worker was loaded');
     const foreign = p.requests.filter((u) => !/^(file|data|blob):/.test(u));
     assert(!foreign.length, `network requests: ${foreign.join(', ')}`);
     assert(!p.errors.length, p.errors.join(' | '));
