@@ -201,7 +201,7 @@ macro_rules! register_muscles {
         /// Every column any registered model adds.
         pub fn all_columns() -> Vec<&'static ColumnInfo> {
             let mut out: Vec<&'static ColumnInfo> = Vec::new();
-            $(for c in <$part>::COLUMNS { if !out.contains(&c) { out.push(c); } })*
+            $(crate::systems::add_columns(&mut out, <$part>::COLUMNS);)*
             out
         }
     };

@@ -95,10 +95,7 @@ impl System for Isotonic {
 
     #[inline]
     fn record(&self, _t: f64, y: &[f64], sample: &MuscleSample, out: &mut [f64]) {
-        let shortening = -sample.path.lengthening_speed;
-        out[0] = shortening;
-        out[1] = sample.tendon_force * shortening;
-        out[2] = y[1];
+        super::record_work_delivered(sample, y[1], out);
     }
 
     fn breakpoints(&self, _t_end: f64) -> Vec<f64> {

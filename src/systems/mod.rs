@@ -72,6 +72,25 @@ pub struct Finished<'a> {
     pub architecture: Architecture,
 }
 
+/// The three columns of an apparatus that takes the musculotendon's work (a prescribed path, a
+/// lever): its shortening velocity [m/s], the power delivered [W] and the work so far [J].
+#[inline]
+pub(crate) fn record_work_delivered(sample: &MuscleSample, work: f64, out: &mut [f64]) {
+    let shortening = -sample.path.lengthening_speed;
+    out[0] = shortening;
+    out[1] = sample.tendon_force * shortening;
+    out[2] = work;
+}
+
+/// `columns` added to `out`, each once (for the registries' lists of every column).
+pub(crate) fn add_columns(out: &mut Vec<&'static ColumnInfo>, columns: &'static [ColumnInfo]) {
+    for column in columns {
+        if !out.contains(&column) {
+            out.push(column);
+        }
+    }
+}
+
 /// A mechanical system driven by one musculotendon.
 pub trait System: Clone {
     /// How many states the system owns.
@@ -159,7 +178,7 @@ macro_rules! register_systems {
         /// Every column any registered system adds.
         pub fn all_columns() -> Vec<&'static ColumnInfo> {
             let mut out: Vec<&'static ColumnInfo> = Vec::new();
-            $(for c in <$part>::COLUMNS { if !out.contains(&c) { out.push(c); } })*
+            $(add_columns(&mut out, <$part>::COLUMNS);)*
             out
         }
     };

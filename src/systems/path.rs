@@ -138,10 +138,7 @@ impl System for PrescribedPath {
 
     #[inline]
     fn record(&self, _t: f64, y: &[f64], sample: &MuscleSample, out: &mut [f64]) {
-        let shortening = -sample.path.lengthening_speed;
-        out[0] = shortening;
-        out[1] = sample.tendon_force * shortening;
-        out[2] = y[0];
+        super::record_work_delivered(sample, y[0], out);
     }
 
     fn breakpoints(&self, t_end: f64) -> Vec<f64> {
