@@ -1,8 +1,7 @@
-// The Experiments view (data-panel="experiments"): the core's classic experiments on case A's
-// muscle — experimentNames() and experiment(name, scenario). Shows the measured points over
-// the model's curve (for the work loop, net work against stimulus phase and the loops), the
-// family of traces, the table of numbers and what the points show (exp-explain.js). Runs off
-// the main thread (exp-runner.js), again whenever case A changes; the newest request wins.
+// The Experiments view (data-panel="experiments"): the core's experiments on case A's muscle,
+// run again when case A changes (in a worker: exp-runner.js). The measured points over the
+// model's curve (the work loop: net work against phase, and the loops), the family of traces,
+// the core's table and what the points show (exp-explain.js).
 
 import { h, section } from './dom.js';
 import { fmt } from './format.js';
@@ -13,32 +12,30 @@ import { download } from './export.js';
 import { ExperimentRunner } from './exp-runner.js';
 import { explainExperiment } from './exp-explain.js';
 
-// sequential colours for a family of runs: dark blue → green → ochre, all legible on white
+// a family's colours: dark blue → green → ochre, legible on white
 const RAMP = [[68, 1, 84], [49, 104, 142], [33, 145, 140], [53, 183, 121], [180, 160, 20]];
 function ramp(i, n, alpha = 1) {
-  const x = (n > 1 ? i / (n - 1) : 0) * (RAMP.length - 1);
-  const k = Math.min(RAMP.length - 2, Math.floor(x));
+  const x = (n > 1 ? i / (n - 1) : 0) * 4;
+  const k = Math.min(3, Math.floor(x));
   return `rgba(${RAMP[k].map((c, j) => Math.round(c + (RAMP[k + 1][j] - c) * (x - k)))},${alpha})`;
 }
 
-/** The finite (x, y) pairs of two columns (every `stride`th sample, and the last), as a mode-2 series. */
+/** The finite (x, y) pairs of two columns, every `stride`th and the last: a mode-2 series. */
 function pairs(xs, ys, keep = () => true, stride = 1) {
   const out = [[], []];
   for (let i = 0; i < xs.length; i += 1) {
-    if ((i % stride && i < xs.length - 1) || !Number.isFinite(xs[i]) || !Number.isFinite(ys[i]) || !keep(i)) continue;
+    if ((i % stride && i < xs.length - 1) || !Number.isFinite(xs[i] + ys[i]) || !keep(i)) continue;
     out[0].push(xs[i]);
     out[1].push(ys[i]);
   }
   return out;
 }
-// a trace is drawn from at most ~500 of its samples: plenty for a chart card, and cheap to draw
-const strideOf = (c) => Math.ceil(c.time.length / 500);
+const strideOf = (c) => Math.ceil(c.time.length / 500); // ~500 samples a trace: plenty for a card
 
 const words = (name) => name.replace(/_/g, ' ');
 const withUnit = (text, unit) => (unit && unit !== '-' ? `${text} [${unit}]` : text);
-// the trace columns drawn, with their units (the traces do not carry units)
+// trace columns: axis words, unit, title words
 const TRACE = { tendon_force: ['tendon force', 'N'], musculotendon_length: ['musculotendon length', 'm'], path_power: ['path power', 'W', 'power delivered to the apparatus'] };
-/** Per experiment: the family charts, and what replaces or joins the derived plot. */
 const VIEW = {
   'force-velocity': { family: ['tendon_force', 'musculotendon_length'] },
   'force-length': { yLabel: 'force along the fibre' },
@@ -47,7 +44,7 @@ const VIEW = {
   'stretch-shortening': { derived: false, family: ['path_power', 'tendon_force'] },
 };
 
-/** The charts of one result: [{ id, title, xLabel, yLabel, note, series, data }]. */
+/** The charts of a result: [{ id, title, xLabel, yLabel, note, series, data }]. */
 function chartsOf(r) {
   const view = VIEW[r.name] ?? {};
   const out = [];
@@ -62,7 +59,7 @@ function chartsOf(r) {
         series.push({ label: `model: ${c.name}`, stroke: INK, width: 1.5, dash: i ? DASH.dash : DASH.solid });
         data.push(pairs(c.x, c.y));
       }
-      series.push({ label: `measured: ${words(y)}`, stroke: CASE_COLORS[i], marker: i ? '#ffffff' : CASE_COLORS[i], width: 1.5, join: view.join });
+      series.push({ label: `measured: ${words(y)}`, stroke: CASE_COLORS[i], marker: i ? '#fff' : CASE_COLORS[i], width: 1.5, join: view.join });
       data.push(pairs(r.table[x], r.table[y]));
     });
     out.push({
@@ -71,14 +68,14 @@ function chartsOf(r) {
     });
   }
   if (view.loops) {
-    // the loops of the most positive and the most negative work stand out; the others are fainter
-    const work = r.table.net_work;
-    const ends = [work.indexOf(Math.max(...work)), work.indexOf(Math.min(...work))];
-    const tEnd = Math.max(...r.traces.map((tr) => tr.columns.time[tr.columns.time.length - 1]));
-    const from = (tEnd * 2) / 3 - 1e-9; // the protocol's last of three cycles
+    // bold: the most positive and the most negative work
+    const w = r.table.net_work;
+    const ends = [w.indexOf(Math.max(...w)), w.indexOf(Math.min(...w))];
+    const last = (c) => c.time[c.time.length - 1];
+    const from = (Math.max(...r.traces.map((tr) => last(tr.columns))) * 2) / 3 - 1e-9; // the last of 3 cycles
     out.push({
       id: 'exp-loops', title: `Work loops: the last cycle (t ≥ ${fmt(from)} s)`, xLabel: 'musculotendon length [m]', yLabel: 'tendon force [N]', height: 300,
-      note: 'One loop per stimulus phase; bold: the most positive and the most negative net work. A loop run counter-clockwise encloses positive net work (W = −∮F_T dl_MT), a clockwise one negative.',
+      note: 'One loop per stimulus phase; bold: the most and the least net work. A loop run counter-clockwise encloses positive net work (W = −∮F_T dl_MT), a clockwise one negative.',
       series: r.traces.map((tr, i) => (ends.includes(i)
         ? { label: `${tr.label} (${i === ends[0] ? 'most work' : 'most negative'})`, stroke: ramp(i, n), width: 3 }
         : { label: tr.label, stroke: ramp(i, n, 0.5), width: 1.25 })),
@@ -100,17 +97,16 @@ export class ExperimentsView {
   constructor(app, main) {
     this.names = app.core.experimentNames();
     this.name = this.names[0].name;
-    this.key = null;
     this.shown = 0;
     this.charts = [];
     const body = section(main, 'Experiments', 'hs-experiments');
     this.panel = body.parentElement;
     this.panel.dataset.panel = 'experiments';
-    this.select = createSelect('Experiment', this.names.map((e) => ({ value: e.name, label: labelOf('experiment', e.name) })), (name) => {
+    const select = createSelect('Experiment', this.names.map((e) => ({ value: e.name, label: labelOf('experiment', e.name) })), (name) => {
       this.name = name;
       this.run();
     });
-    this.names.forEach((e, i) => { this.select.select.options[i].title = e.description; });
+    this.names.forEach((e, i) => { select.select.options[i].title = e.description; });
     this.status = h('p', { class: 'hs-status', attrs: { role: 'status' } });
     this.about = h('p', { class: 'hs-note' });
     this.definition = h('p', { class: 'hs-note' });
@@ -120,12 +116,12 @@ export class ExperimentsView {
     this.results = h('div', {}, this.answer, this.grid,
       h('details', { class: 'hs-exp-more' }, h('summary', { text: 'How the core measures it' }), this.definition), this.table);
     body.append(
-      h('p', { class: 'hs-note', text: 'Classic experiments on case A\'s muscle (its model, parameters and integrator); each sets its own load and excitation. They run again when case A changes.' }),
-      h('div', { class: 'hs-exp-head' }, this.select.el, this.status), this.about, this.results);
+      h('p', { class: 'hs-note', text: 'Classic experiments on case A\'s muscle (its model, parameters and integrator); each sets its own load and excitation, and runs again when case A changes.' }),
+      h('div', { class: 'hs-exp-head' }, select.el, this.status), this.about, this.results);
     this.runner = new ExperimentRunner(app.core, app.wasm, (out) => this.show(out));
   }
 
-  /** Run the chosen experiment on case A's scenario, unless it is the one shown. */
+  /** Run the chosen experiment on case A's scenario, unless it has run on it. */
   setScenario(s) {
     const key = JSON.stringify(s);
     if (key === this.key) return;
@@ -144,26 +140,25 @@ export class ExperimentsView {
 
   show({ name, result: r, error, ms, where, at }) {
     const t0 = performance.now();
-    const busy = this.runner.waiting || this.runner.running;
+    const { busy } = this.runner;
     this.panel.dataset.state = error ? 'error' : busy ? 'busy' : 'done';
     if (!busy) this.panel.removeAttribute('aria-busy');
     this.status.classList.toggle('hs-error', Boolean(error));
+    this.results.hidden = Boolean(error);
     if (error) {
-      this.results.hidden = true;
       this.status.textContent = `The core could not run this experiment: ${error.message}`;
       return;
     }
-    this.results.hidden = false;
     this.status.textContent = `${r.summaries.length} runs in ${fmt(ms, 2)} ms (${where})${busy ? '; computing the newest settings…' : ''}`;
     this.definition.textContent = r.definition;
     this.answer.replaceChildren(...explainExperiment(r).map((p) => h('p', { text: p })));
     this.drawCharts(name, chartsOf(r));
     this.drawTable(r);
     this.panel.dataset.experiment = name;
-    this.shown += 1;
-    this.panel.dataset.shown = String(this.shown);
-    performance.measure('hillsim:experiment', { start: at, end: performance.now() });
-    performance.measure('hillsim:experiment-draw', { start: t0, end: performance.now() });
+    this.panel.dataset.shown = String(++this.shown);
+    const end = performance.now();
+    performance.measure('hillsim:experiment', { start: at, end });
+    performance.measure('hillsim:experiment-draw', { start: t0, end });
   }
 
   drawCharts(name, specs) {
@@ -177,18 +172,17 @@ export class ExperimentsView {
         return chart;
       });
     }
-    specs.forEach((spec, i) => {
-      this.charts[i].update(spec.series, spec.data, spec.series.map((sr) => sr.label).join('|'));
-    });
+    specs.forEach((spec, i) => this.charts[i].update(spec.series, spec.data, spec.series.map((sr) => sr.label).join('|')));
   }
 
-  /** The core's table: a row per run, a column per quantity (data-value: the unrounded number). */
+  /** The core's table, a row per run (data-value: the unrounded number). */
   drawTable(r) {
-    const label = r.traces.length === r.table[r.order[0]].length;
-    const head = h('tr', {}, label ? h('th', { attrs: { scope: 'col' }, text: 'run' }) : null,
-      r.order.map((c) => h('th', { attrs: { scope: 'col' } }, words(c), r.units[c] && r.units[c] !== '-' ? h('span', { class: 'hs-unit', text: ` [${r.units[c]}]` }) : null)));
-    const rows = [...r.table[r.order[0]].keys()].map((i) => h('tr', {}, label ? h('th', { attrs: { scope: 'row' }, text: r.traces[i].label }) : null,
-      r.order.map((c) => h('td', { dataset: { col: c, row: String(i), value: String(r.table[c][i]) }, text: fmt(r.table[c][i]) }))));
+    const col0 = r.table[r.order[0]];
+    const label = r.traces.length === col0.length;
+    const th = (text, scope, unit) => h('th', { attrs: { scope } }, text, unit && unit !== '-' ? h('span', { class: 'hs-unit', text: ` [${unit}]` }) : null);
+    const head = h('tr', {}, label ? th('run', 'col') : null, r.order.map((c) => th(words(c), 'col', r.units[c])));
+    const rows = [...col0.keys()].map((i) => h('tr', {}, label ? th(r.traces[i].label, 'row') : null,
+      r.order.map((c) => h('td', { dataset: { col: c, row: i, value: r.table[c][i] }, text: fmt(r.table[c][i]) }))));
     this.table.replaceChildren(h('table', { class: 'hs-table hs-exp-table' }, h('thead', {}, head), h('tbody', {}, rows)));
   }
 
