@@ -15,7 +15,8 @@ import { fileURLToPath } from 'node:url';
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const www = path.join(root, 'www');
 const dist = path.join(root, 'dist');
-const SIZE_LIMIT = 500 * 1024;
+// the page with the wasm inlined (gzip + base64); the ceiling is check-artifact.mjs's html budget
+const SIZE_LIMIT = 600 * 1024;
 
 function read(file) {
   if (!fs.existsSync(file)) throw new Error(`${path.relative(root, file)} is missing: run \`make build\` first`);
