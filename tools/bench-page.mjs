@@ -230,10 +230,12 @@ try {
   // steps of a model slider (a key press, then wait until the newest result is drawn): request →
   // drawn; (b) a mouse drag of the same slider: request → drawn of each result shown (latest wins:
   // includes waiting for the run in progress), the main thread's drawing per result, and the
-  // page's own update (re-simulating the cases) meanwhile.
-  if (fs.existsSync(path.join(root, 'www', 'experiments.js'))) {
+  // page's own update (re-simulating the cases) meanwhile. "compute": experiment() alone.
+  // A second pass with no Worker (the page then runs them on the main thread) for comparison.
+  for (const noWorker of fs.existsSync(path.join(root, 'www', 'experiments.js')) ? [false, true] : []) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
     const page = await context.newPage();
+    if (noWorker) await page.addInitScript(() => { delete window.Worker; });
     const errors = errorsOf(page);
     const EXP = '[data-panel=experiments]';
     const shown = () => page.$eval(EXP, (el) => Number(el.dataset.shown || 0));
@@ -248,7 +250,8 @@ try {
       await page.goto(`${origin}/index.html`);
       await readyTime(page);
       const names = await page.$$eval(`${EXP} select option`, (os) => os.map((o) => o.value));
-      result.experiments = { where: null, runs: [] };
+      const pass = { where: null, runs: [] };
+      (result.experiments ??= []).push(pass);
       for (const [label, preset, param] of models) {
         await page.selectOption('.hs-scenario select >> nth=0', preset);
         await page.waitForTimeout(500);
@@ -257,8 +260,9 @@ try {
           let n = await shown();
           await page.selectOption(`${EXP} select`, name);
           await waitShown(n, name);
-          result.experiments.where = (await page.textContent(`${EXP} .hs-status`)).match(/\(([^)]+)\)/)?.[1] ?? null;
-          await page.evaluate(() => { performance.clearMeasures('hillsim:experiment'); performance.clearMeasures('hillsim:experiment-draw'); });
+          pass.where = (await page.textContent(`${EXP} .hs-status`)).match(/\(([^)]+)\)/)?.[1] ?? null;
+          const clear = () => page.evaluate(() => ['hillsim:experiment', 'hillsim:experiment-draw', 'hillsim:experiment-compute', 'hillsim:update'].forEach((m) => performance.clearMeasures(m)));
+          await clear();
           // (a) one step at a time
           const steps = quick ? 5 : 12;
           for (let i = 0; i < steps; i++) {
@@ -269,10 +273,9 @@ try {
           }
           const single = await measures('hillsim:experiment');
           const singleDraw = await measures('hillsim:experiment-draw');
+          const singleCompute = await measures('hillsim:experiment-compute');
           // (b) a drag
-          await page.evaluate(() => {
-            performance.clearMeasures('hillsim:experiment'); performance.clearMeasures('hillsim:experiment-draw'); performance.clearMeasures('hillsim:update');
-          });
+          await clear();
           await slider.scrollIntoViewIfNeeded();
           const box = await slider.boundingBox();
           const y = box.y + box.height / 2;
@@ -290,12 +293,12 @@ try {
           const drag = await measures('hillsim:experiment');
           const entry = {
             model: label, experiment: name,
-            step: stats(single), step_draw: stats(singleDraw),
+            step: stats(single), step_draw: stats(singleDraw), step_compute: stats(singleCompute),
             drag: stats(drag), drag_draw: stats(await measures('hillsim:experiment-draw')), drag_update: stats(await measures('hillsim:update')),
           };
-          result.experiments.runs.push(entry);
+          pass.runs.push(entry);
           const f = (x) => (x == null ? '—' : x.toFixed(1));
-          console.log(`experiments ${label} ${name}: step p50 ${f(entry.step.p50_ms)} / p95 ${f(entry.step.p95_ms)} ms; drag ${entry.drag.n} shown, p50 ${f(entry.drag.p50_ms)} / p95 ${f(entry.drag.p95_ms)} ms; main-thread draw p95 ${f(entry.drag_draw.p95_ms)} ms; page update p95 ${f(entry.drag_update.p95_ms)} ms`);
+          console.log(`experiments ${label} ${name}: step p50 ${f(entry.step.p50_ms)} / p95 ${f(entry.step.p95_ms)} ms (compute p50 ${f(entry.step_compute.p50_ms)} ms, ${pass.where}); drag ${entry.drag.n} shown, p50 ${f(entry.drag.p50_ms)} / p95 ${f(entry.drag.p95_ms)} ms; main-thread draw p95 ${f(entry.drag_draw.p95_ms)} ms; page update p95 ${f(entry.drag_update.p95_ms)} ms`);
         }
       }
     } catch (e) {
@@ -303,8 +306,6 @@ try {
     }
     if (errors.length) result.experiments_errors = errors.slice(0, 10);
     await context.close();
-  } else {
-    note('www/experiments.js does not exist; experiment latencies skipped');
   }
 } finally {
   await browser.close();

@@ -77,8 +77,10 @@ const TEXT = {
       const gap = Math.max(...ok.map((i) => Math.abs(t.length_step[i] - t.model_length_step[i])));
       out.push(`Released from ${fmt(t.force_before[ok[0]])} N, the musculotendon recoils by ${span(of(t.length_step, ok).map((x) => x * 1000), 'mm')}. The series stiffness, force drop over step, is ${k[hi] - k[lo] <= 1e-9 * k[hi] ? `${fmt(k[hi])} N/m at every load` : `${fmt(k[lo])} N/m (a drop of ${fmt(t.force_drop[lo])} N) to ${fmt(k[hi])} N/m (a drop of ${fmt(t.force_drop[hi])} N)`}; the model's tendon curve between the same forces gives ${span(ok.map((i) => t.force_drop[i] / t.model_length_step[i]), 'N/m')}, ${gap <= 1e-9 * t.length_step[ok[0]] ? 'the same steps' : `steps within ${fmt(gap * 1000)} mm of the measured ones`}.`);
     }
+    const over = [...k.keys()].filter((i) => t.force_drop[i] <= 0);
+    if (over.length) out.push(`${over.map((i) => fmt(t.load_force[i])).join(' and ')} N is not below the force before the release (${fmt(t.force_before[over[0]])} N): that load stretches the muscle instead.`);
     const v = t.peak_shortening_velocity;
-    const vok = finite(v);
+    const vok = finite(v).filter((i) => t.force_drop[i] > 0);
     const [a, b] = [vok[0], vok[vok.length - 1]];
     if (vok.length > 1) out.push(`After the release the musculotendon shortens at ${fmt(v[a])} m/s onto ${fmt(t.load_force[a])} N and ${fmt(v[b])} m/s onto ${fmt(t.load_force[b])} N${v[a] > v[b] ? ': the lighter the load, the faster' : ''}.`);
     return out;

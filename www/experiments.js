@@ -159,6 +159,7 @@ export class ExperimentsView {
     const end = performance.now();
     performance.measure('hillsim:experiment', { start: at, end });
     performance.measure('hillsim:experiment-draw', { start: t0, end });
+    performance.measure('hillsim:experiment-compute', { start: at, duration: ms });
   }
 
   drawCharts(name, specs) {
