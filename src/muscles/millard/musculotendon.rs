@@ -317,8 +317,11 @@ impl Millard {
         let a = self.activation.clamp(activation);
         let fiber = self.rigid_fiber(l_mt, 0.0);
         let ft = force / p.max_isometric_force;
-        let norm_v = if self.damped() {
-            self.solve_damped_velocity(a * fiber.fl, fiber.fpe, ft, p.fiber_damping, fiber.cos_phi, warm).0
+        // (a rigid tendon uses the damped curve set, whose inverse OpenSim never builds for use:
+        // the forward curve is solved, with β = 0 when undamped)
+        let norm_v = if self.damped() || self.mode == CurveMode::Damped {
+            let beta = if self.damped() { p.fiber_damping } else { 0.0 };
+            self.solve_damped_velocity(a * fiber.fl, fiber.fpe, ft, beta, fiber.cos_phi, warm).0
         } else {
             let afl = larger(1e-12, a * fiber.fl);
             self.curves.force_velocity_inverse.value((ft / fiber.cos_phi - fiber.fpe) / afl)
@@ -333,8 +336,9 @@ impl Millard {
     pub fn fiber_velocity_at_force(&self, activation: f64, norm_fiber_length: f64, norm_force: f64, warm: &mut AffineWarmStart) -> f64 {
         let a = self.activation.clamp(activation);
         let (fl, fpe) = (self.curves.active_force_length.value(norm_fiber_length), self.curves.fiber_force_length.value(norm_fiber_length));
-        if self.damped() {
-            self.solve_damped_velocity(a * fl, fpe, norm_force, self.params.fiber_damping, 1.0, warm).0
+        if self.damped() || self.mode == CurveMode::Damped {
+            let beta = if self.damped() { self.params.fiber_damping } else { 0.0 };
+            self.solve_damped_velocity(a * fl, fpe, norm_force, beta, 1.0, warm).0
         } else {
             self.curves.force_velocity_inverse.value((norm_force - fpe) / larger(1e-12, a * fl))
         }
