@@ -470,3 +470,73 @@ pub fn osim_scenario(xml_text: &str, muscle_name: &str, preset: Option<String>) 
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
+
+/// The experiments: `[{ name, description }]`.
+#[wasm_bindgen(js_name = experimentNames)]
+pub fn experiment_names() -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct Entry {
+        name: &'static str,
+        description: &'static str,
+    }
+    to_js(&crate::experiments::EXPERIMENTS.iter().map(|e| Entry { name: e.name, description: e.description }).collect::<Vec<_>>())
+}
+
+/// Run the experiment `name` on a base scenario's muscle. Returns `{ name, definition, table:
+/// { column: Float64Array }, units: { column: unit }, order: [column names], plots: [[x, y]],
+/// curves: [{ name, x_name, x_unit, y_name, y_unit, x: Float64Array, y: Float64Array }],
+/// summaries: [summary], traces: [{ label, columns: { name: Float64Array } }] }`; the traces
+/// carry the columns a page draws (time, forces, lengths, velocities, activation, powers and
+/// works).
+#[wasm_bindgen]
+pub fn experiment(name: &str, scenario: &JsValue) -> Result<JsValue, JsValue> {
+    let scenario = read_scenario(scenario)?;
+    let outcome = crate::experiments::run(name, &scenario).map_err(js_error)?;
+    #[derive(Serialize)]
+    struct Head<'a> {
+        name: &'static str,
+        definition: &'static str,
+        order: Vec<&'static str>,
+        units: std::collections::BTreeMap<&'static str, &'static str>,
+        plots: &'a [(&'static str, &'static str)],
+        summaries: &'a [crate::Summary],
+    }
+    let head = Head {
+        name: outcome.name,
+        definition: outcome.definition,
+        order: outcome.table.iter().map(|c| c.name).collect(),
+        units: outcome.table.iter().map(|c| (c.name, c.unit)).collect(),
+        plots: &outcome.plots,
+        summaries: &outcome.summaries,
+    };
+    let out: PlainObject = to_js(&head)?.unchecked_into();
+    let table: PlainObject = Object::new().unchecked_into();
+    for column in &outcome.table {
+        table.set(&column.name.into(), &float64_array(&column.values));
+    }
+    out.set(&"table".into(), &table);
+    let curves = Array::new();
+    for curve in &outcome.curves {
+        let c: PlainObject = to_js(&serde_json::json!({ "name": curve.name, "x_name": curve.x_name, "x_unit": curve.x_unit, "y_name": curve.y_name, "y_unit": curve.y_unit }))?.unchecked_into();
+        c.set(&"x".into(), &float64_array(&curve.x));
+        c.set(&"y".into(), &float64_array(&curve.y));
+        curves.push(&c);
+    }
+    out.set(&"curves".into(), &curves);
+    const DRAWN: [&str; 12] = ["time", "activation", "tendon_force", "muscle_force", "muscle_length", "musculotendon_length", "muscle_velocity", "musculotendon_velocity", "path_power", "path_work", "lever_power", "norm_muscle_length"];
+    let traces = Array::new();
+    for trace in &outcome.traces {
+        let columns: PlainObject = Object::new().unchecked_into();
+        for name in DRAWN {
+            if let Some(values) = trace.run.column(name) {
+                columns.set(&name.into(), &float64_array(values));
+            }
+        }
+        let t: PlainObject = Object::new().unchecked_into();
+        t.set(&"label".into(), &trace.label.as_str().into());
+        t.set(&"columns".into(), &columns);
+        traces.push(&t);
+    }
+    out.set(&"traces".into(), &traces);
+    Ok(out.into())
+}
