@@ -67,8 +67,9 @@ export class ExperimentRunner {
     return Boolean(this.running || this.waiting);
   }
 
-  request(name, scenario) {
-    this.waiting = { id: ++this.ids, name, scenario, at: performance.now() };
+  /** `at`: when it was asked for (performance.now()). */
+  request(name, scenario, at = performance.now()) {
+    this.waiting = { id: ++this.ids, name, scenario, at };
     this.next();
   }
 

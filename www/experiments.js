@@ -135,7 +135,10 @@ export class ExperimentsView {
     this.panel.dataset.state = 'busy';
     this.panel.setAttribute('aria-busy', 'true');
     this.status.textContent = 'Computing…';
-    this.runner.request(this.name, this.scenario);
+    // after the page's own update (and on a 2-core machine, not competing with it)
+    clearTimeout(this.timer);
+    const at = performance.now();
+    this.timer = setTimeout(() => this.runner.request(this.name, this.scenario, at));
   }
 
   show({ name, result: r, error, ms, where, at }) {
@@ -188,6 +191,7 @@ export class ExperimentsView {
   }
 
   destroy() {
+    clearTimeout(this.timer);
     this.runner.destroy();
     for (const c of this.charts) c.destroy();
   }

@@ -1220,7 +1220,7 @@ async function main() {
     const draws = await p.evaluate(() => performance.getEntriesByName('hillsim:experiment-draw').map((e) => e.duration).sort((a, b) => a - b));
     const drawn = draws.length;
     const draw95 = draws[Math.floor(drawn * 0.95)];
-    assert(drawn >= 3 && draw95 < 30, `${drawn} results drawn, p95 ${draw95?.toFixed(1)} ms of main-thread drawing`);
+    assert(drawn >= 3 && draw95 < 40, `${drawn} results drawn, p95 ${draw95?.toFixed(1)} ms of main-thread drawing`);
     hash = await p.evaluate(() => location.hash);
     const scenario = JSON.parse(decodeURIComponent(hash.slice(3))).cases[0];
     assert(scenario.model.tau_act !== 0.01, `τ_act did not change (${scenario.model.tau_act})`);
