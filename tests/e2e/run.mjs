@@ -1190,6 +1190,30 @@ async function main() {
     });
   }
 
+  await check('experiments without a Worker run on the main thread (busy state first) and equal the CLI', async () => {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+    await context.addInitScript(() => { delete window.Worker; });
+    const p = await context.newPage();
+    p.errors = [];
+    p.on('pageerror', (e) => p.errors.push(e.message));
+    await p.goto(INDEX);
+    await waitReady(p);
+    const { scenario } = await caseA(p);
+    await p.$eval(EXP, (el) => {
+      window.__states = [];
+      new MutationObserver(() => window.__states.push(el.dataset.state)).observe(el, { attributes: true, attributeFilter: ['data-state'] });
+    });
+    const n = await expShown(p);
+    await p.selectOption(`${EXP} select`, 'force-length');
+    await expWait(p, 'force-length', n);
+    const states = await p.evaluate(() => window.__states.join(' '));
+    assert(/busy.*done/.test(states), `states ${states}`);
+    await expectExperimentMatches(p, 'force-length', scenario);
+    assert(/\(main thread\)/.test(await p.textContent(`${EXP} .hs-status`)), `status "${await p.textContent(`${EXP} .hs-status`)}"`);
+    assert(!p.errors.length, p.errors.join(' | '));
+    await context.close();
+  });
+
   await check('experiments: a slider re-runs the chosen experiment (only the newest settings are shown), the main thread stays responsive, numbers equal the CLI', async () => {
     const p = await openPage(INDEX);
     let { hash } = await caseA(p);
@@ -1240,11 +1264,13 @@ async function main() {
     await closePage(p);
   });
 
-  await check('dist/hillsim.html (one file, ≤ 500 KB) works from file:// with no network', async () => {
+  // the single file's budget is the one tools/build-dist.mjs enforces
+  const DIST_KIB = Number(/SIZE_LIMIT = (\d+) \* 1024/.exec(fs.readFileSync(path.join(ROOT, 'tools', 'build-dist.mjs'), 'utf8'))?.[1] ?? 500);
+  await check(`dist/hillsim.html (one file, ≤ ${DIST_KIB} KiB) works from file:// with no network`, async () => {
     execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: ['ignore', 'ignore', 'inherit'] });
     const file = path.join(ROOT, 'dist', 'hillsim.html');
     const size = fs.statSync(file).size;
-    assert(size <= 500 * 1024, `${size} bytes`);
+    assert(size <= DIST_KIB * 1024, `${size} bytes`);
     const html = fs.readFileSync(file, 'utf8');
     assert(!/<script[^>]+src=|<link[^>]+stylesheet/.test(html), 'the single file references other files');
     assert(!/^\s*import\s|^\s*export\s/m.test(html), 'the single file still has ES import/export statements');
