@@ -61,6 +61,9 @@ const TEXT = {
       return `${g <= 0.05 ? `lie within ${fmt(g)} F0 of` : `differ by up to ${fmt(g)} F0 (at ${fmt(L[i])} l_opt) from`} the model's ${what} curve`;
     };
     out.push(`At the measured lengths the active points ${near(fa, t.model_active, 'active')}, and the passive ones ${near(fp, t.model_passive, 'passive')}.`);
+    const i = worst(ok, (k) => fa[k] - t.model_active[k]);
+    const ga = fa[i] - t.model_active[i];
+    if (Math.abs(ga) > 0.02 && Math.abs(ga + fp[i] - t.model_passive[i]) < 0.1 * Math.abs(ga)) out.push(`At the target length ${fmt(t.target_norm_length[i])} l_opt the active and the passive gap are equal and opposite: the total force is the model's and only its split differs, as the passive force is measured on the relaxed muscle.`);
     const skipped = [...fa.keys()].filter((i) => !ok.includes(i));
     if (skipped.length) out.push(`At ${skipped.map((i) => fmt(t.target_norm_length[i])).join(', ')} l_opt the model cannot start (the ${rowsOf(skipped.length)} of —).`);
     return out;

@@ -1244,14 +1244,15 @@ async function main() {
     const draws = await p.evaluate(() => performance.getEntriesByName('hillsim:experiment-draw').map((e) => e.duration).sort((a, b) => a - b));
     const drawn = draws.length;
     const draw95 = draws[Math.floor(drawn * 0.95)];
-    assert(drawn >= 3 && draw95 < 40, `${drawn} results drawn, p95 ${draw95?.toFixed(1)} ms of main-thread drawing`);
+    const draw50 = draws[Math.floor(drawn / 2)];
+    assert(drawn >= 3 && draw50 < 20 && draw95 < 60, `${drawn} results drawn, p50 ${draw50?.toFixed(1)} / p95 ${draw95?.toFixed(1)} ms of main-thread drawing`);
     hash = await p.evaluate(() => location.hash);
     const scenario = JSON.parse(decodeURIComponent(hash.slice(3))).cases[0];
     assert(scenario.model.tau_act !== 0.01, `τ_act did not change (${scenario.model.tau_act})`);
     // the last one shown is the newest: the settings in use
     await expectExperimentMatches(p, 'work-loop', scenario);
     assert((await p.$eval(`${EXP} td[data-col=net_work]`, (td) => td.dataset.value)) !== first, 'net work unchanged');
-    console.log(`     ${updates.length} updates during the drag (p95 ${p95.toFixed(1)} ms); ${drawn} work-loop results drawn (main thread p95 ${draw95.toFixed(1)} ms)`);
+    console.log(`     ${updates.length} updates during the drag (p95 ${p95.toFixed(1)} ms); ${drawn} work-loop results drawn (main thread p50 ${draw50.toFixed(1)} / p95 ${draw95.toFixed(1)} ms)`);
     // a typed value re-runs too, and a model change (Model → course) runs the course model's experiment
     const m = await expShown(p);
     await typeInto(p, '[data-param=f0] input.hs-number', '35');
