@@ -16,7 +16,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const www = path.join(root, 'www');
 const dist = path.join(root, 'dist');
 // the page with the wasm inlined (gzip + base64); the ceiling is check-artifact.mjs's html budget
-const SIZE_LIMIT = 600 * 1024;
+const SIZE_LIMIT = 680 * 1024;
 
 function read(file) {
   if (!fs.existsSync(file)) throw new Error(`${path.relative(root, file)} is missing: run \`make build\` first`);

@@ -24,11 +24,11 @@ const TARGET = { wasmRaw: 150 * KIB, wasmGzip: 60 * KIB };
 // hardening checks and the power-basis curve evaluation (2.5× faster curves) landed, and 318 / 127
 // KiB on 2026-12-17 (the schema reader's sorts and core's float parser gone), 328 / 131 KiB later
 // that day (+10 KiB: summary peaks over every fixed step, more validations). Raised on 2026-12-18
-// for the second wave, 510 / 215 KiB measured (BENCHMARKS.md, "2026-12-18: size"): schemaInfo and
+// for the second wave, 560 KiB raw measured at 21bcd48 (BENCHMARKS.md, "2026-12-18: size"): schemaInfo and
 // the typed boundary, the link segment, the path and isotonic systems with the five experiments,
-// the .osim reader and the full Millard property set, less 36 KiB of cuts. Lower these as the
+// the .osim reader and the full Millard property set, the experiment export, less 36 KiB of cuts. Lower these as the
 // size falls, never raise them without saying why here
-const BUDGET = { wasmRaw: 520 * KIB, wasmGzip: 220 * KIB, html: 600 * KIB };
+const BUDGET = { wasmRaw: 580 * KIB, wasmGzip: 245 * KIB, html: 680 * KIB };
 const wasmPath = path.join(root, 'www', 'pkg', 'hillsim_bg.wasm');
 const gluePath = path.join(root, 'www', 'pkg', 'hillsim.js');
 const htmlPath = path.join(root, 'dist', 'hillsim.html');
