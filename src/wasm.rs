@@ -448,12 +448,14 @@ pub fn schema_info() -> Result<JsValue, JsValue> {
 }
 
 /// The muscles of an OpenSim model file's text (.osim, 4.x or 3.x): `{ model_name, version,
-/// muscles: [{ name, type, supported, error, model }] }`, where `model` is a scenario's model
-/// object for each supported (Millard) muscle and `error` says why a muscle is not supported.
+/// muscles: [{ name, type, supported, error, properties }] }`: `properties` (max_isometric_force,
+/// optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal, fiber_damping,
+/// ignore_tendon_compliance) for each supported (Millard) muscle, `error` why a muscle is not
+/// supported. Every property of a muscle is in its scenario (`osimScenario`).
 /// Throws (`kind` "osim", `field` "file") for a file that is no model or far too large.
 #[wasm_bindgen(js_name = osimMuscles)]
-pub fn osim_muscles(xml_text: &str) -> Result<JsValue, JsValue> {
-    to_js(&crate::osim::read(xml_text).map_err(js_error)?)
+pub fn osim_muscles(xml_text: &JsValue) -> Result<JsValue, JsValue> {
+    to_js(&crate::osim::read(&text_argument(xml_text, "xmlText")?).map_err(js_error)?)
 }
 
 /// The complete scenario of muscle `muscle_name` of an OpenSim model file's text: the preset's
@@ -461,8 +463,15 @@ pub fn osim_muscles(xml_text: &str) -> Result<JsValue, JsValue> {
 /// l_opt·cos φ + l_ts. Throws (`kind` "osim", `field` naming the muscle and property) when the
 /// muscle is not there or hillsim does not run it.
 #[wasm_bindgen(js_name = osimScenario)]
-pub fn osim_scenario(xml_text: &str, muscle_name: &str, preset: Option<String>) -> Result<JsValue, JsValue> {
-    to_js(&crate::osim::scenario(xml_text, muscle_name, preset.as_deref()).map_err(js_error)?)
+pub fn osim_scenario(xml_text: &JsValue, muscle_name: &JsValue, preset: &JsValue) -> Result<JsValue, JsValue> {
+    let preset = if preset.is_null() || preset.is_undefined() { None } else { Some(text_argument(preset, "preset")?) };
+    let scenario = crate::osim::scenario(&text_argument(xml_text, "xmlText")?, &text_argument(muscle_name, "muscleName")?, preset.as_deref());
+    to_js(&scenario.map_err(js_error)?)
+}
+
+/// A string argument (taken as a JsValue, so that anything else is refused with a typed Error).
+fn text_argument(value: &JsValue, name: &str) -> Result<String, JsValue> {
+    value.as_string().ok_or_else(|| js_error(format!("{name} must be a string")))
 }
 
 /// The crate version.

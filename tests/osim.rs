@@ -329,7 +329,7 @@ fn soleus_error(edit: impl Fn(&str) -> String) -> String {
     // listed, as not supported, with the reason ...
     let listing = osim::read(&text).unwrap();
     let soleus = listing.muscle("soleus_r").unwrap();
-    assert!(!soleus.supported, "accepted: {:?}", soleus.model);
+    assert!(!soleus.supported, "accepted: {:?}", soleus.properties);
     // ... and refused as a scenario with that message
     let error = osim::scenario(&text, "soleus_r", None).unwrap_err();
     assert_eq!(Some(error.to_string()), soleus.error);
@@ -361,7 +361,7 @@ fn bad_files_are_refused_with_the_muscle_and_the_property() {
         (
             "an optional set given in part",
             soleus_error(|m| m.replace("<strain_at_one_norm_force>0.7</strain_at_one_norm_force>", "<strain_at_one_norm_force>0.7</strain_at_one_norm_force><curviness>0.5</curviness>")),
-            "soleus_r/FiberForceLengthCurve/curviness: is given without stiffness_at_low_force and stiffness_at_one_norm_force",
+            "soleus_r/FiberForceLengthCurve/curviness: is given without all of stiffness_at_low_force, stiffness_at_one_norm_force and curviness",
         ),
         ("not a boolean", soleus_error(set("ignore_tendon_compliance", "yes")), "soleus_r/ignore_tendon_compliance: \"yes\" is not true or false"),
         ("a minimum control below the minimum activation", soleus_error(set("minimum_activation", "0.05")), "soleus_r/min_control: 0.01 is below minimum_activation = 0.05"),
@@ -398,7 +398,7 @@ fn bad_files_are_refused_with_the_muscle_and_the_property() {
 
     // a muscle that is not there, a preset that is not there
     let error = osim::scenario(&model_text(GAIT2392), "soleus", None).unwrap_err().to_string();
-    assert!(error.starts_with("\"soleus\": no muscle of that name in the file (its 92 muscles include glut_med1_r"), "{error}");
+    assert!(error.starts_with("\"soleus\": no muscle of that name in the file (its first: glut_med1_r"), "{error}");
     assert!(osim::scenario(&model_text(GAIT2392), "soleus_r", Some("nope")).unwrap_err().to_string().contains("preset"));
 
     // the file itself
@@ -418,4 +418,177 @@ fn bad_files_are_refused_with_the_muscle_and_the_property() {
     assert!(osim::read("<OpenSimDocument><Model name=\"empty\"/></OpenSimDocument>").unwrap().muscles.is_empty());
     let deep = format!("<OpenSimDocument><Model>{}{}</Model></OpenSimDocument>", "<a>".repeat(100_000), "</a>".repeat(100_000));
     let _ = osim::read(&deep);
+}
+
+// ---- the XML reader against a well-kept XML crate -----------------------------------------
+
+/// hillsim's XML reader and roxmltree read a file into the same tree: the same elements, in the
+/// same order, with the same attributes and the same text.
+fn same_tree(text: &str, what: &str) -> usize {
+    let ours = osim::xml::Document::parse(text, 10_000_000).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let theirs = roxmltree::Document::parse(text).unwrap_or_else(|e| panic!("{what}: roxmltree: {e}"));
+    let mut stack = vec![(ours.root(), theirs.root_element())];
+    let mut count = 0;
+    while let Some((a, b)) = stack.pop() {
+        count += 1;
+        assert_eq!(a.name(), b.tag_name().name(), "{what}");
+        let attributes: Vec<(&str, &str)> = b.attributes().map(|x| (x.name(), x.value())).collect();
+        for (name, value) in &attributes {
+            assert_eq!(a.attribute(name), Some(*value), "{what}: <{}> {name}", a.name());
+        }
+        let text: String = b.children().filter(|n| n.is_text()).filter_map(|n| n.text()).collect();
+        assert_eq!(a.text(), text, "{what}: text of <{}>", a.name());
+        let (ca, cb): (Vec<_>, Vec<_>) = (a.children().collect(), b.children().filter(|n| n.is_element()).collect());
+        assert_eq!(ca.len(), cb.len(), "{what}: children of <{}>", a.name());
+        stack.extend(ca.into_iter().zip(cb));
+    }
+    count
+}
+
+#[test]
+fn the_xml_reader_reads_model_files_as_roxmltree_does() {
+    for file in [RAJAGOPAL, GAIT2392] {
+        let elements = same_tree(&model_text(file), file);
+        eprintln!("{file}: {elements} elements read alike");
+    }
+    let corpus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/osim");
+    for entry in std::fs::read_dir(&corpus).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let name = path.display().to_string();
+        match (osim::xml::Document::parse(&text, 10_000_000), roxmltree::Document::parse(&text)) {
+            (Ok(_), Ok(_)) => {
+                same_tree(&text, &name);
+            }
+            (Err(_), Err(_)) => {}
+            (ours, theirs) => panic!("{name}: ours {:?}, roxmltree's {:?}", ours.err(), theirs.err()),
+        }
+    }
+}
+
+/// The fuzz corpus of the reader (fuzz/corpus/osim) replays cleanly: each file is listed or
+/// refused, each muscle gives a scenario or a message, and each scenario runs or says why not.
+#[test]
+fn the_osim_fuzz_corpus_replays_cleanly() {
+    let corpus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/osim");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&corpus).unwrap() {
+        let path = entry.unwrap().path();
+        let Ok(text) = String::from_utf8(std::fs::read(&path).unwrap()) else { continue };
+        count += 1;
+        let Ok(file) = osim::read(&text) else { continue };
+        for muscle in file.muscles.iter().take(3) {
+            match osim::scenario(&text, &muscle.name, None) {
+                Ok(mut scenario) => {
+                    assert!(muscle.supported);
+                    scenario.t_end = scenario.t_end.min(0.05);
+                    if let Ok(run) = hillsim::simulate(&scenario) {
+                        assert!(run.data.iter().all(|x| x.is_finite()), "{}", path.display());
+                    }
+                }
+                Err(e) if !muscle.supported => assert_eq!(muscle.error.as_deref(), Some(e.to_string().as_str())),
+                Err(e) => assert!(!e.to_string().is_empty()),
+            }
+        }
+    }
+    assert!(count >= 8, "{count} corpus files");
+}
+
+// ---- the reader's parts: numbers as C reads them, the XML reader ------------------------------
+
+#[test]
+    fn numbers_read_as_c_reads_them() {
+        for (text, value) in [
+            ("0.1", 0.1),
+            ("+0.5", 0.5),
+            (".5", 0.5),
+            ("-.5", -0.5),
+            ("5.", 5.0),
+            ("1e-05", 1e-5),
+            ("1E3", 1e3),
+                ("-0", -0.0),
+            ("4.9000000000000002e-02", 0.049),
+            ("6194.84262295082", 6194.84262295082),
+            ("0.14999999999999999", 0.15),
+            ("2.2250738585072014e-308", f64::MIN_POSITIVE),
+            ("0.035450291324676", 0.035450291324676),
+            ("1.005", 1.005),
+            ("-0.0001", -0.0001),
+            ("1e-007", 1e-7),
+        ] {
+            let x = osim::read_number(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert_eq!(x.to_bits(), value.to_bits(), "{text}");
+            assert_eq!(x.to_bits(), text.parse::<f64>().unwrap().to_bits(), "{text}: as Rust reads it");
+        }
+        for text in ["abc", "0,2", "1 2", "+", ".", "-", "1e", "1e+", "0x10", "1.2.3", "--1", "+-1", "1e5.5", "", "007", "true", "null", "[1]", "\"1\""] {
+            assert!(osim::read_number(text).unwrap_err().ends_with("is not a number"), "{text}");
+        }
+        // (beyond f64's range is no number either: serde_json refuses it)
+        for text in ["1e400", "-1e999"] {
+            assert!(osim::read_number(text).unwrap_err().ends_with("is not a number"), "{text}");
+        }
+        for text in ["Inf", "-inf", "NaN", "infinity"] {
+            assert!(osim::read_number(text).unwrap_err().ends_with("is not a finite number"), "{text}");
+        }
+    }
+
+fn parse(text: &str) -> Result<osim::xml::Document, String> {
+    osim::xml::Document::parse(text, 1000)
+}
+
+#[test]
+fn reads_what_model_files_hold() {
+    let text = "\u{feff}<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n<!-- a -->\n<A Version='30000'>\n <B name=\"x &amp; y\">1 &lt; 2<!-- c --> &#65;&#x42;<![CDATA[<raw>]]></B>\n <C/><C  k = \"v\" />\n</A>\n<!-- after -->\n";
+    let d = parse(text).unwrap();
+    let a = d.root();
+    assert_eq!((a.name(), a.attribute("Version")), ("A", Some("30000")));
+    let b = a.child("B").unwrap();
+    assert_eq!(b.attribute("name"), Some("x & y"));
+    assert_eq!(b.text(), "1 < 2 AB<raw>");
+    assert_eq!(b.parent().unwrap().name(), "A");
+    assert_eq!(a.children().map(|c| c.name()).collect::<Vec<_>>(), ["B", "C", "C"]);
+    assert_eq!(d.elements().map(|c| c.name()).collect::<Vec<_>>(), ["A", "B", "C", "C"]);
+    assert_eq!(a.children().nth(2).unwrap().attribute("k"), Some("v"));
+    assert_eq!(a.text().trim(), "");
+}
+
+#[test]
+fn refuses_what_is_not_well_formed() {
+    for (text, expected) in [
+        ("", "no root element"),
+        ("   ", "no root element"),
+        ("<a>", "an element is not closed at line 1, column 4"),
+        ("<a></b>", "a closing tag does not match"),
+        ("<a/></a>", "a closing tag closes nothing"),
+        ("<a/><b/>", "a second root element"),
+        ("x<a/>", "text outside the root element at line 1, column 1"),
+        ("<a/>\nx", "text outside the root element at line 2, column 1"),
+        ("<a b=c/>", "must be quoted"),
+        ("<a b='1' b='2'/>", "given twice"),
+        ("<a b='<'/>", "a '<' in an attribute's value"),
+        ("<a b='1'c='2'/>", "a space was expected"),
+        ("<a>&nbsp;</a>", "an unknown reference"),
+        ("<a>& b</a>", "an '&' that starts no reference"),
+        ("<a>&#0;</a>", "an unknown reference"),
+        ("<a>&#xD800;</a>", "an unknown reference"),
+        ("<!DOCTYPE a [<!ENTITY e 'x'>]><a>&e;</a>", "a DTD (<!DOCTYPE ...>) is not read"),
+        ("<a><!-- x </a>", "a comment is not closed"),
+        ("<a><![CDATA[ x </a>", "a CDATA section is not closed"),
+        ("<1a/>", "a name was expected"),
+        ("<a", "a tag is not closed"),
+        ("<a b", "'=' was expected"),
+        ("<a b='x", "is not closed"),
+        ("<?xml version='1.0'", "a processing instruction is not closed"),
+    ] {
+        let error = parse(text).unwrap_err();
+        assert!(error.contains(expected), "{text:?}: {error:?} does not contain {expected:?}");
+    }
+    assert!(osim::xml::Document::parse("<a><b/><b/><b/></a>", 3).unwrap_err().contains("too many elements"));
+}
+
+#[test]
+fn deep_nesting_is_no_recursion() {
+    let deep = format!("{}{}", "<a>".repeat(200_000), "</a>".repeat(200_000));
+    let d = osim::xml::Document::parse(&deep, 1_000_000).unwrap();
+    assert_eq!(d.root().name(), "a");
 }

@@ -210,14 +210,13 @@ fn read_osim(path: &str) -> Result<String, String> {
 
 /// The muscles of a model file as a table.
 fn muscle_table(file: &hillsim::osim::OsimFile) -> String {
-    use hillsim::scenario::Model;
     let version = file.version.map_or(String::new(), |v| format!(", version {v}"));
     let supported = file.muscles.iter().filter(|m| m.supported).count();
     let mut out = format!("model {:?}{version}: {} muscles, {supported} supported\n", file.model_name, file.muscles.len());
     out.push_str(&format!("{:<24} {:<30} {:>10} {:>8} {:>8} {:>9} {:>7} {:<7} {}\n", "name", "type", "F0 [N]", "l_opt [m]", "l_ts [m]", "pennation", "damping", "tendon", "supported"));
     for m in &file.muscles {
-        let row = match &m.model {
-            Some(Model::Millard(model)) => {
+        let row = match m.millard() {
+            Ok(model) if m.supported => {
                 let p = &model.params;
                 format!(
                     "{:>10} {:>9} {:>8} {:>9} {:>7} {:<7} yes",

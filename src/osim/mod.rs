@@ -2,6 +2,10 @@
 //! `Millard2012EquilibriumMuscle` as a hillsim model, with every property the file gives and
 //! OpenSim's default where it gives none.
 //!
+//! The XML is read by [`xml`], a small strict reader of its own. Each Millard muscle's properties
+//! become a model object under OpenSim's names (which hillsim's model reader takes for its own
+//! fields), validated as any scenario's model, complaints named in OpenSim's terms.
+//!
 //! Read: OpenSim 4.x documents (`Version="4xxxx"`) and 3.x ones (`Version="3xxxx"`, e.g.
 //! Rajagopal 2015); a Millard muscle's properties have the same names in both. As OpenSim does,
 //! a property a muscle does not give is taken from the file's `<defaults>` block when that has
@@ -24,15 +28,18 @@
 use crate::error::{Error, Result};
 use crate::muscles::millard::MillardModel;
 use crate::scenario::{Model, Scenario, System};
-use crate::schema::ObjectReader;
-use roxmltree::{Document, Node, ParsingOptions};
+use crate::schema::format_number;
 use serde::Serialize;
-use serde_json::{Map, Value};
+use serde_json::Value;
+use xml::{Document, Element};
+
+#[doc(hidden)]
+pub mod xml;
 
 /// The largest file read [bytes] (full-body models with all their geometry are a few MB).
 pub const MAX_FILE_BYTES: usize = 32 << 20;
-/// The most XML nodes read (elements, text and comments; gait2392 has ~35 000).
-const MAX_NODES: u32 = 4_000_000;
+/// The most XML elements read (gait2392 has ~25 000).
+const MAX_ELEMENTS: usize = 2_000_000;
 /// The muscle type hillsim runs.
 pub const MILLARD: &str = "Millard2012EquilibriumMuscle";
 /// OpenSim's default `default_activation` of a Millard muscle.
@@ -61,20 +68,39 @@ pub struct OsimMuscle {
     pub supported: bool,
     /// Why it is not supported (its type, or the first property refused).
     pub error: Option<String>,
-    /// The model (a scenario's `model` object) when supported.
-    pub model: Option<Model>,
-    /// The error behind `error`, as [`OsimMuscle::millard`] returns it.
+    /// Its main properties, when supported (every property is in its scenario, [`scenario`]).
+    pub properties: Option<MainProperties>,
+    /// The model, when supported.
+    #[serde(skip)]
+    model: Option<MillardModel>,
+    /// The error behind `error`.
     #[serde(skip)]
     refusal: Option<Error>,
+}
+
+/// What a listing shows of a muscle (OpenSim's names and units).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MainProperties {
+    /// [N]
+    pub max_isometric_force: f64,
+    /// [m]
+    pub optimal_fiber_length: f64,
+    /// [m]
+    pub tendon_slack_length: f64,
+    /// [rad]
+    pub pennation_angle_at_optimal: f64,
+    pub fiber_damping: f64,
+    pub ignore_tendon_compliance: bool,
 }
 
 impl OsimMuscle {
     /// The Millard model, or the error that names why there is none.
     pub fn millard(&self) -> Result<&MillardModel> {
-        match &self.model {
-            Some(Model::Millard(m)) => Ok(m),
-            _ => Err(self.refusal.clone().unwrap_or_else(|| Error::Osim { field: self.name.clone(), message: "is not supported".into() })),
-        }
+        self.model.as_ref().ok_or_else(|| self.refused())
+    }
+
+    fn refused(&self) -> Error {
+        self.refusal.clone().unwrap_or_else(|| Error::Osim { field: self.name.clone(), message: "is not supported".into() })
     }
 }
 
@@ -82,37 +108,35 @@ impl OsimFile {
     /// The muscle named `name`, or an error naming it and the file's muscles.
     pub fn muscle(&self, name: &str) -> Result<&OsimMuscle> {
         self.muscles.iter().find(|m| m.name == name).ok_or_else(|| {
-            let names: Vec<&str> = self.muscles.iter().map(|m| m.name.as_str()).collect();
-            let listed = if names.is_empty() {
-                "the file has no muscles".to_string()
-            } else if names.len() <= 12 {
-                format!("its muscles: {}", names.join(", "))
-            } else {
-                format!("its {} muscles include {}, …", names.len(), names[..12].join(", "))
-            };
-            Error::Osim { field: shown(name), message: format!("no muscle of that name in the file ({listed})") }
+            let first = self.muscles.first().map_or("none", |m| m.name.as_str());
+            Error::Osim { field: shown(name), message: ["no muscle of that name in the file (its first: ", first, "; `hillsim osim FILE` lists them)"].concat() }
         })
     }
 }
 
 /// Read a model file's text: its muscles, each Millard one with its properties.
 pub fn read(text: &str) -> Result<OsimFile> {
-    let file_error = |message: String| Error::Osim { field: "file".into(), message };
+    let file = |message: String| Error::Osim { field: "file".into(), message };
     if text.len() > MAX_FILE_BYTES {
-        return Err(file_error(format!("is {} bytes: at most {} bytes are read", text.len(), MAX_FILE_BYTES)));
+        return Err(file(["is ", &text.len().to_string(), " bytes: at most ", &MAX_FILE_BYTES.to_string(), " bytes are read"].concat()));
     }
-    let options = ParsingOptions { allow_dtd: false, nodes_limit: MAX_NODES, ..ParsingOptions::default() };
-    let document = Document::parse_with_options(text, options).map_err(|e| file_error(format!("is not well-formed XML: {e}")))?;
-    let root = document.root_element();
-    let model = if root.has_tag_name("Model") { Some(root) } else { root.children().find(|n| n.has_tag_name("Model")) };
+    let document = Document::parse(text, MAX_ELEMENTS).map_err(|e| file(["is not well-formed XML: ", &e].concat()))?;
+    let root = document.root();
+    let model = if root.name() == "Model" { Some(root) } else { root.child("Model") };
     let Some(model) = model else {
-        return Err(file_error(format!("is not an OpenSim model: its root is <{}>, with no <Model> in it", root.tag_name().name())));
+        return Err(file(["is not an OpenSim model: its root is <", root.name(), ">, with no <Model> in it"].concat()));
     };
-    let version = root.attribute("Version").and_then(|v| v.trim().parse().ok());
-    let defaults = model.children().find(|n| n.has_tag_name("defaults"));
-    let mut muscles = Vec::new();
-    collect_muscles(model, defaults, &mut muscles);
-    Ok(OsimFile { model_name: model.attribute("name").unwrap_or_default().to_string(), version, muscles })
+    let version = root.attribute("Version").and_then(|v| trim(v).parse().ok());
+    let defaults = model.child("defaults").and_then(|d| d.child(MILLARD));
+    let model_name = model.attribute("name").unwrap_or_default().to_string();
+    // every muscle element in the model, in file order: not in <defaults>, not in another muscle
+    let muscles = document
+        .elements()
+        .filter(|e| is_muscle(*e) && e.attribute("name").is_some())
+        .filter(|e| std::iter::successors(e.parent(), |p| p.parent()).all(|p| !is_muscle(p) && p.name() != "defaults"))
+        .map(|e| muscle(e, defaults))
+        .collect();
+    Ok(OsimFile { model_name, version, muscles })
 }
 
 /// The muscle `name` of a model file's text as a complete scenario: the preset's (or, without
@@ -120,60 +144,54 @@ pub fn read(text: &str) -> Result<OsimFile> {
 pub fn scenario(text: &str, muscle: &str, preset: Option<&str>) -> Result<Scenario> {
     let file = read(text)?;
     let found = file.muscle(muscle)?;
-    let model = found.millard()?;
-    let base = match preset {
-        Some(name) => Scenario::preset(name)?,
-        None => Scenario::preset("millard-isometric")?,
-    };
-    let mut value = base.to_value();
-    value["model"] = serde_json::to_value(Model::Millard(model.clone())).unwrap_or(Value::Null);
+    muscle_scenario(found.millard()?, &found.name, &file.model_name, preset)
+}
+
+/// The scenario of a muscle `name` of the model `model_name`: the preset's with the muscle as
+/// its model, or an isometric contraction at l_opt·cos φ_opt + l_ts.
+fn muscle_scenario(model: &MillardModel, name: &str, model_name: &str, preset: Option<&str>) -> Result<Scenario> {
+    let mut scenario = Scenario::preset(preset.unwrap_or("millard-isometric"))?;
+    scenario.model = Model::Millard(model.clone());
     if preset.is_none() {
         let p = &model.params;
         let length = p.optimal_fiber_length * p.pennation_angle_at_optimal.cos() + p.tendon_slack_length;
-        value["system"] = serde_json::to_value(System::Isometric { musculotendon_length: Some(length) }).unwrap_or(Value::Null);
+        scenario.system = System::Isometric { musculotendon_length: Some(length) };
     }
-    let label = if file.model_name.is_empty() { found.name.clone() } else { format!("{} ({})", found.name, file.model_name) };
-    value["name"] = Value::String(label.chars().take(200).collect());
-    Scenario::from_value(&value)
-}
-
-/// Every muscle under `node` (not inside `<defaults>`, not inside another muscle), in file order.
-fn collect_muscles(node: Node, defaults: Option<Node>, out: &mut Vec<OsimMuscle>) {
-    // (an explicit stack, not recursion: the nesting depth is the file's to choose)
-    let mut stack: Vec<Node> = node.children().filter(Node::is_element).collect();
-    stack.reverse();
-    while let Some(n) = stack.pop() {
-        if n.has_tag_name("defaults") {
-            continue;
-        }
-        let tag = n.tag_name().name();
-        if is_muscle_type(tag) && n.attribute("name").is_some() {
-            out.push(muscle(n, defaults));
-            continue;
-        }
-        let first = stack.len();
-        stack.extend(n.children().filter(Node::is_element));
-        stack[first..].reverse();
-    }
+    let label = if model_name.is_empty() { name.to_string() } else { [name, " (", model_name, ")"].concat() };
+    scenario.name = label[..label.char_indices().nth(200).map_or(label.len(), |(at, _)| at)].to_string();
+    // (validated as any scenario is: the system's path against this muscle)
+    Scenario::from_value(&scenario.to_value())
 }
 
 /// Whether an element's tag names an OpenSim muscle type (…Muscle, …Muscle_Deprecated).
-fn is_muscle_type(tag: &str) -> bool {
-    tag.ends_with("Muscle") || tag.ends_with("Muscle_Deprecated")
+fn is_muscle(e: Element) -> bool {
+    e.name().ends_with("Muscle") || e.name().ends_with("Muscle_Deprecated")
 }
 
-fn muscle(node: Node, defaults: Option<Node>) -> OsimMuscle {
+fn muscle(node: Element, defaults: Option<Element>) -> OsimMuscle {
     let name = node.attribute("name").unwrap_or_default().to_string();
-    let kind = node.tag_name().name().to_string();
-    if kind != MILLARD {
-        let refusal = Error::Osim { field: name.clone(), message: format!("is a {kind}, which hillsim does not run (it runs {MILLARD} only)") };
-        return OsimMuscle { name, kind, supported: false, error: Some(refusal.to_string()), model: None, refusal: Some(refusal) };
-    }
-    let defaults = defaults.and_then(|d| d.children().find(|n| n.has_tag_name(MILLARD)));
-    match millard(node, defaults, &name) {
-        Ok(model) => OsimMuscle { name, kind, supported: true, error: None, model: Some(Model::Millard(model)), refusal: None },
-        Err(e) => OsimMuscle { name, kind, supported: false, error: Some(e.to_string()), model: None, refusal: Some(e) },
-    }
+    let kind = node.name().to_string();
+    let model = if kind != MILLARD {
+        Err(Error::Osim { field: name.clone(), message: ["is a ", &kind, ", which hillsim does not run (it runs ", MILLARD, " only)"].concat() })
+    } else {
+        Source { node, defaults, name: &name }.millard()
+    };
+    let (model, refusal) = match model {
+        Ok(model) => (Some(model), None),
+        Err(e) => (None, Some(e)),
+    };
+    let properties = model.as_ref().map(|m| {
+        let p = &m.params;
+        MainProperties {
+            max_isometric_force: p.max_isometric_force,
+            optimal_fiber_length: p.optimal_fiber_length,
+            tendon_slack_length: p.tendon_slack_length,
+            pennation_angle_at_optimal: p.pennation_angle_at_optimal,
+            fiber_damping: p.fiber_damping,
+            ignore_tendon_compliance: p.rigid_tendon,
+        }
+    });
+    OsimMuscle { name, kind, supported: model.is_some(), error: refusal.as_ref().map(Error::to_string), properties, model, refusal }
 }
 
 /// How a property is read.
@@ -188,179 +206,270 @@ enum Kind {
     Boolean,
 }
 
-/// A Millard property: its path in the muscle element, its path in hillsim's model object
-/// (dots for nesting), and how it is read.
+/// A Millard property: its curve object (or none, for the muscle's own), its OpenSim name, and
+/// how it is read. hillsim's model object takes it under the same name (OpenSim's names of
+/// hillsim's fields are read as those fields), in the curve's nested object.
 struct Property {
-    opensim: &'static [&'static str],
-    hillsim: &'static str,
+    curve: Option<usize>,
+    name: &'static str,
     kind: Kind,
 }
 
-const fn property(opensim: &'static [&'static str], hillsim: &'static str, kind: Kind) -> Property {
-    Property { opensim, hillsim, kind }
+const fn own(name: &'static str, kind: Kind) -> Property {
+    Property { curve: None, name, kind }
 }
+
+const fn of(curve: usize, name: &'static str, kind: Kind) -> Property {
+    Property { curve: Some(curve), name, kind }
+}
+
+/// The curve objects: OpenSim's element, hillsim's nested object.
+const CURVES: [(&str, &str); 4] = [
+    ("ActiveForceLengthCurve", "active_force_length_curve"),
+    ("ForceVelocityCurve", "force_velocity_curve"),
+    ("FiberForceLengthCurve", "fiber_force_length_curve"),
+    ("TendonForceLengthCurve", "tendon_force_length_curve"),
+];
 
 /// Every property of `Millard2012EquilibriumMuscle` hillsim reads (all of them but
 /// `default_fiber_length`, which the start's equilibrium replaces, and those of the path).
 const PROPERTIES: &[Property] = &[
-    property(&["max_isometric_force"], "max_isometric_force", Kind::Required),
-    property(&["optimal_fiber_length"], "optimal_fiber_length", Kind::Required),
-    property(&["tendon_slack_length"], "tendon_slack_length", Kind::Required),
-    property(&["pennation_angle_at_optimal"], "pennation_angle_at_optimal", Kind::Number),
-    property(&["max_contraction_velocity"], "max_contraction_velocity", Kind::Number),
-    property(&["ignore_tendon_compliance"], "rigid_tendon", Kind::Boolean),
-    property(&["ignore_activation_dynamics"], "ignore_activation_dynamics", Kind::Boolean),
-    property(&["fiber_damping"], "fiber_damping", Kind::Number),
-    property(&["default_activation"], "initial_activation", Kind::Number),
-    property(&["activation_time_constant"], "tau_act", Kind::Number),
-    property(&["deactivation_time_constant"], "tau_deact", Kind::Number),
-    property(&["minimum_activation"], "minimum_activation", Kind::Number),
-    property(&["maximum_pennation_angle"], "maximum_pennation_angle", Kind::Number),
-    property(&["ActiveForceLengthCurve", "min_norm_active_fiber_length"], "active_force_length_curve.min_norm_active_fiber_length", Kind::Number),
-    property(&["ActiveForceLengthCurve", "transition_norm_fiber_length"], "active_force_length_curve.transition_norm_fiber_length", Kind::Number),
-    property(&["ActiveForceLengthCurve", "max_norm_active_fiber_length"], "active_force_length_curve.max_norm_active_fiber_length", Kind::Number),
-    property(&["ActiveForceLengthCurve", "shallow_ascending_slope"], "active_force_length_curve.shallow_ascending_slope", Kind::Number),
-    property(&["ActiveForceLengthCurve", "minimum_value"], "active_force_length_curve.minimum_value", Kind::Number),
-    property(&["ForceVelocityCurve", "concentric_slope_at_vmax"], "force_velocity_curve.concentric_slope_at_vmax", Kind::Number),
-    property(&["ForceVelocityCurve", "concentric_slope_near_vmax"], "force_velocity_curve.concentric_slope_near_vmax", Kind::Number),
-    property(&["ForceVelocityCurve", "isometric_slope"], "force_velocity_curve.isometric_slope", Kind::Number),
-    property(&["ForceVelocityCurve", "eccentric_slope_at_vmax"], "force_velocity_curve.eccentric_slope_at_vmax", Kind::Number),
-    property(&["ForceVelocityCurve", "eccentric_slope_near_vmax"], "force_velocity_curve.eccentric_slope_near_vmax", Kind::Number),
-    property(&["ForceVelocityCurve", "max_eccentric_velocity_force_multiplier"], "max_eccentric_force_multiplier", Kind::Number),
-    property(&["ForceVelocityCurve", "concentric_curviness"], "force_velocity_curve.concentric_curviness", Kind::Number),
-    property(&["ForceVelocityCurve", "eccentric_curviness"], "force_velocity_curve.eccentric_curviness", Kind::Number),
-    property(&["FiberForceLengthCurve", "strain_at_zero_force"], "fiber_force_length_curve.strain_at_zero_force", Kind::Number),
-    property(&["FiberForceLengthCurve", "strain_at_one_norm_force"], "fiber_force_length_curve.strain_at_one_norm_force", Kind::Number),
-    property(&["FiberForceLengthCurve", "stiffness_at_low_force"], "fiber_force_length_curve.stiffness_at_low_force", Kind::Optional),
-    property(&["FiberForceLengthCurve", "stiffness_at_one_norm_force"], "fiber_force_length_curve.stiffness_at_one_norm_force", Kind::Optional),
-    property(&["FiberForceLengthCurve", "curviness"], "fiber_force_length_curve.curviness", Kind::Optional),
-    property(&["TendonForceLengthCurve", "strain_at_one_norm_force"], "tendon_strain_at_one_norm_force", Kind::Number),
-    property(&["TendonForceLengthCurve", "stiffness_at_one_norm_force"], "tendon_force_length_curve.stiffness_at_one_norm_force", Kind::Optional),
-    property(&["TendonForceLengthCurve", "norm_force_at_toe_end"], "tendon_force_length_curve.norm_force_at_toe_end", Kind::Optional),
-    property(&["TendonForceLengthCurve", "curviness"], "tendon_force_length_curve.curviness", Kind::Optional),
+    own("max_isometric_force", Kind::Required),
+    own("optimal_fiber_length", Kind::Required),
+    own("tendon_slack_length", Kind::Required),
+    own("pennation_angle_at_optimal", Kind::Number),
+    own("max_contraction_velocity", Kind::Number),
+    own("ignore_tendon_compliance", Kind::Boolean),
+    own("ignore_activation_dynamics", Kind::Boolean),
+    own("fiber_damping", Kind::Number),
+    own("default_activation", Kind::Number),
+    own("activation_time_constant", Kind::Number),
+    own("deactivation_time_constant", Kind::Number),
+    own("minimum_activation", Kind::Number),
+    own("maximum_pennation_angle", Kind::Number),
+    of(0, "min_norm_active_fiber_length", Kind::Number),
+    of(0, "transition_norm_fiber_length", Kind::Number),
+    of(0, "max_norm_active_fiber_length", Kind::Number),
+    of(0, "shallow_ascending_slope", Kind::Number),
+    of(0, "minimum_value", Kind::Number),
+    of(1, "concentric_slope_at_vmax", Kind::Number),
+    of(1, "concentric_slope_near_vmax", Kind::Number),
+    of(1, "isometric_slope", Kind::Number),
+    of(1, "eccentric_slope_at_vmax", Kind::Number),
+    of(1, "eccentric_slope_near_vmax", Kind::Number),
+    of(1, "max_eccentric_velocity_force_multiplier", Kind::Number),
+    of(1, "concentric_curviness", Kind::Number),
+    of(1, "eccentric_curviness", Kind::Number),
+    of(2, "strain_at_zero_force", Kind::Number),
+    of(2, "strain_at_one_norm_force", Kind::Number),
+    of(2, "stiffness_at_low_force", Kind::Optional),
+    of(2, "stiffness_at_one_norm_force", Kind::Optional),
+    of(2, "curviness", Kind::Optional),
+    of(3, "strain_at_one_norm_force", Kind::Number),
+    of(3, "stiffness_at_one_norm_force", Kind::Optional),
+    of(3, "norm_force_at_toe_end", Kind::Optional),
+    of(3, "curviness", Kind::Optional),
 ];
 
 /// The curves whose three optional properties OpenSim takes together or not at all.
-const OPTIONAL_SETS: [(&str, [&str; 3]); 2] = [
-    ("FiberForceLengthCurve", ["stiffness_at_low_force", "stiffness_at_one_norm_force", "curviness"]),
-    ("TendonForceLengthCurve", ["stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"]),
+const OPTIONAL_SETS: [(&str, [&str; 3], &str); 2] = [
+    ("FiberForceLengthCurve", ["stiffness_at_low_force", "stiffness_at_one_norm_force", "curviness"], "stiffness_at_low_force, stiffness_at_one_norm_force and curviness"),
+    ("TendonForceLengthCurve", ["stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"], "stiffness_at_one_norm_force, norm_force_at_toe_end and curviness"),
 ];
 
 /// The element at `path` under `node` (its first child of that tag at each step).
-fn element<'a, 'input>(node: Node<'a, 'input>, path: &[&str]) -> Option<Node<'a, 'input>> {
-    path.iter().try_fold(node, |n, tag| n.children().find(|c| c.has_tag_name(*tag)))
+fn element<'a>(node: Element<'a>, path: &[&str]) -> Option<Element<'a>> {
+    path.iter().try_fold(node, |n, tag| n.child(tag))
 }
 
-/// The text of an element (its text children, comments left out), trimmed.
-fn text_of(node: Node) -> String {
-    let text: String = node.children().filter(Node::is_text).filter_map(|t| t.text()).collect();
-    text.trim().to_string()
+/// `text` without the XML white space (space, tab, CR, LF) at its ends.
+fn trim(text: &str) -> &str {
+    let space = |b: &u8| matches!(b, b' ' | b'\t' | b'\r' | b'\n');
+    let bytes = text.as_bytes();
+    let start = bytes.iter().position(|b| !space(b)).unwrap_or(bytes.len());
+    let end = bytes.iter().rposition(|b| !space(b)).map_or(start, |i| i + 1);
+    // (ASCII bytes at both cuts: character boundaries)
+    &text[start..end]
 }
 
 /// A value as a message shows it: quoted, at most 40 characters.
 fn shown(text: &str) -> String {
-    let cut: String = text.chars().take(40).collect();
-    let more = if text.chars().count() > 40 { "…" } else { "" };
-    format!("{:?}", format!("{cut}{more}"))
+    let end = text.char_indices().nth(40).map_or(text.len(), |(at, _)| at);
+    ["\"", &text[..end], if end < text.len() { "…\"" } else { "\"" }].concat()
 }
 
 /// A muscle's property text as a number: finite, or the reason it is none.
-fn number(text: &str) -> std::result::Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => Err(format!("{} is not a finite number", shown(text))),
-        Err(_) => Err(format!("{} is not a number", shown(text))),
+///
+/// The syntax is JSON's with C's liberties for a point (`5.`, `.5`) and a leading `+`; it is read
+/// by serde_json's number parser, so that the wasm carries one float parser, not two. (C reads
+/// leading zeros, `007`, too; JSON and hillsim do not.)
+#[inline(never)]
+fn number(text: &str) -> std::result::Result<(f64, String), String> {
+    // C's liberties JSON does not take: a leading '+', and a point with no digit on a side
+    let unsigned = text.strip_prefix('+').filter(|t| !t.starts_with(['+', '-'])).unwrap_or(text);
+    let mut json = unsigned.replace(".e", ".0e").replace(".E", ".0E");
+    if json.ends_with('.') {
+        json.push('0');
     }
+    if json.starts_with('.') || json.starts_with("-.") {
+        json.insert(json.find('.').unwrap_or(0), '0');
+    }
+    // (a JSON number; serde_json refuses one beyond f64's range: 1e400 is no number here either)
+    match parse_json(&json) {
+        Ok(Value::Number(n)) if text.bytes().any(|b| b.is_ascii_digit()) => n.as_f64().map(|x| (x, json)).ok_or_else(String::new),
+        _ => Err(String::new()),
+    }
+    .map_err(|_| {
+        let word = text.strip_prefix(['+', '-']).unwrap_or(text).to_ascii_lowercase();
+        let infinite = word == "inf" || word == "infinity" || word == "nan";
+        [shown(text).as_str(), if infinite { " is not a finite number" } else { " is not a number" }].concat()
+    })
 }
 
 fn boolean(text: &str) -> std::result::Result<bool, String> {
-    match text.to_ascii_lowercase().as_str() {
-        "true" | "1" => Ok(true),
-        "false" | "0" => Ok(false),
-        _ => Err(format!("{} is not true or false", shown(text))),
+    if text == "1" || text.eq_ignore_ascii_case("true") {
+        Ok(true)
+    } else if text == "0" || text.eq_ignore_ascii_case("false") {
+        Ok(false)
+    } else {
+        Err([shown(text).as_str(), " is not true or false"].concat())
     }
 }
 
-/// Set the dotted `path` of a JSON object.
-fn set(object: &mut Map<String, Value>, path: &str, value: Value) {
-    match path.split_once('.') {
-        Some((head, rest)) => {
-            let child = object.entry(head.to_string()).or_insert_with(|| Value::Object(Map::new()));
-            if let Value::Object(map) = child {
-                set(map, rest, value);
-            }
-        }
-        None => {
-            object.insert(path.to_string(), value);
-        }
-    }
+/// A Millard muscle element, the file's default Millard muscle, and the muscle's name.
+struct Source<'a> {
+    node: Element<'a>,
+    defaults: Option<Element<'a>>,
+    name: &'a str,
 }
 
-/// A Millard muscle element (and the file's default Millard muscle) as a hillsim model.
-fn millard(node: Node, defaults: Option<Node>, name: &str) -> Result<MillardModel> {
-    let error = |opensim: &[&str], message: String| Error::Osim { field: format!("{name}/{}", opensim.join("/")), message };
-    // the property's element: the muscle's, or the defaults'
-    let find = |path: &[&str]| element(node, path).or_else(|| defaults.and_then(|d| element(d, path)));
-    let mut model = Map::new();
-    model.insert("type".into(), Value::String("millard".into()));
-    let mut min_control = OPENSIM_DEFAULT_MIN_CONTROL;
-    if let Some(e) = find(&["min_control"]) {
-        min_control = number(&text_of(e)).map_err(|m| error(&["min_control"], m))?;
+impl Source<'_> {
+    /// The trimmed text of the property at `path`: the muscle's, or the defaults'.
+    #[inline(never)]
+    fn text(&self, path: &[&str]) -> Option<&str> {
+        element(self.node, path).or_else(|| self.defaults.and_then(|d| element(d, path))).map(|e| trim(e.text()))
     }
-    for p in PROPERTIES {
-        let text = find(p.opensim).map(text_of);
-        let value = match (p.kind, text) {
-            (Kind::Required, None) => {
-                return Err(error(p.opensim, "is missing: a muscle must give it (OpenSim would take its default without a word)".into()));
-            }
-            (Kind::Optional, None) => continue,
-            (Kind::Optional, Some(t)) if t.is_empty() => continue,
-            (_, None) => continue,
-            (_, Some(t)) if t.is_empty() => return Err(error(p.opensim, "is empty: it needs a value".into())),
-            (Kind::Boolean, Some(t)) => Value::Bool(boolean(&t).map_err(|m| error(p.opensim, m))?),
-            (_, Some(t)) => Value::from(number(&t).map_err(|m| error(p.opensim, m))?),
+
+    /// The error about the property at `path`.
+    #[inline(never)]
+    fn error(&self, path: &[&str], message: String) -> Error {
+        Error::Osim { field: [self.name, "/", &path.join("/")].concat(), message }
+    }
+
+    /// The muscle as a hillsim model: its properties as a model object (JSON text, under
+    /// OpenSim's names), read and validated as any scenario's model.
+    fn millard(&self) -> Result<MillardModel> {
+        let min_control = match self.text(&["min_control"]) {
+            Some(text) => number(text).map_err(|m| self.error(&["min_control"], m))?.0,
+            None => OPENSIM_DEFAULT_MIN_CONTROL,
         };
-        set(&mut model, p.hillsim, value);
-    }
-    // a curve's optional properties: all or none
-    for (curve, set_names) in OPTIONAL_SETS {
-        let given: Vec<bool> = set_names.iter().map(|n| find(&[curve, n]).is_some_and(|e| !text_of(e).is_empty())).collect();
-        if given.iter().any(|&g| g) && !given.iter().all(|&g| g) {
-            let first = set_names[given.iter().position(|&g| g).unwrap_or(0)];
-            let missing: Vec<&str> = set_names.iter().zip(&given).filter(|(_, &g)| !g).map(|(n, _)| *n).collect();
-            return Err(error(&[curve, first], format!("is given without {}: OpenSim takes {} together or not at all", missing.join(" and "), set_names.join(", "))));
+        let (mut a_min, mut default_activation) = (0.01, OPENSIM_DEFAULT_ACTIVATION);
+        // the model object, one curve's nested object open at a time
+        let mut json = String::from("{\"type\":\"millard\"");
+        let mut open_curve = None;
+        for p in opaque(PROPERTIES) {
+            let at: &[&str] = match p.curve {
+                Some(c) => &[CURVES[c].0, p.name],
+                None => &[p.name],
+            };
+            let text = match (p.kind, self.text(at)) {
+                (Kind::Required, None) => return Err(self.error(at, "is missing (OpenSim would take its default without a word)".into())),
+                (Kind::Optional, Some("")) | (_, None) => continue,
+                (_, Some("")) => return Err(self.error(at, "is empty: it needs a value".into())),
+                (_, Some(text)) => text,
+            };
+            let value = match p.kind {
+                Kind::Boolean => boolean(text).map(|b| if b { "true" } else { "false" }.to_string()),
+                _ => number(text).map(|(x, json)| {
+                    match p.name {
+                        "minimum_activation" => a_min = x,
+                        "default_activation" => default_activation = x,
+                        _ => {}
+                    }
+                    json
+                }),
+            }
+            .map_err(|m| self.error(at, m))?;
+            if p.name == "default_activation" {
+                continue; // (written clamped, below)
+            }
+            // (PROPERTIES has the muscle's own first, then each curve's together)
+            if open_curve != p.curve {
+                if open_curve.is_some() {
+                    json.push('}');
+                }
+                if let Some(c) = p.curve {
+                    json.push_str(&[",\"", CURVES[c].1, "\":{"].concat());
+                }
+                open_curve = p.curve;
+            } else {
+                json.push(',');
+            }
+            json.push_str(&["\"", p.name, "\":", &value].concat());
         }
-    }
-    // the activation starts where OpenSim's setActivation puts the default: in [a_min, 1]
-    let a_min = model.get("minimum_activation").and_then(Value::as_f64).unwrap_or(0.01);
-    let default_activation = model.get("initial_activation").and_then(Value::as_f64).unwrap_or(OPENSIM_DEFAULT_ACTIVATION);
-    model.insert("initial_activation".into(), Value::from(default_activation.max(a_min).min(1.0)));
-    let value = Value::Object(model);
-    let parsed = ObjectReader::new("model", &value).and_then(|mut reader| {
-        reader.tag("type", &["millard"])?;
-        let m = MillardModel::read(&mut reader)?;
-        reader.finish()?;
-        Ok(m)
-    });
-    let model = parsed.map_err(|e| match e {
-        Error::InvalidField { field, value, unit, allowed } => {
-            let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
-            let path = opensim_path(field.strip_prefix("model.").unwrap_or(&field));
-            Error::Osim { field: format!("{name}/{path}"), message: format!("{value}{unit} is not allowed: {allowed}") }
+        json.push_str(if open_curve.is_some() { "}" } else { "" });
+        // the activation starts where OpenSim's setActivation puts the default: in [a_min, 1]
+        let start = default_activation.max(a_min).min(1.0);
+        json.push_str(&[",\"default_activation\":", &serde_json::Number::from_f64(start).map_or_else(|| "0.05".into(), |n| n.to_string()), "}"].concat());
+        // a curve's optional properties: all or none
+        for &(curve, names, listed) in opaque(&OPTIONAL_SETS) {
+            let given = names.map(|n| self.text(&[curve, n]).is_some_and(|t| !t.is_empty()));
+            if let Some(first) = (0..3).find(|&i| given[i]).filter(|_| given.contains(&false)) {
+                return Err(self.error(&[curve, names[first]], ["is given without all of ", listed, ": OpenSim takes the three together or not at all"].concat()));
+            }
         }
-        other => Error::Osim { field: name.to_string(), message: other.to_string() },
-    })?;
-    // OpenSim refuses a minimum control below the minimum activation (in either formulation)
-    if min_control < model.params.minimum_activation {
-        return Err(error(
-            &["min_control"],
-            format!("{min_control} is below minimum_activation = {}: OpenSim refuses the muscle (\"Minimum control cannot be less than minimum activation\")", model.params.minimum_activation),
-        ));
+        // read as any scenario's model is read (in a scenario of its own: the same code path)
+        let parsed = Scenario::from_json(&["{\"model\":", &json, ",\"system\":{\"type\":\"isometric\"}}"].concat());
+        let model = parsed.and_then(|s| match s.model {
+            Model::Millard(m) => Ok(m),
+            _ => Err(Error::Numerical { message: "not a Millard model".into() }),
+        });
+        let model = model.map_err(|e| match e {
+            Error::InvalidField { field, value, unit, allowed } => {
+                let path = opensim_path(field.strip_prefix("model.").unwrap_or(&field));
+                let space = if unit.is_empty() { "" } else { " " };
+                Error::Osim { field: [self.name, "/", &path].concat(), message: [&value, space, unit, " is not allowed: ", &allowed].concat() }
+            }
+            other => Error::Osim { field: self.name.into(), message: other.to_string() },
+        })?;
+        // OpenSim refuses a minimum control below the minimum activation (in either formulation)
+        if min_control < model.params.minimum_activation {
+            return Err(self.error(
+                &["min_control"],
+                [&format_number(min_control), " is below minimum_activation = ", &format_number(model.params.minimum_activation), ": OpenSim refuses the muscle (\"Minimum control cannot be less than minimum activation\")"].concat(),
+            ));
+        }
+        Ok(model)
     }
-    Ok(model)
 }
 
-/// OpenSim's path of the property at hillsim's `path` in the model object.
+/// A constant table the compiler may not unroll its loops over (the reader runs once per file:
+/// unrolled at opt-level 3, its loops took kilobytes of the wasm).
+#[inline(always)]
+fn opaque<T: ?Sized>(table: &T) -> &T {
+    std::hint::black_box(table)
+}
+
+/// JSON text as a value (one copy of serde_json's parse for the reader's two uses).
+#[inline(never)]
+fn parse_json(text: &str) -> serde_json::Result<Value> {
+    serde_json::from_str(text)
+}
+
+/// OpenSim's path (`ActiveForceLengthCurve/minimum_value`) of the property at `path` in
+/// hillsim's model object (`active_force_length_curve.minimum_value`, or hillsim's name of a
+/// field OpenSim names otherwise).
 fn opensim_path(path: &str) -> String {
-    PROPERTIES.iter().find(|p| p.hillsim == path).map_or_else(|| path.replace('.', "/"), |p| p.opensim.join("/"))
+    let renamed = opaque(&crate::muscles::millard::OPENSIM_NAMES).iter().find(|(_, ours)| *ours == path);
+    let path = renamed.map_or(path, |(theirs, _)| theirs);
+    match path.split_once('.') {
+        Some((object, property)) => [opaque(&CURVES).iter().find(|(_, o)| *o == object).map_or(object, |(element, _)| element), "/", property].concat(),
+        None => path.to_string(),
+    }
+}
+
+/// [`number`], for tests: a property's text as C reads a number.
+#[doc(hidden)]
+pub fn read_number(text: &str) -> std::result::Result<f64, String> {
+    number(text).map(|(x, _)| x)
 }
