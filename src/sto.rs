@@ -11,8 +11,8 @@
 //! units.tendon_force=N
 //! …
 //! endheader
-//! time	activation	tendon_force	…
-//! 0	0.01	3.2e-5	…
+//! time activation tendon_force …      the labels (tab-separated)
+//! 0 0.01 3.2e-5 …                      the rows (tab-separated)
 //! ```
 //!
 //! Columns that OpenSim's `Muscle` has an output for carry that output's name and OpenSim's

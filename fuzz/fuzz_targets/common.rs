@@ -24,7 +24,7 @@ pub fn run_checked(mut scenario: Scenario) {
     match hillsim::simulate(&scenario) {
         Ok(run) => {
             assert!(run.rows() >= 1, "no rows");
-            for (column, data) in run.columns.iter().zip(&run.data) {
+            for (column, data) in run.column_slices() {
                 assert!(data.iter().all(|v| v.is_finite()), "non-finite {}", column.name);
             }
             let s = &run.summary;

@@ -16,7 +16,7 @@ fuzz_target!(|data: &[u8]| {
             for muscle in file.muscles.iter().take(3) {
                 match hillsim::osim::scenario(text, &muscle.name, None) {
                     Ok(mut scenario) => {
-                        assert!(muscle.supported, "{}: a scenario for a muscle listed as not supported", muscle.name);
+                        assert!(file.muscle(&muscle.name).expect("listed").supported, "{}: a scenario for a muscle listed as not supported", muscle.name);
                         scenario.t_end = scenario.t_end.min(0.05);
                         common::run_checked(scenario);
                     }
@@ -24,8 +24,10 @@ fuzz_target!(|data: &[u8]| {
                         let message = e.to_string();
                         assert!(!message.is_empty());
                         // a muscle listed as not supported is refused with the listing's reason
-                        if !muscle.supported {
-                            assert_eq!(muscle.error.as_deref(), Some(message.as_str()));
+                        // (the first muscle of that name: names may repeat in a fuzzed file)
+                        let first = file.muscle(&muscle.name).expect("listed");
+                        if !first.supported {
+                            assert_eq!(first.error.as_deref(), Some(message.as_str()));
                         }
                     }
                 }

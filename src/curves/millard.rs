@@ -682,6 +682,8 @@ impl InUseCurveParams {
     /// `legacy_multiplier`: with OpenSim's default force-velocity slopes, take every eccentric
     /// force multiplier hillsim always took, [1.05, 3] (OpenSim refuses those below 1.15: its
     /// eccentric slope near vmax, 0.15, must be below the multiplier − 1).
+    // (negated comparisons on purpose: a NaN fails every condition)
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn check(&self, legacy_multiplier: bool) -> Result<(), CurveProblem> {
         use CurveKind::*;
         let problem = |curve, property, value, allowed: String| Err(CurveProblem { curve, property, value, allowed });

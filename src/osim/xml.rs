@@ -151,15 +151,31 @@ impl Parser<'_> {
         Ok(self.text[start..self.pos].to_string())
     }
 
-    /// `raw` (from byte `at`) with its entity and character references decoded, onto `out`.
-    fn decode(raw: &str, at: usize, out: &mut String) -> Result<(), Failure> {
+    /// `raw` (from byte `at`) with its entity and character references decoded, onto `out`;
+    /// line ends as XML reads them (CR LF and a lone CR as LF) and, in an attribute's value,
+    /// tabs and line ends as spaces (references are not normalized).
+    fn decode(raw: &str, at: usize, out: &mut String, attribute: bool) -> Result<(), Failure> {
+        let literal = |text: &str, out: &mut String| {
+            let mut chars = text.chars().peekable();
+            while let Some(c) = chars.next() {
+                let c = if c == '\r' {
+                    if chars.peek() == Some(&'\n') {
+                        chars.next();
+                    }
+                    '\n'
+                } else {
+                    c
+                };
+                out.push(if attribute && matches!(c, '\t' | '\n') { ' ' } else { c });
+            }
+        };
         let mut rest = raw;
         while let Some(amp) = rest.find('&') {
-            out.push_str(&rest[..amp]);
+            literal(&rest[..amp], out);
             let here = at + (raw.len() - rest.len()) + amp;
             let after = &rest[amp + 1..];
             let semicolon = after.find(';').filter(|&s| s <= 10).ok_or((here, "an '&' that starts no reference (write &amp;)"))?;
-            let reference = after[..semicolon].as_bytes();
+            let reference = &after.as_bytes()[..semicolon];
             let named = [("lt", '<'), ("gt", '>'), ("amp", '&'), ("apos", '\''), ("quot", '"')];
             let decoded = match named.iter().find(|(n, _)| n.as_bytes() == reference) {
                 Some(&(_, c)) => Some(c),
@@ -177,7 +193,7 @@ impl Parser<'_> {
             out.push(decoded.ok_or((here, "an unknown reference (only &lt; &gt; &amp; &apos; &quot; and character references are read)"))?);
             rest = &after[semicolon + 1..];
         }
-        out.push_str(rest);
+        literal(rest, out);
         Ok(())
     }
 
@@ -216,7 +232,7 @@ impl Parser<'_> {
                 return Err((from, "a '<' in an attribute's value"));
             }
             let mut value = String::new();
-            Self::decode(raw, from, &mut value)?;
+            Self::decode(raw, from, &mut value, true)?;
             if attributes.iter().any(|(n, _)| *n == name) {
                 return Err((at, "an attribute is given twice"));
             }
@@ -239,7 +255,7 @@ impl Parser<'_> {
             if next > start {
                 let raw = &self.text[start..next];
                 match open.last() {
-                    Some(&current) => Self::decode(raw, start, &mut elements[current].text)?,
+                    Some(&current) => Self::decode(raw, start, &mut elements[current].text, false)?,
                     None => {
                         let first = raw.find(|c: char| !matches!(c, ' ' | '\t' | '\r' | '\n'));
                         if let Some(first) = first {

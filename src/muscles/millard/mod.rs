@@ -327,7 +327,7 @@ impl Muscle for MillardMuscle {
         Architecture { optimal_length: p.optimal_fiber_length, tendon_slack_length: p.tendon_slack_length, max_isometric_force: p.max_isometric_force }
     }
 
-    #[inline(always)]
+    #[inline]
     fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample {
         let muscle = &self.muscle;
         let (activation, fiber_length) = (self.activation_at(t, y), if muscle.is_rigid() { 0.0 } else { y[1] });
