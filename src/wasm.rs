@@ -469,6 +469,15 @@ pub fn osim_scenario(xml_text: &JsValue, muscle_name: &JsValue, preset: &JsValue
     to_js(&scenario.map_err(js_error)?)
 }
 
+/// A scenario's run as the text of an OpenSim Storage file (.sto, version 1, named after the
+/// scenario), as `hillsim run --format sto` writes it: OpenSim's `TimeSeriesTable` reads it.
+#[wasm_bindgen(js_name = simulateSto)]
+pub fn simulate_sto(scenario: &JsValue) -> Result<String, JsValue> {
+    let scenario = read_scenario(scenario)?;
+    let run = crate::simulate(&scenario).map_err(js_error)?;
+    Ok(run.to_sto(&scenario.name))
+}
+
 /// A string argument (taken as a JsValue, so that anything else is refused with a typed Error).
 fn text_argument(value: &JsValue, name: &str) -> Result<String, JsValue> {
     value.as_string().ok_or_else(|| js_error(format!("{name} must be a string")))

@@ -598,3 +598,23 @@ fn deep_nesting_is_no_recursion() {
     let d = osim::xml::Document::parse(&deep, 1_000_000).unwrap();
     assert_eq!(d.root().name(), "a");
 }
+
+/// The page's built-in real muscles (`www/real-muscles.js`, written by `tools/real-muscles.mjs`)
+/// are gait2392's own: each reads to the same model and the same scenario as from the whole file.
+#[test]
+fn the_pages_built_in_muscles_are_the_model_files_own() {
+    let module = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("www/real-muscles.js")).unwrap();
+    let literal = module.lines().find_map(|l| l.strip_prefix("export const REAL_MUSCLES_OSIM = ")).expect("REAL_MUSCLES_OSIM");
+    let built_in: String = serde_json::from_str(literal.trim_end_matches(';')).unwrap();
+    let whole = model_text(GAIT2392);
+    let (ours, theirs) = (osim::read(&built_in).unwrap(), osim::read(&whole).unwrap());
+    assert_eq!(ours.model_name, theirs.model_name);
+    assert_eq!(ours.muscles.len(), 6);
+    for muscle in &ours.muscles {
+        assert!(muscle.supported, "{}", muscle.name);
+        assert_eq!(muscle, theirs.muscle(&muscle.name).unwrap(), "{}: listing", muscle.name);
+        assert_eq!(muscle.millard().unwrap(), theirs.muscle(&muscle.name).unwrap().millard().unwrap(), "{}: model", muscle.name);
+        let scenario = |text: &str| osim::scenario(text, &muscle.name, Some("millard-suspended")).unwrap().to_value();
+        assert_eq!(scenario(&built_in), scenario(&whole), "{}: scenario", muscle.name);
+    }
+}

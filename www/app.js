@@ -267,6 +267,7 @@ export class App {
   destroy() {
     cancelAnimationFrame(this.frame);
     this.share.destroy();
+    this.sidebar.destroy();
     this.views.destroy();
     this.listeners.clear();
     clear(this.root);

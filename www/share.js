@@ -1,6 +1,6 @@
 // Sharing and export: the page URL's hash kept in step with the state (one instance per
-// page does this), Copy link, and the downloads — CSV of all cases, results JSON and each
-// case's scenario JSON (what `hillsim run` reads).
+// page does this), Copy link, and the downloads — CSV of all cases, results JSON, each case's
+// scenario JSON (what `hillsim run` reads) and each case's run as an OpenSim .sto file.
 
 import { h, clear } from './dom.js';
 import { encodeHash, CASE_LETTERS } from './state.js';
@@ -41,7 +41,9 @@ export class Share {
     this.caseCount = n;
     clear(this.scenarioButtons);
     for (let i = 0; i < n; i += 1) {
-      this.scenarioButtons.append(h('button', { type: 'button', class: 'hs-btn', text: `Scenario ${CASE_LETTERS[i]} JSON`, on: { click: () => this.exportScenario(i) } }));
+      this.scenarioButtons.append(
+        h('button', { type: 'button', class: 'hs-btn', text: `Scenario ${CASE_LETTERS[i]} JSON`, on: { click: () => this.exportScenario(i) } }),
+        h('button', { type: 'button', class: 'hs-btn', text: `Case ${CASE_LETTERS[i]} .sto`, attrs: { title: 'The run as an OpenSim Storage file, which OpenSim\'s plotter and TimeSeriesTable read' }, on: { click: () => this.exportSto(i) } }));
     }
   }
 
@@ -96,6 +98,16 @@ export class Share {
   exportScenario(i) {
     const file = `hillsim-case-${CASE_LETTERS[i]}.json`;
     this.save(scenarioJSON(this.app.state.cases[i]), 'application/json', file, ` (run it with: hillsim run ${file})`);
+  }
+
+  /** The case's run as OpenSim writes results (.sto), written by the core (`hillsim run --format sto`). */
+  exportSto(i) {
+    const file = `hillsim-case-${CASE_LETTERS[i]}.sto`;
+    try {
+      this.save(this.app.core.simulateSto(this.app.state.cases[i]), 'text/plain', file, " (OpenSim's plotter and TimeSeriesTable read it)");
+    } catch (e) {
+      this.status.textContent = `Could not write ${file}: ${e.message}`;
+    }
   }
 
   destroy() {

@@ -10,6 +10,7 @@ import { allowedRange, badTextMessage } from './messages.js';
 import { optionsOf, labelOf } from './labels.js';
 import { createSlider, createSelect, createCheckbox } from './controls.js';
 import { CaseRows } from './case-rows.js';
+import { OsimPanel } from './osim-panel.js';
 
 const GROUPS = ['Activation', 'Load', 'Muscle', 'Numerics'];
 const FULL_PAGE_ONLY = ['Muscle', 'Numerics']; // compact embeds leave these out; a phone folds them
@@ -40,6 +41,8 @@ export class Sidebar {
     scen.append(this.presetSelect.el, this.modelSelect.el, this.systemSelect.el);
 
     this.cases = new CaseRows(app, this, foldGroup(side, 'Compare', 'hs-compare'));
+    // (full page only: a course embed keeps to its cases)
+    this.osim = app.compact ? null : new OsimPanel(app, foldGroup(side, 'Real muscles (OpenSim)', 'hs-osim-group', !narrow));
 
     const groups = {};
     for (const name of GROUPS) {
@@ -167,5 +170,10 @@ export class Sidebar {
       if (rigid) this.rigidCheck.set(s0.model.rigid_tendon);
     }
     this.cases.sync({ keepNumber });
+    this.osim?.sync();
+  }
+
+  destroy() {
+    this.osim?.destroy();
   }
 }

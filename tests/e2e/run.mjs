@@ -1269,6 +1269,77 @@ async function main() {
   });
 
   // the single file's budget is the one tools/build-dist.mjs enforces
+  await check('osim: built-in real muscles and an opened .osim file set cases A and B (numbers equal the CLI), a muscle card, a dropped bad file named, a refused property named, .sto equals the CLI', async () => {
+    const GAIT = path.join(ROOT, 'tests', 'data', 'osim', 'gait2392_millard2012muscle.osim');
+    const RAJ = path.join(ROOT, 'tests', 'data', 'osim', 'Rajagopal2015.osim');
+    const ISO = ['peak_muscle_force', 'time_to_90_percent_force'];
+    const p = await openPage(INDEX);
+    await choose(p, 'preset', 'millard-isometric');
+    const names = await p.$$eval('.hs-osim select option', (os) => os.map((o) => o.value));
+    assert(JSON.stringify(names) === JSON.stringify(['soleus_r', 'med_gas_r', 'vas_lat_r', 'rect_fem_r', 'bifemlh_r', 'tib_ant_r']), `built-in muscles: ${names}`);
+    assert(/CC BY 3\.0/.test(await p.textContent('.hs-osim')), 'the built-in muscles are not credited with their licence');
+    // case A: the built-in soleus; its run equals `hillsim scenario --osim FILE --muscle soleus_r` run by the CLI
+    await p.selectOption('.hs-osim select', 'soleus_r');
+    let n = await updateCount(p);
+    await p.click('.hs-osim button:has-text("Use for case A")');
+    await waitUpdate(p, n);
+    const soleusFile = path.join(TMP, 'soleus.json');
+    fs.writeFileSync(soleusFile, cli(['scenario', '--osim', GAIT, '--muscle', 'soleus_r']));
+    expectMatches(await readResults(p), 'A', cliRun(soleusFile).summary, ISO);
+    const cardA = await p.textContent('.hs-muscle-card[data-case=A]');
+    assert(/3549 N/.test(cardA) && /5 cm/.test(cardA) && /25 cm/.test(cardA) && /25°/.test(cardA) && /soleus_r of 3DGaitModel2392/.test(cardA), `card A: ${cardA}`);
+    // case B: tibialis anterior from a file the user opens (Rajagopal 2015, OpenSim 3.x, 80 muscles)
+    await p.setInputFiles('.hs-osim input[type=file]', RAJ);
+    await p.waitForFunction(() => document.querySelectorAll('.hs-osim select option').length === 80);
+    assert(/Rajagopal2015\.osim.*80 muscles, 80 run/.test(await p.textContent('.hs-osim')), 'the opened file is not described');
+    await p.selectOption('.hs-osim select', 'tibant_r');
+    n = await updateCount(p);
+    await p.click('.hs-osim button:has-text("Use for case B")');
+    await waitUpdate(p, n);
+    const tibFile = path.join(TMP, 'tibant.json');
+    fs.writeFileSync(tibFile, cli(['scenario', '--osim', RAJ, '--muscle', 'tibant_r']));
+    const r = await readResults(p);
+    expectMatches(r, 'A', cliRun(soleusFile).summary, ISO);
+    expectMatches(r, 'B', cliRun(tibFile).summary, ISO);
+    assert(/tibant_r of FullBodyModel_MuscleActuatedLowerLimb_TorqueActuatedUpperBody \(Rajagopal2015\.osim\)/.test(await p.textContent('.hs-muscle-card[data-case=B]')), 'card B does not say where the muscle came from');
+    // a malformed file dropped on the page: named, and the last list kept
+    await p.evaluate(() => {
+      const dt = new DataTransfer();
+      dt.items.add(new File(['<OpenSimDocument><Model name="x">'], 'broken.osim'));
+      document.querySelector('.hs-root').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    });
+    await p.waitForSelector('.hs-osim-error:not([hidden])');
+    const dropped = await p.textContent('.hs-osim-error');
+    assert(/^broken\.osim: .*not well-formed XML/.test(dropped), `dropped file: ${dropped}`);
+    assert((await p.$$eval('.hs-osim select option', (os) => os.length)) === 80, 'a bad file replaced the list');
+    // a dropped file with a refused property: listed, not run, the core's message names muscle and property
+    const bad = fs.readFileSync(GAIT, 'utf8').replace('<optimal_fiber_length>0.050000000000000003</optimal_fiber_length>', '<optimal_fiber_length>abc</optimal_fiber_length>');
+    await p.evaluate((text) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([text], 'edited.osim'));
+      document.querySelector('.hs-root').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, bad);
+    await p.waitForFunction(() => document.querySelectorAll('.hs-osim select option').length === 92);
+    await p.selectOption('.hs-osim select', 'soleus_r');
+    const refused = await p.textContent('.hs-osim-error');
+    assert(refused.includes('soleus_r/optimal_fiber_length: "abc" is not a number'), `refused property: ${refused}`);
+    assert(await p.isDisabled('.hs-osim button:has-text("Use for case A")'), 'a refused muscle can be used');
+    // .sto: what the CLI writes for the same scenario, number for number
+    const stoFile = await download(p, () => p.click('text=Case B .sto'));
+    const scenarioB = await download(p, () => p.click('text=Scenario B JSON'));
+    const ours = fs.readFileSync(stoFile, 'utf8').trim().split('\n');
+    const theirs = cli(['run', scenarioB, '--format', 'sto']).trim().split('\n');
+    const end = theirs.indexOf('endheader');
+    assert(end > 0 && JSON.stringify(ours.slice(0, end + 2)) === JSON.stringify(theirs.slice(0, end + 2)), `.sto header differs:\n${ours.slice(0, 8).join('\n')}`);
+    assert(ours.length === theirs.length, `.sto: ${ours.length} lines, CLI ${theirs.length}`);
+    let worst = 0;
+    ours.slice(end + 2).forEach((line, i) => line.split('\t').forEach((v, j) => { worst = Math.max(worst, rel(Number(v), Number(theirs[end + 2 + i].split('\t')[j])) || 0); }));
+    assert(worst < 1e-9, `.sto numbers: largest relative difference ${worst}`);
+    await p.screenshot({ path: path.join(SHOTS, 'osim-1280.png'), fullPage: true });
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
   const DIST_KIB = Number(/SIZE_LIMIT = (\d+) \* 1024/.exec(fs.readFileSync(path.join(ROOT, 'tools', 'build-dist.mjs'), 'utf8'))?.[1] ?? 500);
   await check(`dist/hillsim.html (one file, ≤ ${DIST_KIB} KiB) works from file:// with no network`, async () => {
     execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: ['ignore', 'ignore', 'inherit'] });
