@@ -24,28 +24,29 @@
 
 use crate::output::Run;
 
-/// hillsim's column, OpenSim's output of the same quantity, and whether OpenSim's sign is the
-/// opposite (velocities: OpenSim's are positive when lengthening).
-pub const OPENSIM_NAMES: [(&str, &str, bool); 13] = [
-    ("time", "time", false),
-    ("excitation", "excitation", false),
-    ("activation", "activation", false),
-    ("muscle_force", "fiber_force", false),
-    ("tendon_force", "tendon_force", false),
-    ("muscle_length", "fiber_length", false),
-    ("tendon_length", "tendon_length", false),
-    ("muscle_velocity", "fiber_velocity", true),
-    ("tendon_power", "tendon_power", false),
-    ("norm_muscle_length", "normalized_fiber_length", false),
-    ("active_force_length_multiplier", "active_force_length_multiplier", false),
-    ("force_velocity_multiplier", "force_velocity_multiplier", false),
-    ("passive_force_multiplier", "passive_force_multiplier", false),
-];
+/// hillsim's column and OpenSim's output of the same quantity, one pair a line, with a `-` before
+/// OpenSim's name where its sign is the opposite (velocities: OpenSim's are positive when
+/// lengthening). Text, so that the page (`stoNames()`) gets it as it is.
+pub const OPENSIM_NAMES: &str = "\
+time time
+excitation excitation
+activation activation
+muscle_force fiber_force
+tendon_force tendon_force
+muscle_length fiber_length
+tendon_length tendon_length
+muscle_velocity -fiber_velocity
+tendon_power tendon_power
+norm_muscle_length normalized_fiber_length
+active_force_length_multiplier active_force_length_multiplier
+force_velocity_multiplier force_velocity_multiplier
+passive_force_multiplier passive_force_multiplier";
 
 /// A column's name in the .sto file and the factor its values are written with.
 pub fn sto_column(name: &str) -> (&str, f64) {
-    match OPENSIM_NAMES.iter().find(|(ours, _, _)| *ours == name) {
-        Some((_, theirs, flip)) => (theirs, if *flip { -1.0 } else { 1.0 }),
+    let theirs = OPENSIM_NAMES.lines().find_map(|line| line.split_once(' ').filter(|(ours, _)| *ours == name).map(|(_, theirs)| theirs));
+    match theirs {
+        Some(theirs) => theirs.strip_prefix('-').map_or((theirs, 1.0), |flipped| (flipped, -1.0)),
         None => (name, 1.0),
     }
 }

@@ -469,13 +469,12 @@ pub fn osim_scenario(xml_text: &JsValue, muscle_name: &JsValue, preset: &JsValue
     to_js(&scenario.map_err(js_error)?)
 }
 
-/// A scenario's run as the text of an OpenSim Storage file (.sto, version 1, named after the
-/// scenario), as `hillsim run --format sto` writes it: OpenSim's `TimeSeriesTable` reads it.
-#[wasm_bindgen(js_name = simulateSto)]
-pub fn simulate_sto(scenario: &JsValue) -> Result<String, JsValue> {
-    let scenario = read_scenario(scenario)?;
-    let run = crate::simulate(&scenario).map_err(js_error)?;
-    Ok(run.to_sto(&scenario.name))
+/// The columns OpenSim's `Muscle` has an output for, as a .sto file names them (see `sto.rs`):
+/// one `hillsim_name opensim_name` pair a line, `-opensim_name` where OpenSim's sign is the
+/// opposite. The page writes its .sto downloads with these, as `hillsim run --format sto` does.
+#[wasm_bindgen(js_name = stoNames)]
+pub fn sto_names() -> String {
+    crate::sto::OPENSIM_NAMES.to_string()
 }
 
 /// A string argument (taken as a JsValue, so that anything else is refused with a typed Error).

@@ -5,6 +5,7 @@
 import { h, clear } from './dom.js';
 import { encodeHash, CASE_LETTERS } from './state.js';
 import { toCSV, scenarioJSON, resultsJSON, download, textBlob } from './export.js';
+import { toSto } from './sto.js';
 
 const HASH_DELAY_MS = 150;
 
@@ -100,14 +101,11 @@ export class Share {
     this.save(scenarioJSON(this.app.state.cases[i]), 'application/json', file, ` (run it with: hillsim run ${file})`);
   }
 
-  /** The case's run as OpenSim writes results (.sto), written by the core (`hillsim run --format sto`). */
+  /** The case's run as OpenSim writes results (.sto), as `hillsim run --format sto` writes it. */
   exportSto(i) {
     const file = `hillsim-case-${CASE_LETTERS[i]}.sto`;
-    try {
-      this.save(this.app.core.simulateSto(this.app.state.cases[i]), 'text/plain', file, " (OpenSim's plotter and TimeSeriesTable read it)");
-    } catch (e) {
-      this.status.textContent = `Could not write ${file}: ${e.message}`;
-    }
+    this.stoNames ??= this.app.core.stoNames();
+    this.save(toSto(this.app.runs[i], this.stoNames, this.app.state.cases[i].name), 'text/plain', file, " (OpenSim's plotter and TimeSeriesTable read it)");
   }
 
   destroy() {

@@ -307,12 +307,20 @@ fn shown(text: &str) -> String {
 fn number(text: &str) -> std::result::Result<(f64, String), String> {
     // C's liberties JSON does not take: a leading '+', and a point with no digit on a side
     let unsigned = text.strip_prefix('+').filter(|t| !t.starts_with(['+', '-'])).unwrap_or(text);
-    let mut json = unsigned.replace(".e", ".0e").replace(".E", ".0E");
-    if json.ends_with('.') {
-        json.push('0');
-    }
-    if json.starts_with('.') || json.starts_with("-.") {
-        json.insert(json.find('.').unwrap_or(0), '0');
+    let mut json = String::with_capacity(unsigned.len() + 2);
+    let mut chars = unsigned.chars().peekable();
+    let mut previous = ' ';
+    while let Some(c) = chars.next() {
+        // (a point gets the digit it lacks on either side: `.5`, `-.5`, `5.`, `5.e3`)
+        let point = c == '.';
+        if point && !previous.is_ascii_digit() {
+            json.push('0');
+        }
+        json.push(c);
+        if point && !chars.peek().is_some_and(char::is_ascii_digit) {
+            json.push('0');
+        }
+        previous = c;
     }
     // (a JSON number; serde_json refuses one beyond f64's range: 1e400 is no number here either)
     match parse_json(&json) {
@@ -419,7 +427,8 @@ impl Source<'_> {
             }
         }
         // read as any scenario's model is read (in a scenario of its own: the same code path)
-        let parsed = Scenario::from_json(&["{\"model\":", &json, ",\"system\":{\"type\":\"isometric\"}}"].concat());
+        let text = ["{\"model\":", &json, ",\"system\":{\"type\":\"isometric\"}}"].concat();
+        let parsed = parse_json(&text).map_err(|e| Error::Json { message: e.to_string() }).and_then(|v| Scenario::from_value(&v));
         let model = parsed.and_then(|s| match s.model {
             Model::Millard(m) => Ok(m),
             _ => Err(Error::Numerical { message: "not a Millard model".into() }),
