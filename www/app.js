@@ -9,13 +9,14 @@ import { h, clear } from './dom.js';
 import { clone } from './scenario.js';
 import { schemaOf } from './schema.js';
 import { bindParams } from './params.js';
-import { DEFAULT_PRESET, CASE_LETTERS, defaultState, decodeHash, replaceCase, unknownPresetMessage } from './state.js';
+import { DEFAULT_PRESET, CASE_LETTERS, defaultState, presetCases, decodeHash, replaceCase, unknownPresetMessage } from './state.js';
 import { messageForControl } from './messages.js';
 import { makeRun } from './runs.js';
 import { DEFAULT_SPEED } from './playback.js';
 import { Sidebar } from './sidebar.js';
 import { Views } from './views.js';
 import { Share } from './share.js';
+import { readClassroom } from './classroom.js';
 
 const MAX_MEASURES = 200;
 
@@ -33,10 +34,13 @@ export class App {
     this.listeners = new Map();
     this.share = new Share(this, Boolean(options.syncUrl));
 
+    // the instructor's hide / lock / answer (unknown names are said in the banner)
+    this.classroom = readClassroom(options, this.schema, this.params);
     const { state, banner, preset } = this.initialState(options);
     this.state = state;
     this.buildDom();
-    this.installState(this.state, banner, preset);
+    this.applyHidden();
+    this.installState(this.state, [banner, ...this.classroom.problems].filter(Boolean).join(' '), preset);
     this.render({ sweep: true });
     this.share.listen();
     performance.mark('hillsim:ready');
@@ -71,13 +75,33 @@ export class App {
     this.bannerTarget = { setError: (m) => this.showBanner(m) };
     const header = this.compact ? null : h('header', { class: 'hs-header' },
       h('h1', { class: 'hs-title' }, 'hillsim ', h('span', { class: 'hs-subtitle', text: 'Hill-type muscle simulator' })),
-      h('p', { class: 'hs-lede', text: 'How does a springy tendon change the power a muscle can deliver? Every number and curve on this page is computed by the hillsim core (Rust compiled to WebAssembly) in your browser.' }),
-      h('p', { class: 'hs-version', text: `core version ${this.core.version()}` }));
+      h('p', { class: 'hs-version', text: `core version ${this.core.version()}` }),
+      h('p', { class: 'hs-lede', text: 'How does a springy tendon change the power a muscle can deliver? Every number here is computed in your browser by the hillsim core (Rust, as WebAssembly).' }));
     const side = h('aside', { class: 'hs-side', attrs: { 'aria-label': 'Controls' } });
     const main = h('div', { class: 'hs-main' });
     root.append(...[header, this.banner, h('div', { class: 'hs-layout' }, side, main)].filter(Boolean));
     this.sidebar = new Sidebar(this, side);
     this.views = new Views(this, main);
+  }
+
+  /** Hide the panels the instructor named (data-panel). */
+  applyHidden() {
+    for (const el of this.root.querySelectorAll('[data-panel]')) {
+      if (this.classroom.hidden.has(el.dataset.panel)) el.hidden = true;
+    }
+  }
+
+  /** Whether a panel is shown (not hidden by the instructor, and built: compact pages leave some out). */
+  shows(panel) {
+    return !this.classroom.hidden.has(panel) && Boolean(this.root.querySelector(`[data-panel="${panel}"]`));
+  }
+
+  /** Load a preset's cases (the Start strip's steps, the Preset menu). */
+  loadPreset(name) {
+    this.request({
+      control: this.sidebar.presetSelect, resetsControls: true, apply: () => presetCases(this.core, this.schema, name),
+      after: () => { this.state.preset = name; this.sidebar.forgetMasses(); },
+    });
   }
 
   /** Simulate a state's cases and pins; fall back to the defaults if the core refuses them. */
@@ -189,6 +213,8 @@ export class App {
     this.bannerTarget.setError(null);
     this.runs = runs;
     this.state.cases = runs.map((r) => r.scenario);
+    // any edit makes the state the user's own: a preset's change names its preset again in after()
+    this.state.preset = '';
     for (const c of changes) c.after?.();
     this.render({ sweep: changes.some((c) => c.caseIndex == null), resetControls });
     this.emit('run', this.runEvent());

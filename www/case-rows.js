@@ -40,7 +40,7 @@ export class CaseRows {
     clear(this.box);
     this.rows = cases.map((s, i) => {
       const letter = CASE_LETTERS[i];
-      const remove = cases.length > 1
+      const remove = cases.length > 1 && !this.fixed()
         ? h('button', { type: 'button', class: 'hs-btn hs-btn-small', text: 'Remove', attrs: { 'aria-label': `Remove case ${letter}` }, on: { click: () => this.removeCase(i) } })
         : null;
       const head = h('div', { class: 'hs-case-head' },
@@ -52,13 +52,20 @@ export class CaseRows {
         return { ctl, def };
       };
       const controls = [defs[i], ...extras[i]].filter(Boolean).map(control);
+      for (const c of controls) if (app.classroom.locks.def(c.def)) c.ctl.setLocked(true);
       const rigid = defs[i] ? null : h('p', { class: 'hs-note', text: 'Rigid tendon: no stiffness to set.' });
       this.box.append(h('div', { class: 'hs-case', dataset: { case: letter }, style: { borderLeftColor: CASE_COLORS[i] } },
         head, rigid, controls.map((c) => c.ctl.el)));
       return { controls };
     });
-    this.addButton.disabled = cases.length >= MAX_CASES;
+    this.addButton.disabled = cases.length >= MAX_CASES || this.fixed();
     app.share.setCaseCount(cases.length);
+  }
+
+  /** The cases are fixed: the instructor locked them, or the stiffness a new case would change. */
+  fixed() {
+    const { locks } = this.app.classroom;
+    return locks.choice('cases') || this.app.params.perCase.some((d) => locks.def(d) && d.applies(this.app.state.cases[0]));
   }
 
   sync({ keepNumber }) {

@@ -36,21 +36,21 @@ export const TIME_CHARTS = [
     ],
   },
   {
-    id: 'joint_angle', title: 'Joint angle and angular velocity', yLabel: 'angle θ [°]', y2Label: 'angular velocity ω [rad/s]',
+    id: 'joint_angle', joint: true, title: 'Joint angle and angular velocity', yLabel: 'angle θ [°]', y2Label: 'angular velocity ω [rad/s]',
     quantities: [
       { id: 'joint_angle', label: 'angle θ [°]', dash: DASH.solid, get: (run) => jointCol('joint_angle')(run)?.map((v) => v * DEG) ?? null },
       { id: 'joint_angular_velocity', label: 'angular velocity ω [rad/s]', dash: DASH.dash, scale: 'y2', get: jointCol('joint_angular_velocity') },
     ],
   },
   {
-    id: 'torque', title: 'Muscle and gravity torque about the joint', yLabel: 'torque [N·m]',
+    id: 'torque', joint: true, title: 'Muscle and gravity torque about the joint', yLabel: 'torque [N·m]',
     quantities: [
       { id: 'muscle_torque', label: 'muscle r·F_T', dash: DASH.solid, get: jointCol('muscle_torque') },
       { id: 'gravity_torque', label: 'gravity τ_g', dash: DASH.dash, get: jointCol('gravity_torque') },
     ],
   },
   {
-    id: 'moment_arm', title: 'Moment arm', yLabel: 'moment arm r [m]',
+    id: 'moment_arm', joint: true, title: 'Moment arm', yLabel: 'moment arm r [m]',
     quantities: [{ id: 'moment_arm', label: 'r = −dl_MT/dθ', dash: DASH.solid, get: jointCol('moment_arm') }],
   },
   {

@@ -4,6 +4,7 @@
 import { h, uniqueId } from './dom.js';
 import { inputText, parseNumberText, looksUnfinished } from './format.js';
 import { fieldName, uiValueText } from './messages.js';
+import { LOCKED_NOTE } from './classroom.js';
 
 const STEPS = 1000; // log sliders: integer positions 0..STEPS
 const TYPING_PAUSE_MS = 400; // typed text is run after this pause, so "1e400" is not run as 1, 1e4, …
@@ -41,10 +42,13 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
   extra.hidden = true;
   const label = h('label', { htmlFor: id, class: 'hs-label' }, def.label, ' ', h('span', { class: 'hs-sym' }, def.sym),
     def.context ? h('span', { class: 'hs-sr', text: ` (${def.context})` }) : null);
+  const lockNote = h('div', { class: 'hs-hint hs-lock-note', text: LOCKED_NOTE });
+  lockNote.hidden = true;
+  let locked = false;
   const el = h('div', { class: 'hs-control', dataset: { param: def.id } },
     label,
     h('div', { class: 'hs-control-row' }, range, number, h('span', { class: 'hs-unit' }, unitText || '–')),
-    extra, hint, error);
+    extra, lockNote, hint, error);
 
   const toPos = (ui) => (def.log
     ? Math.round((Math.log(ui / uiMin) / Math.log(uiMax / uiMin)) * STEPS)
@@ -145,7 +149,14 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
       extra.hidden = !text;
     },
     setVisible(visible) { el.hidden = !visible; },
-    setDisabled(disabled) { range.disabled = disabled; number.disabled = disabled; },
+    setDisabled(disabled) { range.disabled = disabled || locked; number.disabled = disabled || locked; },
+    /** Shown but not editable (an instructor's lock). */
+    setLocked(on) {
+      locked = on;
+      this.setDisabled(on);
+      el.classList.toggle('hs-locked', on);
+      lockNote.hidden = !on;
+    },
     range,
     number,
   };
@@ -166,6 +177,7 @@ export function createSelect(labelText, options, onChange, { className = '' } = 
     set(value) { select.value = value; },
     setError(message) { error.textContent = message || ''; error.hidden = !message; },
     setVisible(visible) { el.hidden = !visible; },
+    setLocked(on) { select.disabled = on; el.classList.toggle('hs-locked', on); select.title = on ? LOCKED_NOTE : ''; },
   };
 }
 
@@ -175,5 +187,8 @@ export function createCheckbox(labelText, onChange) {
   const input = h('input', { type: 'checkbox', id, class: 'hs-checkbox' });
   input.addEventListener('change', () => onChange(input.checked));
   const el = h('div', { class: 'hs-control hs-control-check' }, input, h('label', { htmlFor: id, class: 'hs-label', text: labelText }));
-  return { el, input, set(checked) { input.checked = checked; }, setVisible(v) { el.hidden = !v; } };
+  return {
+    el, input, set(checked) { input.checked = checked; }, setVisible(v) { el.hidden = !v; },
+    setLocked(on) { input.disabled = on; el.classList.toggle('hs-locked', on); input.title = on ? LOCKED_NOTE : ''; },
+  };
 }

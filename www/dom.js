@@ -42,17 +42,19 @@ export function uniqueId(prefix) {
   return `${prefix}-${uid}`;
 }
 
-/** A titled section of the page; returns its body. */
-export function section(parent, title, className = '') {
+/** A titled section of the page (data-panel=`panel`: what an instructor hides it by); returns its body. */
+export function section(parent, title, className = '', panel = null) {
   const body = h('div', { class: 'hs-section-body' });
-  parent.append(h('section', { class: `hs-section ${className}` }, h('h2', { class: 'hs-h2', text: title }), body));
+  parent.append(h('section', { class: `hs-section ${className}`, dataset: panel ? { panel } : null },
+    h('h2', { class: 'hs-h2', text: title }), body));
   return body;
 }
 
-/** A titled group that folds (<details>), open unless `open` is false; returns its body. */
-export function foldGroup(parent, title, className, open = true) {
+/** A titled group that folds (<details>), open unless `open` is false, in a section data-panel=`panel`; returns its body. */
+export function foldGroup(parent, title, className, open = true, panel = null) {
   const body = h('div', { class: 'hs-section-body' });
-  parent.append(h('details', { class: `hs-section hs-fold ${className}`, open },
-    h('summary', { class: 'hs-summary' }, h('h2', { class: 'hs-h2', text: title })), body));
+  const details = h('details', { class: 'hs-fold', open },
+    h('summary', { class: 'hs-summary' }, h('h2', { class: 'hs-h2', text: title })), body);
+  parent.append(h('section', { class: `hs-section ${className}`, dataset: panel ? { panel } : null, attrs: { 'aria-label': title } }, details));
   return body;
 }

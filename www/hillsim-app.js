@@ -11,12 +11,19 @@
 import { loadCore } from './core.js';
 import { App } from './app.js';
 
+export { PANELS } from './classroom.js';
+
 /**
  * Mount the page into `el`.
  *
  * Options: preset (a preset name), hash ('#s=…' state to restore), compact (fewer panels, for
  * iframes), syncUrl (keep the page URL's hash in step with the state; one instance per page
- * should do this), wasm (the wasm bytes or URL; default: ./pkg/hillsim_bg.wasm).
+ * should do this), wasm (the wasm bytes or URL; default: ./pkg/hillsim_bg.wasm), and the
+ * instructor's controls (classroom.js; the same as embed.html's query string):
+ * hide (panel names, an array or a comma list: see PANELS), lock (`hillsim run --set` keys
+ * such as 'tau', 'k_se', 'mass', or 'preset', 'model', 'system', 'cases': shown, not
+ * editable) and answer ('collapsed', the default: a button shows the explanation; 'shown';
+ * 'hidden'). A lock binds the page's controls only: setScenario() still sets any field.
  *
  * Resolves to the instance's whole surface:
  *

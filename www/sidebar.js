@@ -5,7 +5,7 @@
 
 import { h, foldGroup } from './dom.js';
 import { fmt } from './format.js';
-import { presetCases, withModel, withSystem, withIntegrator, loadPreset, presetLabel, jointStart, isHinge } from './state.js';
+import { withModel, withSystem, withIntegrator, loadPreset, presetLabel, jointStart, isHinge } from './state.js';
 import { allowedRange, badTextMessage } from './messages.js';
 import { optionsOf, labelOf } from './labels.js';
 import { createSlider, createSelect, createCheckbox } from './controls.js';
@@ -23,13 +23,9 @@ export class Sidebar {
     // on a phone the controls come first: fold the less used groups so the page stays short
     const narrow = typeof matchMedia === 'function' && matchMedia('(max-width: 900px)').matches;
 
-    const scen = foldGroup(side, 'Scenario', 'hs-scenario');
-    this.presetSelect = createSelect('Preset', [...optionsOf('preset', schema.presetNames), { value: '', label: 'Custom' }], (name) => {
-      if (!name) return;
-      app.request({
-        control: this.presetSelect, resetsControls: true, apply: () => presetCases(app.core, schema, name),
-        after: () => { app.state.preset = name; this.forgetMasses(); },
-      });
+    const scen = foldGroup(side, 'Scenario', 'hs-scenario', true, 'scenario');
+    this.presetSelect = createSelect('Preset', [...optionsOf('preset', schema.presetNames), { value: '', label: 'Custom (edited)' }], (name) => {
+      if (name) app.loadPreset(name);
     });
     this.modelSelect = createSelect('Model', optionsOf('model', schema.names('model')), (type) => app.request({
       control: this.modelSelect, resetsControls: true,
@@ -39,12 +35,15 @@ export class Sidebar {
     this.systemSelect = createSelect('System', optionsOf('system', schema.names('system')), (type) => this.switchSystem(type));
     scen.append(this.presetSelect.el, this.modelSelect.el, this.systemSelect.el);
 
-    this.cases = new CaseRows(app, this, foldGroup(side, 'Compare', 'hs-compare'));
+    this.cases = new CaseRows(app, this, foldGroup(side, 'Compare', 'hs-compare', true, 'compare'));
+    // exports and the link right under the cases: in view without scrolling the controls
+    app.share.build(foldGroup(side, 'Share and export', 'hs-share', !narrow, 'share'));
 
     const groups = {};
     for (const name of GROUPS) {
       if (app.compact && FULL_PAGE_ONLY.includes(name)) continue;
-      groups[name] = foldGroup(side, name, `hs-group-${name.toLowerCase()}`, !(narrow && FULL_PAGE_ONLY.includes(name)));
+      const panel = name.toLowerCase();
+      groups[name] = foldGroup(side, name, `hs-group-${panel}`, !(narrow && FULL_PAGE_ONLY.includes(name)), panel);
     }
     const shared = (control, edit) => app.request({ control, apply: (cases) => { cases.forEach(edit); return cases; } });
     this.excSelect = createSelect('Excitation pattern', optionsOf('excitation', schema.names('excitation')),
@@ -73,7 +72,20 @@ export class Sidebar {
       }));
       groups.Numerics.prepend(this.integratorSelect.el);
     }
-    app.share.build(foldGroup(side, 'Share and export', 'hs-share', !narrow));
+    this.applyLocks();
+  }
+
+  /** The instructor's locks: the controls stay visible, showing their value, but cannot be changed. */
+  applyLocks() {
+    const { locks } = this.app.classroom;
+    if (!locks.any) return;
+    for (const { def, ctl } of this.sliders) if (locks.def(def)) ctl.setLocked(true);
+    for (const [name, ctl] of [['preset', this.presetSelect], ['model', this.modelSelect], ['system', this.systemSelect]]) {
+      if (locks.choice(name)) ctl.setLocked(true);
+    }
+    if (this.integratorSelect && locks.path('integrator.method')) this.integratorSelect.setLocked(true);
+    if (this.rigidCheck && locks.path('model.rigid_tendon')) this.rigidCheck.setLocked(true);
+    if (locks.path('system.gravity')) this.gravityCheck.setLocked(true);
   }
 
   /** What a slider does with typed text that is not a number, and with a revert (Escape, empty box). */
@@ -154,7 +166,7 @@ export class Sidebar {
       const g = s0.system.gravity;
       if (g > 0) this.lastGravity = g;
       this.gravityCheck.set(g > 0);
-      this.sliders.find((x) => x.def.id === 'gravity')?.ctl.setDisabled(!(g > 0));
+      this.sliders.find((x) => x.def.id === 'gravity')?.ctl.setDisabled(!(g > 0)); // (a lock keeps it disabled)
     }
     this.isometricNote.hidden = ['mass', 'load_mass'].some((id) => params.byId[id].applies(s0));
     const excitation = schema.has(s0, 'model.excitation.type');

@@ -10,7 +10,7 @@ import { intoRange } from './schema.js';
 import { labelOf } from './labels.js';
 import { SPEEDS, DEFAULT_SPEED } from './playback.js';
 
-export const DEFAULT_PRESET = 'assignment-part2';
+export const DEFAULT_PRESET = 'assignment-part1'; // the assignment's order: Part 1 first
 /** Stiffness of the compared cases when a preset is chosen [N/m] (the assignment's two). */
 export const DEFAULT_STIFFNESS = [500, 10000];
 export const MAX_CASES = 4;

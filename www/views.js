@@ -40,7 +40,8 @@ export class Views {
     this.timeline = timeline;
     const pointer = { onCursor: (u) => timeline.onChartCursor(u), onPointer: (inside) => timeline.onChartPointer(inside) };
 
-    const stage = section(main, 'Animation', 'hs-stage');
+    if (!app.compact || !app.classroom.hidden.has('start')) this.buildStart(main);
+    const stage = section(main, 'Animation', 'hs-stage', 'animation');
     this.canvas = h('canvas', { class: 'hs-anim', attrs: { role: 'img', 'aria-label': 'Animation of the musculotendon and its load, drawn to scale' } });
     this.readout = h('p', { class: 'hs-readout' });
     this.playback = new Playback(() => timeline.drawFrame(), app.state.ui.speed);
@@ -52,23 +53,24 @@ export class Views {
     this.hingeView.active = false;
     this.anim = this.massView; // the one drawing: the joint's view for a joint, the mass view for any other load
 
-    this.resultsBox = h('div', { class: 'hs-results-table' });
-    section(main, 'Results', 'hs-results').append(this.resultsBox);
-
     const grid = h('div', { class: 'hs-grid' });
-    section(main, 'Time histories', 'hs-charts').append(grid);
+    section(main, 'Time histories', 'hs-charts', 'charts').append(
+      h('p', { class: 'hs-note hs-legend-note', text: 'Click a legend entry to hide or show its line; each PNG button saves that figure at print resolution.' }), grid);
+    const jointGrid = h('div', { class: 'hs-grid' });
+    section(main, 'The joint: angle, torque and moment arm', 'hs-joint', 'joint').append(jointGrid);
+    this.jointPanel = jointGrid.parentElement.parentElement;
     const ids = app.compact ? ASSIGNMENT_CHARTS : TIME_CHARTS.map((c) => c.id);
     const syncKey = uniqueId('hs-sync');
     this.timeCharts = TIME_CHARTS.filter((c) => ids.includes(c.id)).map((spec) => {
-      const chart = new Chart(grid, { ...spec, xLabel: 'time [s]', xShort: 't [s]', syncKey, ...pointer });
+      const chart = new Chart(spec.joint ? jointGrid : grid, { ...spec, xLabel: 'time [s]', xShort: 't [s]', syncKey, ...pointer });
       chart.quantities = spec.quantities;
       return chart;
     });
 
-    this.answerBox = h('div', { class: 'hs-answer' });
-    section(main, QUESTION.default, 'hs-question').append(
-      h('p', { class: 'hs-note', text: 'Written from the runs on screen; it changes as you move the sliders.' }), this.answerBox);
-    this.questionTitle = main.querySelector('.hs-question .hs-h2');
+    this.resultsBox = h('div', { class: 'hs-results-table' });
+    section(main, 'Results', 'hs-results', 'results').append(this.resultsBox);
+
+    this.buildAnswer(main);
 
     this.curveCharts = [];
     if (!app.compact) this.buildFullPage(main);
@@ -83,7 +85,7 @@ export class Views {
     const app = this.app;
     const points = (xName, yNameOf) => (u) => drawOperatingPoints(u, app.runs, this.timeline.currentTime(), xName, yNameOf);
     const curveGrid = h('div', { class: 'hs-grid' });
-    section(main, 'Force–length and force–velocity', 'hs-curves').append(curveGrid);
+    section(main, 'Force–length and force–velocity', 'hs-curves', 'curves').append(curveGrid);
     this.flChart = new Chart(curveGrid, {
       id: 'force_length', title: 'Force–length: curve and operating point', xLabel: 'muscle length [Lo]', xShort: 'L/Lo', yLabel: 'force [F0max]',
       note: 'Dots: each case\'s (L_M/Lo, F_M/F0max) at the animation time, with its path so far.',
@@ -98,7 +100,7 @@ export class Views {
     this.experiments = new ExperimentsView(app, main);
 
     const sweepBox = h('div', { class: 'hs-grid hs-grid-wide' });
-    section(main, 'Stiffness sweep', 'hs-sweep').append(sweepBox);
+    section(main, 'Stiffness sweep', 'hs-sweep', 'sweep').append(sweepBox);
     this.sweepChart = new Chart(sweepBox, {
       id: 'sweep', title: 'Peak power and work against tendon stiffness', xLabel: 'tendon stiffness K_SE [N/m]', xShort: 'K [N/m]',
       yLabel: 'peak power [W]', y2Label: 'muscle work [J]', xLog: true, height: 260,
@@ -107,9 +109,66 @@ export class Views {
     this.sweep = new Sweep(this.core, (data, done, info) => this.showSweep(data, done, info));
 
     this.algorithmBox = h('div', { class: 'hs-algorithm' });
-    section(main, 'Algorithm', 'hs-algo').append(
+    section(main, 'Algorithm', 'hs-algo', 'algorithm').append(
       h('p', { class: 'hs-note', text: 'What the core computes at every time step (the assignment\'s method), with the values of case A:' }),
       this.algorithmBox);
+  }
+
+  /** "Start here": the assignment's order, each step a button that loads it. */
+  buildStart(main) {
+    const app = this.app;
+    const steps = [
+      { preset: 'assignment-part1', title: 'Part 1', text: 'isometric: K_SE 500 and 10000 N/m' },
+      { preset: 'assignment-part2', title: 'Part 2', text: 'a 5 kg mass: velocity and power' },
+    ].filter((st) => app.schema.hasPreset(st.preset));
+    if (!steps.length) return;
+    const body = section(main, 'Start here', 'hs-start', 'start');
+    this.startButtons = steps.map((st) => h('button', {
+      type: 'button', class: 'hs-btn hs-start-step', dataset: { preset: st.preset },
+      on: { click: () => app.loadPreset(st.preset) },
+    }, h('strong', { text: st.title }), ` ${st.text}`));
+    const question = h('a', { href: '#', class: 'hs-start-q', text: 'The question: how does series elasticity help power?',
+      on: { click: (e) => { e.preventDefault(); this.revealAnswer(); } } });
+    body.append(h('ol', { class: 'hs-start-list' }, this.startButtons.map((b) => h('li', {}, b)), h('li', {}, question)));
+  }
+
+  /** The question, and the explanation: shown, collapsed behind a button (the default) or hidden. */
+  buildAnswer(main) {
+    const mode = this.app.classroom.answer;
+    this.answerMode = mode;
+    this.answerBox = h('div', { class: 'hs-answer', id: uniqueId('hs-answer') });
+    const body = section(main, QUESTION.default, 'hs-question', 'answer');
+    this.answerPanel = body.parentElement;
+    this.questionTitle = this.answerPanel.querySelector('.hs-h2');
+    if (mode === 'hidden') {
+      this.answerPanel.hidden = true;
+      return;
+    }
+    this.answerToggle = h('button', {
+      type: 'button', class: 'hs-btn hs-answer-toggle', attrs: { 'aria-controls': this.answerBox.id },
+      on: { click: () => this.setAnswerOpen(this.answerBox.hidden) },
+    });
+    body.append(h('p', { class: 'hs-note', text: 'Answer it yourself first from the charts and the sweep. The explanation is written from the runs on screen and changes as you move the sliders.' }),
+      this.answerToggle, this.answerBox);
+    this.setAnswerOpen(mode === 'shown');
+  }
+
+  setAnswerOpen(open) {
+    if (!this.answerToggle) return;
+    this.answerBox.hidden = !open;
+    this.answerToggle.setAttribute('aria-expanded', String(open));
+    this.answerToggle.textContent = open ? 'Hide the explanation' : 'Show an explanation built from these runs';
+  }
+
+  /** The Start strip's question link: open the explanation (if the page offers one) and go there. */
+  revealAnswer() {
+    if (this.answerMode === 'hidden' || this.answerPanel.hidden) {
+      this.sweepChart?.card.scrollIntoView({ block: 'start' });
+      return;
+    }
+    this.setAnswerOpen(true);
+    this.answerPanel.scrollIntoView({ block: 'start' });
+    this.answerToggle?.focus({ preventScroll: true });
   }
 
   charts() {
@@ -127,7 +186,8 @@ export class Views {
     this.updateCurves(s0);
     this.experiments?.setScenario(s0);
     renderResults(this.resultsBox, [...runs, ...pins]);
-    this.answerBox.replaceChildren(...composeAnswer(runs).map((p) => h('p', { text: p })));
+    if (this.answerMode !== 'hidden') this.answerBox.replaceChildren(...composeAnswer(runs, this.answerContext()).map((p) => h('p', { text: p })));
+    for (const b of this.startButtons ?? []) b.setAttribute('aria-current', String(b.dataset.preset === this.app.state.preset));
     if (this.algorithmBox) renderAlgorithm(this.algorithmBox, s0, runs[0].stiffness);
     this.showAnimation(runs);
     this.questionTitle.textContent = QUESTION[s0.system.type] ?? QUESTION.default;
@@ -184,6 +244,16 @@ export class Views {
       chart.card.hidden = !series.length;
       if (series.length) chart.update(series, data, series.map((s) => s.label).join('|'));
     }
+    this.jointPanel.classList.toggle('hs-empty-panel', this.timeCharts.every((c) => !c.spec.joint || c.card.hidden));
+  }
+
+  /** What the explanation may point at: the panels and settings this page shows, and the sweep's optimum. */
+  answerContext() {
+    const app = this.app;
+    return {
+      shows: (panel) => Boolean(app.root.querySelector(`[data-panel="${panel}"]:not([hidden])`)),
+      sweep: this.sweepOptimum ?? null,
+    };
   }
 
   updateCurves(s0) {

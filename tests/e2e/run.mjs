@@ -315,7 +315,9 @@ async function main() {
   const server = await startServer(ROOT, { csp: true });
   browser = await chromium.launch({ executablePath: CHROMIUM, args: ARGS });
   const origin = server.url;
-  const INDEX = `${origin}/index.html`;
+  // the checks written before Part 1 became the default open Part 2 by the query string
+  const HOME = `${origin}/index.html`;
+  const INDEX = `${HOME}?preset=assignment-part2`;
   const part2 = { A: cliRun('assignment-part2', ['k_se=500']).summary, B: cliRun('assignment-part2', ['k_se=10000']).summary };
 
   await check('every slider\'s range lies inside the range the core\'s schema allows for its field (each model, system, integrator, excitation)', async () => {
