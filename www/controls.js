@@ -42,7 +42,7 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
   extra.hidden = true;
   const label = h('label', { htmlFor: id, class: 'hs-label' }, def.label, ' ', h('span', { class: 'hs-sym' }, def.sym),
     def.context ? h('span', { class: 'hs-sr', text: ` (${def.context})` }) : null);
-  const lockNote = h('div', { class: 'hs-hint hs-lock-note', text: LOCKED_NOTE });
+  const lockNote = h('div', { class: 'hs-lock-note', text: LOCKED_NOTE });
   lockNote.hidden = true;
   let locked = false;
   const el = h('div', { class: 'hs-control', dataset: { param: def.id } },

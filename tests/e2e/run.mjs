@@ -18,6 +18,7 @@ import { execFileSync } from 'node:child_process';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from './server.mjs';
+import { classroomChecks } from './classroom.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const SHOTS = path.join(ROOT, 'tests', 'e2e', 'screenshots');
@@ -875,7 +876,8 @@ async function main() {
     const names = cli(['presets']).split('--set keys:')[0].split('\n').slice(1).map((l) => l.trim()).filter(Boolean);
     assert(names.length >= 5, `CLI presets: ${names}`);
     for (const name of ['assignment-part3', ...names]) assert(banner.includes(name), `banner lacks ${name}: ${banner}`);
-    expectMatches(await readResults(p), 'A', part2.A);
+    // the default, as on the full page: Part 1 (the assignment's order)
+    expectMatches(await readResults(p), 'A', cliRun('assignment-part1', ['k_se=500']).summary);
     await closePage(p);
   });
 
@@ -1268,6 +1270,12 @@ async function main() {
     await expectExperimentMatches(p, 'work-loop', s2);
     expectClean(p, origin);
     await closePage(p);
+  });
+
+  // issue 18 (classroom-ready): instructor controls, embedding, figures, defaults, layout, accessibility
+  await classroomChecks({
+    check, assert, rel, openPage, closePage, readResults, expectMatches, cliRun, cli, origin, HOME, INDEX, waitUpdate, updateCount,
+    settle, download, answerText, visibleErrors, SHOTS, TMP, ROOT, expectClean, browser,
   });
 
   // the single file's budget is the one tools/build-dist.mjs enforces
