@@ -18,13 +18,17 @@ const LEFT_OUT = {
   unstable: (one) => `the core flags ${one ? 'it' : 'them'} as numerically unstable`,
   cannot_lift: () => 'the core warns', // its warning says the muscle cannot lift the mass
 };
+/** What to change, naming only the control groups this page shows. */
 const WHAT_IT_MEANS = {
-  unstable: 'Such numbers are an artefact of the integrator, not physics; a smaller Δt or the adaptive integrator (Numerics) gives a valid run.',
-  cannot_lift: 'A mass the muscle cannot lift is moved by gravity (or hangs on passive tissue), not launched by the muscle, so its power says nothing about the tendon; a lighter mass (Load) or a larger F0max (Muscle) gives a valid run.',
+  unstable: (shows) => `Such numbers are an artefact of the integrator, not physics; ${shows('numerics')
+    ? 'a smaller Δt or the adaptive integrator (Numerics) gives a valid run.'
+    : shows('compare') ? 'a softer tendon (Compare) gives a valid run.' : 'they are not results.'}`,
+  cannot_lift: (shows) => `A mass the muscle cannot lift is moved by gravity (or hangs on passive tissue), not launched by the muscle, so its power says nothing about the tendon; ${
+    [shows('load') ? 'a lighter mass (Load)' : null, shows('muscle') ? 'a larger F0max (Muscle)' : null].filter(Boolean).join(' or ') || 'other settings'} give a valid run.`,
 };
 
 /** One paragraph per problem: the cases it rules out, the core's words, and what to change. */
-function exclusionNotes(flagged) {
+function exclusionNotes(flagged, shows) {
   const groups = new Map(); // cases with the same warning share a paragraph
   for (const { run, problem } of flagged) {
     const key = `${problem.kind}|${problem.warning}`;
@@ -34,21 +38,26 @@ function exclusionNotes(flagged) {
   return [...groups.values()].map(({ problem, runs }) => {
     const one = runs.length === 1;
     const who = one ? `Case ${runs[0].letter} (${K(runs[0])}) is` : `Cases ${runs.map((r) => r.letter).join(' and ')} are`;
-    return `${who} left out of this answer because ${LEFT_OUT[problem.kind](one)}: "${problem.warning}". ${WHAT_IT_MEANS[problem.kind]}`;
+    return `${who} left out of this answer because ${LEFT_OUT[problem.kind](one)}: "${problem.warning}". ${WHAT_IT_MEANS[problem.kind](shows)}`;
   });
 }
 
-/** Paragraphs (strings) answering the question for the current (non-pinned) runs. */
-export function composeAnswer(runs) {
+/**
+ * Paragraphs (strings) answering the question for the current (non-pinned) runs. `context`:
+ * { shows(panel) → whether the page shows that panel (advice names only those), sweep: the
+ * stiffness sweep's figures once it is done (see Views.sweepFigures), or null }.
+ */
+export function composeAnswer(runs, context = {}) {
   if (!runs.length) return [];
+  const ctx = { shows: () => true, sweep: null, ...context };
   const checked = runs.map((run) => ({ run, problem: runProblem(run.summary) }));
   const valid = checked.filter((c) => !c.problem).map((c) => c.run);
-  const notes = exclusionNotes(checked.filter((c) => c.problem));
+  const notes = exclusionNotes(checked.filter((c) => c.problem), ctx.shows);
   if (!valid.length) {
     return [...notes, 'No conclusion can be drawn from the runs on screen: none of them is a valid case. Change the settings named above.'];
   }
   if (valid[0].isJoint) return [...notes, ...jointAnswer(valid, notes.length > 0)];
-  return [...notes, ...answerFrom(valid, notes.length > 0)];
+  return [...notes, ...answerFrom(valid, notes.length > 0, ctx)];
 }
 
 // ---- the joint -------------------------------------------------------------------------------
@@ -182,18 +191,71 @@ function jointAnswer(runs, someLeftOut) {
   return out;
 }
 
+/** The value of column `name` of `run` at the row where column `by` peaks (null without both). */
+function atPeakOf(run, by, name) {
+  const b = run.columns[by];
+  const c = run.columns[name];
+  if (!b || !c) return null;
+  let i = 0;
+  for (let j = 1; j < b.length; j += 1) if (b[j] > b[i]) i = j;
+  return c[i];
+}
+
+/** Where the muscle works when the mass gets its peak power: its speed, the load's, and fV and fL there. */
+function launchPoint(run) {
+  const get = (name) => atPeakOf(run, 'mass_power', name);
+  const p = { vM: get('muscle_velocity'), vLoad: get('mass_velocity'), fV: get('force_velocity_multiplier'), fL: get('active_force_length_multiplier') };
+  return [p.vM, p.vLoad, p.fV].every(Number.isFinite) && p.vLoad > 0 ? p : null;
+}
+
+const MS = (x) => `${fmt(x, 3)} m/s`;
+const kText = (k) => `${fmt(k, 3)} N/m`;
+
+/** The energy of a run with both ends fixed: the muscle's work ends up in the tendon, and what a difference between them is. */
+function isometricEnergy(run) {
+  const s = run.summary;
+  const work = s.muscle_work;
+  const stored = run.derived.finalTendonEnergy;
+  const text = `With both ends fixed the muscle can only shorten by stretching the tendon, so its work ends up in the tendon: in case ${run.letter} (${K(run)}) the muscle does ${J(work)} of work and the tendon holds ${J(stored)} at the end.`;
+  const diff = Math.abs(stored - work);
+  const relative = diff / Math.max(Math.abs(stored), Math.abs(work), 1e-300);
+  const integ = run.scenario.integrator;
+  // the course model has no passive or damping element: with fixed ends the two are equal in exact arithmetic
+  if (run.scenario.model.type !== 'course' || relative < 1e-4) return text;
+  if (integ.method === 'dopri45') return `${text} They differ by ${J(diff)} (${fmt(100 * relative, 2)} %), within the adaptive integrator's tolerance.`;
+  const method = integ.method === 'euler' ? 'forward Euler' : 'Runge–Kutta 4';
+  return `${text} In exact arithmetic the two are equal; the ${J(diff)} (${fmt(100 * relative, 2)} %) between them is the integrator's error: ${method} with Δt = ${S(integ.dt)} sums the work step by step from each step's starting force. A smaller Δt shrinks it, and the adaptive integrator makes it vanish to its tolerance.`;
+}
+
+/** What the stiffness sweep says about an optimum, or null when it has not run (or found none to quote). */
+function optimumText(sweep, runs) {
+  if (!sweep || sweep.best == null) return null;
+  const { best, lowest, highest, total, adaptive, mass } = sweep;
+  const at = (p) => `${W(p.massPower)} at ${kText(p.k)}${p.amplification != null ? `, ${X(p.amplification)} the muscle's peak` : ''}`;
+  const runsText = `${total} runs${adaptive ? `, ${adaptive} of them with the adaptive integrator` : ''}`;
+  const massText = mass != null ? ` for this ${fmt(mass)} kg mass` : '';
+  if (best.k > lowest.k && best.k < highest.k) {
+    const cases = runs.filter((r) => Number.isFinite(r.stiffness));
+    const near = cases.length ? ` The cases on screen are at ${cases.map((r) => `${fmt(r.stiffness)} N/m`).join(' and ')}.` : '';
+    return `But more compliance is not always better: there is an optimum stiffness${massText}. The stiffness sweep (${runsText}) gives the mass the most peak power, ${W(best.massPower)}, at K_SE ≈ ${kText(best.k)}; softer tendons give less (${at(lowest)}), and so do stiffer ones (${at(highest)}).${near}`;
+  }
+  const where = best.k <= lowest.k ? 'softest' : 'stiffest';
+  return `The stiffness sweep (${runsText}) gives the mass the most peak power with the ${where} tendon it tried, ${at(best)}: within ${kText(lowest.k)} to ${kText(highest.k)} it finds no optimum in between.`;
+}
+
 /** The answer from valid runs only; `someLeftOut` changes the advice when one run remains. */
-function answerFrom(runs, someLeftOut) {
+function answerFrom(runs, someLeftOut, ctx) {
   const sorted = [...runs].sort((a, b) => a.stiffness - b.stiffness);
   const soft = sorted[0];
   const stiff = sorted[sorted.length - 1];
   const two = sorted.length > 1 && stiff.stiffness > soft.stiffness;
   const out = [];
   const s = soft.summary;
+  const compare = ctx.shows('compare') ? ' (Compare)' : '';
 
   if (s.peak_mass_power == null) {
     // isometric: nothing to amplify, but the tendon decides how much the muscle can shorten
-    out.push(`With both ends fixed the muscle can only shorten by stretching the tendon, so its work ends up in the tendon: in case ${soft.letter} (${K(soft)}) the muscle does ${J(s.muscle_work)} of work and the tendon holds ${J(soft.derived.finalTendonEnergy)} at the end.`);
+    out.push(isometricEnergy(soft));
     if (two) {
       const t = stiff.summary;
       out.push(`The compliant tendon lets the muscle shorten by ${fmt(soft.derived.shortening)} m with a peak power of ${W(s.peak_muscle_power)}; with ${K(stiff)} (case ${stiff.letter}) it shortens by ${fmt(stiff.derived.shortening)} m with a peak power of ${W(t.peak_muscle_power)}.`);
@@ -202,17 +264,19 @@ function answerFrom(runs, someLeftOut) {
         out.push(`${faster ? 'The stiffer tendon transmits force sooner' : 'The force rise time'}: t90 = ${S(t.time_to_90_percent_force)} with ${K(stiff)} against ${S(s.time_to_90_percent_force)} with ${K(soft)}.`);
       }
     }
-    out.push('There is no load here to receive the power: choose the horizontal or the suspended mass to see whether the tendon amplifies it.');
+    out.push(ctx.shows('scenario')
+      ? 'There is no load here to receive the power: Part 2 (a mass; Start here, or Preset) shows whether the tendon amplifies it.'
+      : 'There is no load here to receive the power: that is Part 2, with a mass.');
     return out;
   }
 
   const ampSoft = amplification(s);
-  out.push(`In case ${soft.letter} (${K(soft)}) the muscle's peak power is ${W(s.peak_muscle_power)}, and the mass receives up to ${W(s.peak_mass_power)}${
-    ampSoft == null ? '.' : `: ${X(ampSoft)} the muscle's peak.`}`);
+  out.push(`In case ${soft.letter} (${K(soft)}) the mass receives up to ${W(s.peak_mass_power)}${
+    ampSoft == null ? '.' : `, ${X(ampSoft)} the muscle's own peak power of ${W(s.peak_muscle_power)}.`}`);
   if (ampSoft == null) {
     out.push('With no muscle power there is no ratio to give, and nothing for the tendon to amplify.');
   } else if (ampSoft > 1) {
-    out.push(`The mass can only get more power than the muscle makes at any instant because the tendon adds power of its own: while force builds, the muscle stretches the tendon and stores up to ${J(soft.derived.peakTendonEnergy)} in it; later the tendon recoils and returns that energy at up to ${W(soft.derived.peakTendonPower)} while the muscle keeps pulling. The tendon works like a catapult: it takes the muscle's work slowly and releases it quickly.`);
+    out.push(`The mass can get more power than the muscle makes at any instant only because the tendon is a second source of power: while the force builds, the muscle stretches the tendon and stores up to ${J(soft.derived.peakTendonEnergy)} in it; as the mass speeds up the tendon shortens again and returns that energy at up to ${W(soft.derived.peakTendonPower)}, on top of the muscle's own power. It takes the muscle's work slowly and gives it back quickly, like a catapult.`);
   } else {
     out.push(`Here the mass gets no more than the muscle's own peak power, so in this case the tendon does not amplify power (it stores at most ${J(soft.derived.peakTendonEnergy)}).`);
   }
@@ -221,24 +285,40 @@ function answerFrom(runs, someLeftOut) {
     const ampStiff = amplification(t);
     out.push(`With the stiffer tendon (case ${stiff.letter}, ${K(stiff)}) the tendon stores at most ${J(stiff.derived.peakTendonEnergy)}, and the mass receives up to ${W(t.peak_mass_power)}${
       ampStiff == null ? ', with no muscle power to compare it with.' : `, ${X(ampStiff)} the muscle's peak of ${W(t.peak_muscle_power)}.`}`);
+    // the muscle's own peak, and where it works while the mass is launched
+    if (s.peak_muscle_power < t.peak_muscle_power) {
+      let why = '';
+      const a = launchPoint(soft);
+      const b = launchPoint(stiff);
+      if (a && b && a.vM / a.vLoad < b.vM / b.vLoad && a.fV > b.fV) {
+        const fl = Number.isFinite(a.fL) ? ` and at fL = ${fmt(a.fL, 3)} of its force–length curve` : '';
+        why = ` When the mass gets its peak power, case ${soft.letter}'s muscle shortens at only ${MS(a.vM)} while the mass moves at ${MS(a.vLoad)}: the tendon's recoil makes up the difference. So the muscle works at a slow, high-force point of its force–velocity curve (fV = ${fmt(a.fV, 3)}, against ${fmt(b.fV, 3)} in case ${stiff.letter})${fl}, where it pulls hard but, shortening slowly, makes less power (F·v).`;
+      }
+      out.push(`The muscle's own peak power is lower with the compliant tendon: ${W(s.peak_muscle_power)} against ${W(t.peak_muscle_power)}.${why}`);
+    } else if (s.peak_muscle_power > t.peak_muscle_power) {
+      out.push(`Here the muscle's own peak power is higher with the compliant tendon too: ${W(s.peak_muscle_power)} against ${W(t.peak_muscle_power)}.`);
+    }
     const both = ampSoft != null && ampStiff != null;
-    if (both && ampSoft > ampStiff && soft.derived.peakTendonEnergy > stiff.derived.peakTendonEnergy) {
-      out.push(`So in these runs more series elasticity means more stored energy and more power amplification (${X(ampSoft)} against ${X(ampStiff)}).`);
+    if (both && ampSoft > ampStiff) {
+      out.push(`In these two runs the compliant tendon amplifies more (${X(ampSoft)} against ${X(ampStiff)}).`);
     } else if (both && ampSoft < ampStiff) {
-      out.push(`In these runs the stiffer tendon amplifies more (${X(ampStiff)} against ${X(ampSoft)}): with these settings extra compliance does not help. Try a lighter or heavier mass, or another τ.`);
+      out.push(`In these runs the stiffer tendon amplifies more (${X(ampStiff)} against ${X(ampSoft)}): with these settings the extra compliance does not help.`);
     }
     if (s.peak_mass_power > t.peak_mass_power) {
       out.push(`The mass also gets more peak power with the compliant tendon (${W(s.peak_mass_power)} against ${W(t.peak_mass_power)}).`);
-    } else {
+    } else if (s.peak_mass_power < t.peak_mass_power) {
       out.push(`In absolute terms the mass gets more peak power with the stiffer tendon (${W(t.peak_mass_power)} against ${W(s.peak_mass_power)}).`);
-    }
-    if (s.time_to_90_percent_force != null && t.time_to_90_percent_force != null && s.time_to_90_percent_force > t.time_to_90_percent_force) {
-      out.push(`The price of compliance is a slower force rise: t90 = ${S(s.time_to_90_percent_force)} against ${S(t.time_to_90_percent_force)}.`);
     }
   } else {
     out.push(someLeftOut
       ? 'No other valid case is on screen to compare with.'
-      : 'Add a second case with another stiffness to compare.');
+      : `Add a second case with another stiffness${compare} to compare.`);
+  }
+  const optimum = optimumText(ctx.sweep, runs);
+  if (optimum) out.push(optimum);
+  if (two && s.time_to_90_percent_force != null && stiff.summary.time_to_90_percent_force != null
+    && s.time_to_90_percent_force > stiff.summary.time_to_90_percent_force) {
+    out.push(`The price of compliance is a slower force rise: t90 = ${S(s.time_to_90_percent_force)} with ${K(soft)} against ${S(stiff.summary.time_to_90_percent_force)} with ${K(stiff)}.`);
   }
   return out;
 }

@@ -32,6 +32,18 @@ const SWEEP_SERIES = [
   { label: 'muscle work [J]', stroke: '#56B4E9', dash: DASH.dot, scale: 'y2' },
 ];
 
+/** The sweep's figures the explanation quotes: its best, softest and stiffest points (peak mass power, amplification). */
+function sweepFigures(data, info, mass) {
+  const points = [];
+  for (let i = 0; i < data[0].length; i += 1) {
+    const [k, muscle, massPower] = [data[0][i], data[1][i], data[2][i]];
+    if (massPower != null && Number.isFinite(massPower)) points.push({ k, massPower, amplification: muscle > 0 ? massPower / muscle : null });
+  }
+  if (points.length < 3) return null;
+  const best = points.reduce((a, b) => (b.massPower > a.massPower ? b : a));
+  return { best, lowest: points[0], highest: points[points.length - 1], total: points.length, adaptive: info.adaptive?.length ?? 0, mass };
+}
+
 export class Views {
   constructor(app, main) {
     this.app = app;
@@ -186,7 +198,8 @@ export class Views {
     this.updateCurves(s0);
     this.experiments?.setScenario(s0);
     renderResults(this.resultsBox, [...runs, ...pins]);
-    if (this.answerMode !== 'hidden') this.answerBox.replaceChildren(...composeAnswer(runs, this.answerContext()).map((p) => h('p', { text: p })));
+    if (sweep) this.sweepOptimum = null; // until the new sweep is done
+    this.renderAnswer(runs);
     for (const b of this.startButtons ?? []) b.setAttribute('aria-current', String(b.dataset.preset === this.app.state.preset));
     if (this.algorithmBox) renderAlgorithm(this.algorithmBox, s0, runs[0].stiffness);
     this.showAnimation(runs);
@@ -247,6 +260,11 @@ export class Views {
     this.jointPanel.classList.toggle('hs-empty-panel', this.timeCharts.every((c) => !c.spec.joint || c.card.hidden));
   }
 
+  renderAnswer(runs = this.app.runs) {
+    if (this.answerMode === 'hidden') return;
+    this.answerBox.replaceChildren(...composeAnswer(runs, this.answerContext()).map((p) => h('p', { text: p })));
+  }
+
   /** What the explanation may point at: the panels and settings this page shows, and the sweep's optimum. */
   answerContext() {
     const app = this.app;
@@ -293,6 +311,10 @@ export class Views {
         info.flagged.length ? ` ${info.flagged.length} runs (the first at K = ${fmt(info.flagged[0])} N/m) were flagged by the core as numerically unstable and are left out: try a smaller Δt or the adaptive integrator.` : ''}`
       : `Computing… ${info.done} of ${info.total} runs`);
     chart.card.dataset.done = done ? 'true' : 'false';
+    if (done && withMass) {
+      this.sweepOptimum = sweepFigures(data, info, this.app.runs[0].scenario.system.mass);
+      this.renderAnswer();
+    }
   }
 
   destroy() {
