@@ -9,7 +9,8 @@ import { h, clear } from './dom.js';
 import { clone } from './scenario.js';
 import { schemaOf } from './schema.js';
 import { bindParams } from './params.js';
-import { DEFAULT_PRESET, CASE_LETTERS, defaultState, presetCases, decodeHash, replaceCase, unknownPresetMessage } from './state.js';
+import { runProblem, UNSTABLE } from './validity.js';
+import { DEFAULT_PRESET, CASE_LETTERS, defaultState, presetCases, withIntegrator, ADAPTIVE, decodeHash, replaceCase, unknownPresetMessage } from './state.js';
 import { messageForControl } from './messages.js';
 import { makeRun } from './runs.js';
 import { DEFAULT_SPEED } from './playback.js';
@@ -19,6 +20,7 @@ import { Share } from './share.js';
 import { readClassroom } from './classroom.js';
 
 const MAX_MEASURES = 200;
+
 
 export class App {
   constructor(root, core, options = {}) {
@@ -114,7 +116,7 @@ export class App {
       this.state = defaultState(this.core, this.schema, preset);
       this.runs = this.simulateCases(this.state.cases);
     }
-    this.state.cases = this.runs.map((r) => r.scenario);
+    this.state.cases = this.runs.map((r) => r.requested ?? r.scenario);
     this.clearControlErrors();
     this.sidebar.forgetMasses();
     try {
@@ -148,12 +150,28 @@ export class App {
   simulateCases(cases) {
     return cases.map((s, i) => {
       try {
-        return this.runOf(this.core.simulate(s), i, false);
+        return this.simulateStable(s, i);
       } catch (e) {
         e.caseIndex = i;
         throw e;
       }
     });
+  }
+
+  /**
+   * A case's run. One the core flags as unstable under a fixed-step integrator is run again with
+   * the adaptive one, and the run says so (run.fallback; the case rows, results and legends show
+   * it); the state keeps the user's integrator (run.requested), so a softer tendon goes back to it.
+   */
+  simulateStable(s, i) {
+    const result = this.core.simulate(s);
+    if (s.integrator.method === ADAPTIVE || runProblem(result.summary)?.kind !== UNSTABLE || !this.schema.variants.integrator.has(ADAPTIVE)) {
+      return this.runOf(result, i, false);
+    }
+    const run = this.runOf(this.core.simulate(withIntegrator(this.schema, s, ADAPTIVE)), i, false);
+    run.requested = s;
+    run.fallback = { from: s.integrator, warning: runProblem(result.summary).warning };
+    return run;
   }
 
   /**
@@ -212,7 +230,7 @@ export class App {
     }
     this.bannerTarget.setError(null);
     this.runs = runs;
-    this.state.cases = runs.map((r) => r.scenario);
+    this.state.cases = runs.map((r) => r.requested ?? r.scenario);
     // any edit makes the state the user's own: a preset's change names its preset again in after()
     this.state.preset = '';
     for (const c of changes) c.after?.();
@@ -233,7 +251,7 @@ export class App {
   }
 
   pin() {
-    this.state.pins = clone(this.state.cases);
+    this.state.pins = this.runs.map((r) => clone(r.scenario)); // what ran (the adaptive fallback's too)
     this.pinRuns = this.runs.map((r, i) => this.runOf(r.result, i, true));
     this.render({ sweep: false });
   }

@@ -9,7 +9,17 @@ import { MAX_CASES, CASE_LETTERS, ARM_FACTORS, withStiffness, withInsertion, isH
 import { createSlider } from './controls.js';
 import { CASE_COLORS } from './charts.js';
 
-const EXTRA_STIFFNESS = [2000, 50000]; // stiffness of added cases C and D [N/m]
+// stiffness of added cases C and D [N/m]: between the assignment's two, where forward Euler at the
+// course's 1 ms step is stable (above ~20000 N/m it is not, and the case would run adaptively)
+const EXTRA_STIFFNESS = [2000, 1000];
+
+/** The note of a case that runs with the adaptive integrator because its fixed step was unstable, or ''. */
+export function fallbackText(run) {
+  const f = run.fallback;
+  if (!f) return '';
+  const method = f.from.method === 'euler' ? 'Forward Euler' : 'Runge–Kutta 4';
+  return `${method} with Δt = ${fmt(f.from.dt)} s is unstable at this stiffness (the core flags it), so this case runs with the adaptive Dormand–Prince integrator instead; a softer tendon or a smaller Δt brings back ${method === 'Forward Euler' ? 'forward Euler' : method}.`;
+}
 
 export class CaseRows {
   constructor(app, sidebar, parent) {
@@ -54,9 +64,11 @@ export class CaseRows {
       const controls = [defs[i], ...extras[i]].filter(Boolean).map(control);
       for (const c of controls) if (app.classroom.locks.def(c.def)) c.ctl.setLocked(true);
       const rigid = defs[i] ? null : h('p', { class: 'hs-note', text: 'Rigid tendon: no stiffness to set.' });
+      const fallback = h('p', { class: 'hs-note hs-fallback', attrs: { role: 'status' } });
+      fallback.hidden = true;
       this.box.append(h('div', { class: 'hs-case', dataset: { case: letter }, style: { borderLeftColor: CASE_COLORS[i] } },
-        head, rigid, controls.map((c) => c.ctl.el)));
-      return { controls };
+        head, rigid, controls.map((c) => c.ctl.el), fallback));
+      return { controls, fallback };
     });
     this.addButton.disabled = cases.length >= MAX_CASES || this.fixed();
     app.share.setCaseCount(cases.length);
@@ -78,6 +90,9 @@ export class CaseRows {
         if (def.showsStiffness) ctl.setExtra(`≈ ${fmt(app.runs[i].stiffness)} N/m at F0max (slope of the core's tendon curve)`);
         else if (def.id === 'insertion') ctl.setExtra(`moment arm ${fmt(app.runs[i].derived.initialMomentArm * 100)} cm at the start, up to ${fmt(app.runs[i].derived.peakMomentArm * 100)} cm`);
       }
+      const note = this.rows[i].fallback;
+      note.textContent = fallbackText(app.runs[i]);
+      note.hidden = !note.textContent;
     });
     this.pinButton.disabled = false;
     this.unpinButton.disabled = !app.pinRuns.length;

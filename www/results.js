@@ -38,6 +38,21 @@ const METRICS = [
 
 const DEG = 180 / Math.PI;
 
+const METHOD = {
+  euler: (i) => `forward Euler, Δt = ${fmt(i.dt)} s`,
+  rk4: (i) => `Runge–Kutta 4, Δt = ${fmt(i.dt)} s`,
+  dopri45: (i) => `adaptive, tolerance ${fmt(i.tolerance)}`,
+};
+
+/**
+ * Why and when a run stopped. An unstable run keeps only its trusted rows, so its stop time is the
+ * last of those, not the time the core's warning names (where the instability was seen): say which.
+ */
+function stopText(s) {
+  if (s.stop_reason === 'unstable') return `${s.stop_reason_text}; rows kept up to t = ${fmt(s.stop_time)} s (the warning says when it was detected)`;
+  return `${s.stop_reason_text} at t = ${fmt(s.stop_time)} s`;
+}
+
 /** The figure of `metric` for `run`, or null when it is not meaningful. */
 function figure(run, metric) {
   if (!metric.input && isUnstable(run.summary)) return null;
@@ -67,8 +82,11 @@ export function renderResults(container, runs) {
     })));
   const stop = h('tr', {}, h('th', { attrs: { scope: 'row' }, text: 'Stop reason' }),
     runs.map((r) => h('td', { class: 'hs-stop', dataset: { metric: 'stop_reason', case: r.key, value: r.summary.stop_reason },
-      text: `${r.summary.stop_reason_text} at t = ${fmt(r.summary.stop_time)} s` })));
-  const table = h('table', { class: 'hs-table' }, h('thead', {}, head), h('tbody', {}, rows, stop));
+      text: stopText(r.summary) })));
+  const integrators = h('tr', {}, h('th', { attrs: { scope: 'row' }, text: 'Integrator' }),
+    runs.map((r) => h('td', { class: 'hs-stop', dataset: { metric: 'integrator', case: r.key, value: r.scenario.integrator.method },
+      text: `${METHOD[r.scenario.integrator.method]?.(r.scenario.integrator) ?? r.scenario.integrator.method}${r.fallback ? ' (too stiff for the fixed step)' : ''}` })));
+  const table = h('table', { class: 'hs-table' }, h('thead', {}, head), h('tbody', {}, rows, stop, integrators));
   container.append(h('div', { class: 'hs-table-wrap' }, table));
   const warnings = runs.flatMap((r) => r.summary.warnings.map((w) => `${r.label}: ${w.message}`));
   if (warnings.length) {

@@ -95,7 +95,8 @@ export class Share {
 
   exportScenario(i) {
     const file = `hillsim-case-${CASE_LETTERS[i]}.json`;
-    this.save(scenarioJSON(this.app.state.cases[i]), 'application/json', file, ` (run it with: hillsim run ${file})`);
+    // what ran: a case too stiff for its fixed step ran with the adaptive integrator
+    this.save(scenarioJSON(this.app.runs[i].scenario), 'application/json', file, ` (run it with: hillsim run ${file})`);
   }
 
   destroy() {

@@ -16,6 +16,8 @@ export const DEFAULT_STIFFNESS = [500, 10000];
 export const MAX_CASES = 4;
 export const CASE_LETTERS = ['A', 'B', 'C', 'D'];
 export const HASH_LIMIT = 8192;
+/** The integrator a case (or sweep point) too stiff for its fixed step runs with instead. */
+export const ADAPTIVE = 'dopri45';
 /**
  * A joint preset's cases compare moment arms: each case's insertion distance as a multiple of
  * the preset's (the page's choice), all with the preset's tendon. Added cases C and D take the

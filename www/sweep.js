@@ -59,9 +59,11 @@ function runChunk(core, base, key, points) {
 }
 
 export class Sweep {
-  constructor(core, onProgress) {
+  /** `adaptive(scenario)`: the scenario with the adaptive integrator, for points a fixed step cannot run (or null). */
+  constructor(core, onProgress, adaptive = null) {
     this.core = core;
     this.onProgress = onProgress;
+    this.adaptive = adaptive;
     this.token = 0;
     this.frame = 0;
   }
@@ -69,7 +71,8 @@ export class Sweep {
   /**
    * Sweep the stiffness of `base` (a scenario) through `def`, the case control it is set with
    * (the field swept); calls onProgress(data, done, info) as it goes, where data is
-   * [stiffness, peak muscle power, peak mass power, muscle work] and info { done, total, flagged }.
+   * [stiffness, peak muscle power, peak mass power, muscle work] and info { done, total, flagged,
+   * adaptive (the stiffnesses run with the adaptive integrator), from (the base's integrator) }.
    */
   start(base, def) {
     this.token += 1;
@@ -79,6 +82,9 @@ export class Sweep {
     const n = points.length;
     const data = [Float64Array.from(points, (p) => p.k), new Array(n).fill(null), new Array(n).fill(null), new Array(n).fill(null)];
     const flagged = [];
+    const adaptive = []; // points run again with the adaptive integrator
+    const fixedStep = base.integrator.method !== 'dopri45' && this.adaptive;
+    let adaptiveBase = null;
     let next = 0;
     let msPerPoint = FRAME_BUDGET_MS; // one point in the first frame, then as many as fit
     const step = () => {
@@ -86,16 +92,23 @@ export class Sweep {
       const count = Math.min(n - next, Math.max(1, Math.floor(FRAME_BUDGET_MS / msPerPoint)));
       if (count > 0) {
         const t0 = performance.now();
-        runChunk(this.core, base, key, points.slice(next, next + count)).forEach((r, j) => {
+        runChunk(this.core, base, key, points.slice(next, next + count)).forEach((first, j) => {
+          let r = first;
           const i = next + j;
-          // a run the core flags as a numerical artefact is not plotted as physics
+          // a run the core flags as a numerical artefact is not plotted as physics: it runs again
+          // with the adaptive integrator (and the note says so), or is left out and counted
+          if (r?.unstable && fixedStep) {
+            adaptiveBase ??= this.adaptive(base);
+            r = runChunk(this.core, adaptiveBase, key, [points[i]])[0];
+            if (r && !r.unstable) adaptive.push(data[0][i]);
+          }
           if (r?.unstable) flagged.push(data[0][i]);
           else if (r) r.figures.forEach((v, m) => { data[m + 1][i] = v; });
         });
         msPerPoint = Math.max(0.05, (performance.now() - t0) / count);
         next += count;
       }
-      this.onProgress(data, next >= n, { done: next, total: n, flagged });
+      this.onProgress(data, next >= n, { done: next, total: n, flagged, adaptive, from: base.integrator });
       if (next < n) this.frame = requestAnimationFrame(step);
     };
     cancelAnimationFrame(this.frame);

@@ -16,7 +16,7 @@ import { composeAnswer } from './answer.js';
 import { renderAlgorithm } from './algorithm.js';
 import { download } from './export.js';
 import { Sweep } from './sweep.js';
-import { isHinge } from './state.js';
+import { isHinge, withIntegrator, ADAPTIVE } from './state.js';
 import { forceLength, forceVelocity, fvColumn, fvNote, hasCurves } from './curves.js';
 import { ExperimentsView } from './experiments.js';
 
@@ -118,7 +118,7 @@ export class Views {
       yLabel: 'peak power [W]', y2Label: 'muscle work [J]', xLog: true, height: 260,
       drawHook: (u) => drawStiffnessMarkers(u, app.runs),
     });
-    this.sweep = new Sweep(this.core, (data, done, info) => this.showSweep(data, done, info));
+    this.sweep = new Sweep(this.core, (data, done, info) => this.showSweep(data, done, info), (s) => withIntegrator(app.schema, s, ADAPTIVE));
 
     this.algorithmBox = h('div', { class: 'hs-algorithm' });
     section(main, 'Algorithm', 'hs-algo', 'algorithm').append(
@@ -306,9 +306,11 @@ export class Views {
     const keep = SWEEP_SERIES.map((sr, i) => i).filter((i) => withMass || !SWEEP_SERIES[i].mass);
     chart.update(keep.map((i) => SWEEP_SERIES[i]), [data[0], ...keep.map((i) => data[i + 1])], `sweep|${withMass}`);
     const x = data[0];
+    const method = info.from?.method === 'rk4' ? 'Runge–Kutta 4' : 'forward Euler';
     chart.setNote(done
       ? `${info.total} runs of the core, log-spaced from ${fmt(x[0])} to ${fmt(x[x.length - 1])} N/m, every other setting as case A. Vertical lines: the cases on screen.${
-        info.flagged.length ? ` ${info.flagged.length} runs (the first at K = ${fmt(info.flagged[0])} N/m) were flagged by the core as numerically unstable and are left out: try a smaller Δt or the adaptive integrator.` : ''}`
+        info.adaptive.length ? ` ${info.adaptive.length} runs (from K = ${fmt(info.adaptive[0])} N/m) are too stiff for ${method} with Δt = ${fmt(info.from.dt)} s (the core flags them as unstable), so they ran with the adaptive Dormand–Prince integrator.` : ''}${
+        info.flagged.length ? ` ${info.flagged.length} runs (the first at K = ${fmt(info.flagged[0])} N/m) were flagged by the core as numerically unstable and are left out: try a smaller Δt.` : ''}`
       : `Computing… ${info.done} of ${info.total} runs`);
     chart.card.dataset.done = done ? 'true' : 'false';
     if (done && withMass) {
