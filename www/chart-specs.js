@@ -29,21 +29,21 @@ export const TIME_CHARTS = [
     ],
   },
   {
-    id: 'force', title: 'Muscle and tendon force', yLabel: 'force [N]',
+    id: 'force', what: 'Force', title: 'Muscle and tendon force', yLabel: 'force [N]',
     quantities: [
       { id: 'muscle_force', label: 'muscle F_M', dash: DASH.solid, get: col('muscle_force') },
       { id: 'tendon_force', label: 'tendon F_T', dash: DASH.dash, get: col('tendon_force') },
     ],
   },
   {
-    id: 'joint_angle', joint: true, title: 'Joint angle and angular velocity', yLabel: 'angle θ [°]', y2Label: 'angular velocity ω [rad/s]',
+    id: 'joint_angle', what: 'The joint', joint: true, title: 'Joint angle and angular velocity', yLabel: 'angle θ [°]', y2Label: 'angular velocity ω [rad/s]',
     quantities: [
       { id: 'joint_angle', label: 'angle θ [°]', dash: DASH.solid, get: (run) => jointCol('joint_angle')(run)?.map((v) => v * DEG) ?? null },
       { id: 'joint_angular_velocity', label: 'angular velocity ω [rad/s]', dash: DASH.dash, scale: 'y2', get: jointCol('joint_angular_velocity') },
     ],
   },
   {
-    id: 'torque', joint: true, title: 'Muscle and gravity torque about the joint', yLabel: 'torque [N·m]',
+    id: 'torque', what: 'Torque about the joint', joint: true, title: 'Muscle and gravity torque about the joint', yLabel: 'torque [N·m]',
     quantities: [
       { id: 'muscle_torque', label: 'muscle r·F_T', dash: DASH.solid, get: jointCol('muscle_torque') },
       { id: 'gravity_torque', label: 'gravity τ_g', dash: DASH.dash, get: jointCol('gravity_torque') },
@@ -54,7 +54,7 @@ export const TIME_CHARTS = [
     quantities: [{ id: 'moment_arm', label: 'r = −dl_MT/dθ', dash: DASH.solid, get: jointCol('moment_arm') }],
   },
   {
-    id: 'length', title: 'Muscle length and tendon stretch', yLabel: 'length [m]',
+    id: 'length', what: 'Length', title: 'Muscle length and tendon stretch', yLabel: 'length [m]',
     quantities: [
       { id: 'muscle_length', label: 'muscle L_M', dash: DASH.solid, get: col('muscle_length') },
       {
@@ -68,7 +68,7 @@ export const TIME_CHARTS = [
     quantities: [{ id: 'norm_muscle_velocity', label: 'v_M / Lo', dash: DASH.solid, get: col('norm_muscle_velocity') }],
   },
   {
-    id: 'power', title: 'Normalized power: muscle, tendon, load', yLabel: 'power [F0max·Lo/s]',
+    id: 'power', what: 'Normalized power', title: 'Normalized power: muscle, tendon, load', yLabel: 'power [F0max·Lo/s]',
     quantities: [
       { id: 'norm_muscle_power', label: 'muscle', dash: DASH.solid, get: col('norm_muscle_power') },
       { id: 'norm_tendon_power', label: 'tendon (recoil +)', dash: DASH.dash, get: perUnitPower('tendon_power') },
@@ -77,7 +77,7 @@ export const TIME_CHARTS = [
     ],
   },
   {
-    id: 'energy', title: 'Work and energy', yLabel: 'energy [J]',
+    id: 'energy', what: 'Work and energy', title: 'Work and energy', yLabel: 'energy [J]',
     quantities: [
       { id: 'muscle_work', label: 'muscle work', dash: DASH.solid, get: col('muscle_work') },
       { id: 'ce_work', label: 'CE work', dash: DASH.dashdot, get: col('ce_work') },

@@ -4,7 +4,8 @@
 
 import { h, clear } from './dom.js';
 import { encodeHash, CASE_LETTERS } from './state.js';
-import { toCSV, scenarioJSON, resultsJSON, download, textBlob } from './export.js';
+import { toCSV, scenarioJSON, resultsJSON, download, textBlob, zipBlob } from './export.js';
+import { alignRuns } from './charts.js';
 
 const HASH_DELAY_MS = 150;
 
@@ -29,6 +30,7 @@ export class Share {
     const button = (text, click) => h('button', { type: 'button', class: 'hs-btn', text, on: { click } });
     parent.append(
       h('div', { class: 'hs-btn-row' },
+        button('Download all figures', () => this.exportFigures()),
         button('Copy link', () => this.copyLink()),
         button('CSV (all cases)', () => this.exportCSV()),
         button('Results JSON', () => this.exportResults())),
@@ -86,7 +88,22 @@ export class Share {
   }
 
   exportCSV() {
-    this.save(toCSV(this.app.runs), 'text/csv', 'hillsim-cases.csv');
+    this.save(toCSV(this.app.runs, alignRuns), 'text/csv', 'hillsim-cases.csv');
+  }
+
+  /** Every chart on screen as a print-resolution PNG, with the cases' CSV, in one ZIP. */
+  async exportFigures() {
+    const charts = this.app.views.figureCharts().filter((c) => c.u && c.card.isConnected && !c.card.hidden
+      && !c.card.classList.contains('hs-card-empty') && !c.card.closest('[hidden], .hs-empty-panel'));
+    this.status.textContent = `Drawing ${charts.length} figures…`;
+    const files = [];
+    for (const c of charts) {
+      const blob = await c.toPNG();
+      files.push({ name: `hillsim-${c.spec.id}.png`, bytes: new Uint8Array(await blob.arrayBuffer()) });
+    }
+    files.push({ name: 'hillsim-cases.csv', bytes: new TextEncoder().encode(toCSV(this.app.runs, alignRuns)) });
+    download(zipBlob(files), 'hillsim-figures.zip');
+    this.status.textContent = `Saved hillsim-figures.zip (${charts.length} figures at print resolution and the cases' CSV).`;
   }
 
   exportResults() {

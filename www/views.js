@@ -4,7 +4,8 @@
 
 import { h, section, uniqueId } from './dom.js';
 import { fmt } from './format.js';
-import { Chart, alignRuns, DASH, fade, INK } from './charts.js';
+import { Chart, alignRuns, DASH, fade, INK, CASE_MARKERS, CASE_COLORS } from './charts.js';
+import { nameRuns } from './case-names.js';
 import { TIME_CHARTS, ASSIGNMENT_CHARTS } from './chart-specs.js';
 import { MassView } from './mass-view.js';
 import { HingeView } from './hinge-view.js';
@@ -16,7 +17,7 @@ import { composeAnswer } from './answer.js';
 import { renderAlgorithm } from './algorithm.js';
 import { download } from './export.js';
 import { Sweep } from './sweep.js';
-import { isHinge, withIntegrator, ADAPTIVE } from './state.js';
+import { isHinge, withIntegrator, ADAPTIVE, CASE_LETTERS } from './state.js';
 import { forceLength, forceVelocity, fvColumn, fvNote, hasCurves } from './curves.js';
 import { ExperimentsView } from './experiments.js';
 
@@ -28,8 +29,8 @@ const QUESTION = {
 
 const SWEEP_SERIES = [
   { label: 'peak muscle power [W]', stroke: INK, dash: DASH.solid },
-  { label: 'peak mass power [W]', stroke: '#E69F00', dash: DASH.dash, mass: true },
-  { label: 'muscle work [J]', stroke: '#56B4E9', dash: DASH.dot, scale: 'y2' },
+  { label: 'peak mass power [W]', stroke: CASE_COLORS[1], dash: DASH.dash, mass: true, caseMarker: 'disc', caseIndex: 1 },
+  { label: 'muscle work [J]', stroke: CASE_COLORS[0], dash: DASH.dot, scale: 'y2', caseMarker: 'ring', caseIndex: 2 },
 ];
 
 /** The sweep's figures the explanation quotes: its best, softest and stiffest points (peak mass power, amplification). */
@@ -187,6 +188,11 @@ export class Views {
     return [...this.timeCharts, ...this.curveCharts, this.sweepChart].filter(Boolean);
   }
 
+  /** Every chart a "Download all figures" saves: the charts above and the experiment's. */
+  figureCharts() {
+    return [...this.charts(), ...(this.experiments?.charts ?? [])];
+  }
+
   setSpeed(speed) {
     this.playback.setSpeed(speed);
   }
@@ -236,19 +242,25 @@ export class Views {
 
   updateTimeCharts(all) {
     const align = alignRuns(all);
+    nameRuns(all);
     for (const chart of this.timeCharts) {
       const series = [];
       const data = [align.x];
+      const one = chart.quantities.length === 1;
       all.forEach((run, ri) => {
+        const caseIndex = CASE_LETTERS.indexOf(run.letter);
         for (const q of chart.quantities) {
           const values = q.get(run);
           if (!values) continue;
           series.push({
-            label: `${run.label} · ${q.label}`,
-            stroke: run.ghost ? fade(run.color, 0.4) : run.color,
+            label: one ? run.caseLabel : `${run.caseLabel} · ${q.label}`,
+            stroke: run.ghost ? fade(run.color, 0.45) : run.color,
             width: run.ghost ? 1.25 : 2,
             dash: q.dash,
             scale: q.scale,
+            quantity: q.id,
+            caseIndex,
+            caseMarker: CASE_MARKERS[caseIndex],
           });
           data.push(align.column(ri, values));
         }

@@ -534,8 +534,9 @@ async function main() {
 
   await check('exports: CSV equals `hillsim run --format csv` of the exported scenario JSON; PNG and results JSON', async () => {
     const csvFile = await download(page, () => page.click('text=CSV (all cases)'));
-    const csv = parseCSV(fs.readFileSync(csvFile, 'utf8'));
-    assert(csv.header[0] === 'case' && csv.second.startsWith('#'), `header ${csv.header.slice(0, 3)} / ${csv.second.slice(0, 20)}`);
+    const csv = parseCSV(fs.readFileSync(csvFile, 'utf8').replace(/\r\n/g, '\n'));
+    assert(csv.header[0] === 'time', `header ${csv.header.slice(0, 3)}`);
+    const data = [csv.second, ...csv.rows.map((r) => r.join(','))].map((l) => l.split(','));
     for (const letter of ['A', 'B']) {
       const scenarioFile = await download(page, () => page.click(`text=Scenario ${letter} JSON`));
       const scenario = JSON.parse(fs.readFileSync(scenarioFile, 'utf8'));
@@ -544,14 +545,16 @@ async function main() {
       const refLines = cli(['run', scenarioFile, '--format', 'csv']).trim().split('\n');
       const refHeader = refLines[0].split(',');
       const ref = { rows: refLines.slice(1).map((l) => l.split(',')) };
-      assert(JSON.stringify(csv.header.slice(1)) === JSON.stringify(refHeader), `CSV header ≠ CLI header:\n${csv.header.slice(1)}\n${refHeader}`);
-      const rows = csv.rows.filter((r) => r[0] === letter);
+      // wide: the case's columns are its letter and the CLI's names
+      const cols = refHeader.map((n) => (n === 'time' ? 0 : csv.header.indexOf(`${letter}_${n}`)));
+      assert(cols.every((c) => c >= 0), `CSV lacks ${letter}'s columns: ${refHeader.filter((n, j) => cols[j] < 0)}`);
+      const rows = data.filter((r) => r[cols[1]] !== '');
       assert(rows.length === ref.rows.length, `${letter}: ${rows.length} rows, CLI ${ref.rows.length}`);
       let worst = 0;
-      rows.forEach((r, i) => r.slice(1).forEach((v, j) => { worst = Math.max(worst, rel(Number(v), Number(ref.rows[i][j])) || 0); }));
+      rows.forEach((r, i) => cols.forEach((c, j) => { worst = Math.max(worst, rel(Number(r[c]), Number(ref.rows[i][j])) || 0); }));
       assert(worst < 1e-9, `${letter}: largest relative difference ${worst}`);
     }
-    const png = fs.readFileSync(await download(page, () => page.click('[data-chart=force] .hs-btn')));
+    const png = fs.readFileSync(await download(page, () => page.click('[data-chart=force] .hs-card-head .hs-btn')));
     assert(png.subarray(1, 4).toString() === 'PNG' && png.length > 2000, 'PNG export is not a PNG');
     const results = JSON.parse(fs.readFileSync(await download(page, () => page.click('text=Results JSON')), 'utf8'));
     assert(results.cases.length === 2 && results.cases[0].summary.peak_muscle_power > 0, 'results JSON');
@@ -842,9 +845,11 @@ async function main() {
       const label = await rows.nth(i).locator('.u-label').textContent();
       patterns[label] = await dashPattern(p, await rows.nth(i).locator('.u-marker').screenshot());
     }
-    assert(patterns['A · tendon elastic'] && patterns['A · mass potential'], `legend: ${Object.keys(patterns)}`);
+    // labels name the case by what differs: "A: ε0 = 0.049 · tendon elastic"
+    const of = (c, q) => Object.keys(patterns).find((l) => l.startsWith(`${c}:`) && l.endsWith(`· ${q}`));
+    assert(of('A', 'tendon elastic') && of('A', 'mass potential'), `legend: ${Object.keys(patterns)}`);
     for (const c of ['A', 'B']) {
-      const mine = Object.entries(patterns).filter(([l]) => l.startsWith(`${c} ·`));
+      const mine = Object.entries(patterns).filter(([l]) => l.startsWith(`${c}:`));
       for (let i = 0; i < mine.length; i += 1) {
         for (let j = i + 1; j < mine.length; j += 1) {
           assert(!samePattern(mine[i][1], mine[j][1]), `"${mine[i][0]}" and "${mine[j][0]}" have the same swatch (${mine[i][1]})`);
