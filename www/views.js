@@ -139,9 +139,9 @@ export class Views {
     this.startButtons = steps.map((st) => h('button', {
       type: 'button', class: 'hs-btn hs-start-step', dataset: { preset: st.preset },
       on: { click: () => app.loadPreset(st.preset) },
-    }, h('strong', { text: st.title }), ` ${st.text}`));
-    const question = h('a', { href: '#', class: 'hs-start-q', text: 'The question: how does series elasticity help power?',
-      on: { click: (e) => { e.preventDefault(); this.revealAnswer(); } } });
+    }, h('strong', { text: st.title }), h('span', { class: 'hs-start-more', text: ` ${st.text}` })));
+    const question = h('a', { href: '#', class: 'hs-start-q', on: { click: (e) => { e.preventDefault(); this.revealAnswer(); } } },
+      'The question', h('span', { class: 'hs-start-more', text: ': how does series elasticity help power?' }));
     body.append(h('ol', { class: 'hs-start-list' }, this.startButtons.map((b) => h('li', {}, b)), h('li', {}, question)));
   }
 
