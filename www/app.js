@@ -229,6 +229,7 @@ export class App {
       if (c.control) { c.control.setError(null); this.errorControls.delete(c.control); }
     }
     this.bannerTarget.setError(null);
+    this.forgetStalePins(runs[0].scenario);
     this.runs = runs;
     this.state.cases = runs.map((r) => r.requested ?? r.scenario);
     // any edit makes the state the user's own: a preset's change names its preset again in after()
@@ -254,6 +255,15 @@ export class App {
     this.state.pins = this.runs.map((r) => clone(r.scenario)); // what ran (the adaptive fallback's too)
     this.pinRuns = this.runs.map((r, i) => this.runOf(r.result, i, true));
     this.render({ sweep: false });
+  }
+
+  /** Pins of another model or system than the cases' would be compared as if alike: clear them, and say so. */
+  forgetStalePins(s0) {
+    const p = this.state.pins[0];
+    if (!p || (p.model.type === s0.model.type && p.system.type === s0.system.type)) return;
+    this.state.pins = [];
+    this.pinRuns = [];
+    this.sidebar.cases.setPinNote('The pinned runs were cleared: they were of another model or system.');
   }
 
   unpin() {

@@ -5,7 +5,7 @@
 import { h, clear } from './dom.js';
 import { fmt } from './format.js';
 import { clone } from './scenario.js';
-import { MAX_CASES, CASE_LETTERS, ARM_FACTORS, withStiffness, withInsertion, isHinge } from './state.js';
+import { MAX_CASES, CASE_LETTERS, ARM_FACTORS, withStiffness, withInsertion, isHinge, STRAIN_FIELD, EXTRA_STRAIN, PHYSIOLOGICAL_STRAIN } from './state.js';
 import { createSlider } from './controls.js';
 import { CASE_COLORS } from './charts.js';
 
@@ -21,6 +21,14 @@ export function fallbackText(run) {
   return `${method} with Δt = ${fmt(f.from.dt)} s is unstable at this stiffness (the core flags it), so this case runs with the adaptive Dormand–Prince integrator instead; a softer tendon or a smaller Δt brings back ${method === 'Forward Euler' ? 'forward Euler' : method}.`;
 }
 
+/** A Millard tendon's strain in words: its stiffness, and where it lies against a physiological tendon. */
+function strainText(e, k) {
+  const [lo, hi] = PHYSIOLOGICAL_STRAIN;
+  const where = e < lo ? `stiffer than a physiological tendon (ε0 ≈ ${lo}–${hi})`
+    : e > hi ? `more compliant than a physiological tendon (ε0 ≈ ${lo}–${hi})` : `within the physiological ${lo}–${hi}`;
+  return `The tendon stretches ${fmt(100 * e, 3)} % at F0max (≈ ${fmt(k)} N/m there); ${where}.`;
+}
+
 export class CaseRows {
   constructor(app, sidebar, parent) {
     this.app = app;
@@ -29,9 +37,14 @@ export class CaseRows {
     this.rows = [];
     this.layout = '';
     this.addButton = h('button', { type: 'button', class: 'hs-btn', text: 'Add case', on: { click: () => this.addCase() } });
-    this.pinButton = h('button', { type: 'button', class: 'hs-btn', text: 'Pin', attrs: { title: 'Keep the current runs as faint ghost traces' }, on: { click: () => app.pin() } });
+    this.pinButton = h('button', { type: 'button', class: 'hs-btn', text: 'Pin', attrs: { title: 'Keep the current runs as faint traces, labelled with their settings' }, on: { click: () => app.pin() } });
     this.unpinButton = h('button', { type: 'button', class: 'hs-btn', text: 'Clear pins', on: { click: () => app.unpin() } });
-    parent.append(this.box, h('div', { class: 'hs-btn-row' }, this.addButton, this.pinButton, this.unpinButton));
+    this.strainNote = h('p', { class: 'hs-note', text: `ε0 is the tendon's strain at F0max, its stiffness as Millard's model (and OpenSim) gives it: physiological tendons stretch about ${PHYSIOLOGICAL_STRAIN[0] * 100}–${PHYSIOLOGICAL_STRAIN[1] * 100} %. Case A starts at OpenSim's default, ε0 = 0.049, the tendon hillsim's Millard model is checked against OpenSim 4.6 with (it matches to 2·10⁻⁸ N).` });
+    this.strainNote.hidden = true;
+    parent.append(this.strainNote);
+    this.pinNote = h('p', { class: 'hs-note', attrs: { role: 'status' } });
+    this.pinNote.hidden = true;
+    parent.append(this.box, h('div', { class: 'hs-btn-row' }, this.addButton, this.pinButton, this.unpinButton), this.pinNote);
   }
 
   /** Rebuild the rows when the cases, their controls or a tendon's rigidity change. */
@@ -74,6 +87,11 @@ export class CaseRows {
     app.share.setCaseCount(cases.length);
   }
 
+  setPinNote(text) {
+    this.pinNote.textContent = text || '';
+    this.pinNote.hidden = !text;
+  }
+
   /** The cases are fixed: the instructor locked them, or the stiffness a new case would change. */
   fixed() {
     const { locks } = this.app.classroom;
@@ -87,14 +105,16 @@ export class CaseRows {
       for (const { ctl, def } of this.rows[i].controls) {
         if (app.errorControls.has(ctl)) continue;
         ctl.set(def.get(s), { keepNumber });
-        if (def.showsStiffness) ctl.setExtra(`≈ ${fmt(app.runs[i].stiffness)} N/m at F0max (slope of the core's tendon curve)`);
+        if (def.showsStiffness) ctl.setExtra(strainText(def.get(s), app.runs[i].stiffness));
         else if (def.id === 'insertion') ctl.setExtra(`moment arm ${fmt(app.runs[i].derived.initialMomentArm * 100)} cm at the start, up to ${fmt(app.runs[i].derived.peakMomentArm * 100)} cm`);
       }
       const note = this.rows[i].fallback;
       note.textContent = fallbackText(app.runs[i]);
       note.hidden = !note.textContent;
     });
+    this.strainNote.hidden = !app.schema.has(app.state.cases[0], STRAIN_FIELD) || Boolean(app.state.cases[0].model.rigid_tendon);
     this.pinButton.disabled = false;
+    if (app.pinRuns.length) this.setPinNote(null);
     this.unpinButton.disabled = !app.pinRuns.length;
   }
 
@@ -108,9 +128,12 @@ export class CaseRows {
         const s = clone(cases[cases.length - 1]);
         s.name = s.name.replace(/case [A-D]$/, `case ${CASE_LETTERS[cases.length]}`);
         // a joint's added case takes another moment arm, any other load another stiffness
-        const next = isHinge(s)
-          ? withInsertion(app.core, s, cases[0].system.insertion[0] * ARM_FACTORS[cases.length])
-          : withStiffness(app.core, app.schema, s, EXTRA_STIFFNESS[cases.length - 2] ?? EXTRA_STIFFNESS[0]);
+        let next;
+        if (isHinge(s)) next = withInsertion(app.core, s, cases[0].system.insertion[0] * ARM_FACTORS[cases.length]);
+        else if (app.schema.has(s, STRAIN_FIELD)) {
+          s.model.tendon_strain_at_one_norm_force = EXTRA_STRAIN[cases.length - 2] ?? EXTRA_STRAIN[0];
+          next = app.core.validateScenario(s);
+        } else next = withStiffness(app.core, app.schema, s, EXTRA_STIFFNESS[cases.length - 2] ?? EXTRA_STIFFNESS[0]);
         return [...cases, next];
       },
     });

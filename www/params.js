@@ -58,7 +58,7 @@ const SHARED = [
  */
 const PER_CASE = [
   { id: 'k_se', label: 'Tendon stiffness', sym: 'K_SE', unit: 'N/m', min: 100, max: 100000, log: true, fields: ['model.k_se'] },
-  { id: 'strain', label: 'Tendon strain at F0', sym: 'ε0', unit: '', min: 0.003, max: 1, log: true, showsStiffness: true,
+  { id: 'strain', label: 'Tendon strain at F0max', sym: 'ε0', unit: '', min: 0.01, max: 0.2, log: true, showsStiffness: true,
     fields: ['model.tendon_strain_at_one_norm_force'] },
 ];
 

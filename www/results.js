@@ -68,7 +68,7 @@ export function renderResults(container, runs) {
   const shownMetric = (m) => (!m.mass || anyMass) && (!m.joint || anyJoint) && (!m.release || anyRelease);
   const head = h('tr', {}, h('th', { attrs: { scope: 'col' }, text: 'Quantity' }),
     runs.map((r) => h('th', { attrs: { scope: 'col' }, class: r.ghost ? 'hs-ghost' : '' },
-      h('span', { class: 'hs-swatch', style: { background: r.color, opacity: r.ghost ? '0.45' : '1' } }), r.label)));
+      h('span', { class: 'hs-swatch', style: { background: r.color, opacity: r.ghost ? '0.45' : '1' } }), r.caseLabel ?? r.label)));
   const rows = METRICS.filter(shownMetric).map((m) => h('tr', {},
     h('th', { attrs: { scope: 'row' } }, m.label, m.unit ? h('span', { class: 'hs-unit', text: ` [${m.unit}]` }) : null),
     runs.map((r) => {

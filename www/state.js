@@ -13,6 +13,16 @@ import { SPEEDS, DEFAULT_SPEED } from './playback.js';
 export const DEFAULT_PRESET = 'assignment-part1'; // the assignment's order: Part 1 first
 /** Stiffness of the compared cases when a preset is chosen [N/m] (the assignment's two). */
 export const DEFAULT_STIFFNESS = [500, 10000];
+/**
+ * A tendon given by its strain at F0max (Millard's ε0) is compared at the preset's own strain
+ * (OpenSim's default, 0.049, the one hillsim is checked against OpenSim 4.6 with) and at a
+ * compliant one near the top of the physiological range (about 0.02–0.10).
+ */
+export const STRAIN_FIELD = 'model.tendon_strain_at_one_norm_force';
+export const COMPLIANT_STRAIN = 0.1;
+/** Strains of added cases C and D. */
+export const EXTRA_STRAIN = [0.033, 0.07];
+export const PHYSIOLOGICAL_STRAIN = [0.02, 0.1];
 export const MAX_CASES = 4;
 export const CASE_LETTERS = ['A', 'B', 'C', 'D'];
 export const HASH_LIMIT = 8192;
@@ -59,6 +69,15 @@ export function withStiffness(core, schema, s, k) {
 export function presetCases(core, schema, preset, stiffness = DEFAULT_STIFFNESS) {
   const base = core.presetScenario(preset);
   if (isHinge(base)) return armCases(core, base, `${preset} case`);
+  if (schema.has(base, STRAIN_FIELD)) {
+    // a tendon given by its strain: the preset's own (OpenSim's default) and a compliant one
+    return [base.model.tendon_strain_at_one_norm_force, COMPLIANT_STRAIN].map((e, i) => {
+      const s = core.presetScenario(preset);
+      s.name = `${preset} case ${CASE_LETTERS[i]}`;
+      s.model.tendon_strain_at_one_norm_force = e;
+      return core.validateScenario(s);
+    });
+  }
   return stiffness.map((k, i) => {
     const s = core.presetScenario(preset);
     s.name = `${preset} case ${CASE_LETTERS[i]}`;

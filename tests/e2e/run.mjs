@@ -622,15 +622,19 @@ async function main() {
     }
   });
 
-  await check('Millard preset: results equal the CLI (strain for 500 and 10000 N/m), stiffness shown in N/m', async () => {
+  await check('Millard preset (classroom): cases at OpenSim\'s default ε0 = 0.049 and a compliant 0.1, results equal the CLI, stiffness shown in N/m', async () => {
     const n = await updateCount(page);
     await page.selectOption('.hs-scenario select >> nth=0', 'millard-suspended');
     await waitUpdate(page, n);
     const r = await readResults(page);
-    expectMatches(r, 'A', cliRun('millard-suspended', ['tendon_strain=0.55']).summary);
-    expectMatches(r, 'B', cliRun('millard-suspended', ['tendon_strain=0.0275']).summary);
+    expectMatches(r, 'A', cliRun('millard-suspended', ['tendon_strain=0.049']).summary);
+    expectMatches(r, 'B', cliRun('millard-suspended', ['tendon_strain=0.1']).summary);
     const extra = await page.textContent('.hs-case[data-case=A] .hs-extra');
-    assert(/≈ 500 N\/m/.test(extra), `stiffness text: ${extra}`);
+    const k = cliRun('millard-suspended', ['tendon_strain=0.049']);
+    assert(/stretches 4\.9 % at F0max \(≈ [\d.]+ N\/m there\); within the physiological/.test(extra), `stiffness text: ${extra}`);
+    assert(await page.$eval('.hs-case[data-case=A] input.hs-number', (e) => e.value) === '0.049', 'case A is not at ε0 = 0.049');
+    assert(/OpenSim's default, ε0 = 0.049.*OpenSim 4\.6/.test(await page.textContent('[data-panel=compare]')), 'no note on OpenSim\'s default');
+    assert(k.summary.time_to_90_percent_force > 0, 'CLI');
     assert(await page.isVisible('[data-param=tau_act]') && !(await page.isVisible('[data-param=tau]')), 'Millard controls not shown');
   });
 
@@ -644,12 +648,16 @@ async function main() {
     const shown = await page.$eval(integrator, (el) => { const e = el.closest('.hs-control').querySelector('.hs-error'); return e.hidden ? '' : e.textContent; });
     assert(shown === '', `integrator error: ${shown}`);
     const r = await readResults(page);
-    expectMatches(r, 'A', cliRun('millard-suspended', ['tendon_strain=0.55', 'method=rk4']).summary);
+    // OpenSim's stiffer default tendon is too stiff for RK4 at 1 ms: case A runs adaptively, and says so
+    assert(cliRun('millard-suspended', ['tendon_strain=0.049', 'method=rk4']).summary.stop_reason === 'unstable', 'RK4 at ε0 0.049 is stable');
+    assert(r['A:integrator'].value === 'dopri45' && await page.isVisible('.hs-case[data-case=A] .hs-fallback'), `A: ${r['A:integrator'].value}`);
+    expectMatches(r, 'A', cliRun('millard-suspended', ['tendon_strain=0.049']).summary);
+    expectMatches(r, 'B', cliRun('millard-suspended', ['tendon_strain=0.1', 'method=rk4']).summary);
     // and back to the adaptive method
     const m = await updateCount(page);
     await page.selectOption(integrator, 'dopri45');
     await waitUpdate(page, m);
-    expectMatches(await readResults(page), 'A', cliRun('millard-suspended', ['tendon_strain=0.55']).summary);
+    expectMatches(await readResults(page), 'A', cliRun('millard-suspended', ['tendon_strain=0.049']).summary);
   });
 
   await check('updates are measured (performance.measure hillsim:update) and fit a frame', async () => {
