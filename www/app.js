@@ -80,8 +80,17 @@ export class App {
       h('p', { class: 'hs-version', text: `core version ${this.core.version()}` }),
       h('p', { class: 'hs-lede', text: 'How does a springy tendon change the power a muscle can deliver? Every number here is computed in your browser by the hillsim core (Rust, as WebAssembly).' }));
     const side = h('aside', { class: 'hs-side', attrs: { 'aria-label': 'Controls' } });
-    const main = h('div', { class: 'hs-main' });
-    root.append(...[header, this.banner, h('div', { class: 'hs-layout' }, side, main)].filter(Boolean));
+    // the page's own main landmark (and title) when it is the page, not a part of a host's
+    const own = root.parentElement === document.body;
+    const main = h('div', { class: 'hs-main', attrs: { role: own ? 'main' : 'region', 'aria-label': own ? null : 'hillsim: simulation' } });
+    const heading = this.compact && own ? h('h1', { class: 'hs-sr', text: 'hillsim: Hill-type muscle simulator' }) : null;
+    // skip links: past the controls to the playback and the charts
+    const skip = (text, target) => h('a', { href: '#', class: 'hs-skip', text, on: { click: (e) => { e.preventDefault(); target()?.focus(); } } });
+    const skips = h('nav', { class: 'hs-skips', attrs: { 'aria-label': 'Skip links' } },
+      skip('Skip to playback', () => this.views.playback.button),
+      skip('Skip to the charts', () => this.views.chartsHeading()));
+    if (heading) main.append(heading);
+    root.append(...[skips, header, this.banner, h('div', { class: 'hs-layout' }, side, main)].filter(Boolean));
     this.sidebar = new Sidebar(this, side);
     this.views = new Views(this, main);
   }

@@ -139,7 +139,7 @@ export class Chart {
     this.axesText = axes;
     const summaryId = uniqueId('hs-chart-summary');
     this.summary = h('p', { class: 'hs-sr', id: summaryId });
-    this.tableBody = h('div', { class: 'hs-table-wrap' });
+    this.tableBody = h('div', { class: 'hs-table-wrap', attrs: { tabindex: '0', role: 'region', 'aria-label': `${spec.title}: data table` } });
     this.tableBox = h('details', { class: 'hs-data' }, h('summary', { text: 'Data table' }), this.tableBody);
     this.tableBox.addEventListener('toggle', () => { if (this.tableBox.open && this.tableRows) this.fillTable(this.tableRows); });
     this.card = h('figure', { class: 'hs-card', dataset: { chart: spec.id, axes }, attrs: { 'aria-label': `${spec.title}: ${axes}`, 'aria-describedby': summaryId } },
@@ -273,9 +273,9 @@ export class Chart {
       row.setAttribute('role', 'button');
       const sync = () => {
         const show = this.u.series[si].show;
+        // the name stays the row's visible text (label and value); pressed = the line is shown
         row.setAttribute('aria-pressed', String(show));
-        row.setAttribute('aria-label', `${label}: ${show ? 'shown' : 'hidden'}; click to ${show ? 'hide' : 'show'} this line`);
-        row.title = `Click to ${show ? 'hide' : 'show'} this line`;
+        row.title = `${label}: click to ${show ? 'hide' : 'show'} this line`;
       };
       sync();
       row.addEventListener('keydown', (e) => {

@@ -6,7 +6,9 @@ import { inputText, parseNumberText, looksUnfinished } from './format.js';
 import { fieldName, uiValueText } from './messages.js';
 import { LOCKED_NOTE } from './classroom.js';
 
-const STEPS = 1000; // log sliders: integer positions 0..STEPS
+const STEPS = 1000; // linear sliders: positions 0..STEPS
+// log sliders: one step (an arrow key) changes the value by about 1.5 %
+const LOG_STEP = Math.log(1.015);
 const TYPING_PAUSE_MS = 400; // typed text is run after this pause, so "1e400" is not run as 1, 1e4, …
 
 /**
@@ -21,8 +23,9 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
   const uiMin = def.min;
   const uiMax = def.max;
   const range = h('input', { type: 'range', id, class: 'hs-range' });
+  const steps = def.log ? Math.max(1, Math.round(Math.log(uiMax / uiMin) / LOG_STEP)) : STEPS;
   if (def.log) {
-    range.min = '0'; range.max = String(STEPS); range.step = '1';
+    range.min = '0'; range.max = String(steps); range.step = '1';
   } else {
     range.min = String(uiMin); range.max = String(uiMax); range.step = String((uiMax - uiMin) / STEPS);
   }
@@ -51,10 +54,10 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
     extra, lockNote, hint, error);
 
   const toPos = (ui) => (def.log
-    ? Math.round((Math.log(ui / uiMin) / Math.log(uiMax / uiMin)) * STEPS)
+    ? Math.round((Math.log(ui / uiMin) / Math.log(uiMax / uiMin)) * steps)
     : ui);
   // 4 significant digits: values read well and can be retyped on the CLI with --set
-  const fromPos = (pos) => Number((def.log ? uiMin * (uiMax / uiMin) ** (pos / STEPS) : pos).toPrecision(4));
+  const fromPos = (pos) => Number((def.log ? uiMin * (uiMax / uiMin) ** (pos / steps) : pos).toPrecision(4));
   const withUnit = (ui) => uiValueText(def, ui);
 
   let lastValid = NaN; // the value in use, UI units
@@ -63,7 +66,7 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
 
   function show(ui, { skipNumber = false } = {}) {
     const clamped = Math.min(uiMax, Math.max(uiMin, ui));
-    range.value = String(def.log ? Math.max(0, Math.min(STEPS, toPos(clamped))) : clamped);
+    range.value = String(def.log ? Math.max(0, Math.min(steps, toPos(clamped))) : clamped);
     range.setAttribute('aria-valuetext', withUnit(ui));
     if (!skipNumber) {
       number.value = inputText(ui);

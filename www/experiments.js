@@ -112,7 +112,7 @@ export class ExperimentsView {
     this.definition = h('p', { class: 'hs-note' });
     this.answer = h('div', { class: 'hs-answer' });
     this.grid = h('div', { class: 'hs-grid' });
-    this.table = h('div', { class: 'hs-table-wrap' });
+    this.table = h('div', { class: 'hs-table-wrap', attrs: { tabindex: '0', role: 'region', 'aria-label': 'Experiment table' } });
     this.results = h('div', {}, this.answer, this.grid,
       h('details', { class: 'hs-exp-more' }, h('summary', { text: 'How the core measures it' }), this.definition), this.table);
     body.append(

@@ -32,9 +32,13 @@ function rangeText(def, field) {
  * range is told in the control's units; every other error is the core's message.
  */
 export function messageForControl(def, error, field) {
-  if (!def.converts || !field?.range || error.field !== field.path) return error.message;
+  if (!field || error.field !== field.path) return error.message;
+  // the core names the field by its path ("system.mass = -5 kg …"): the page by its label
+  const named = typeof error.message === 'string' && error.message.startsWith(`${error.field} `)
+    ? `${fieldName(def)}${error.message.slice(error.field.length)}` : error.message;
+  if (!def.converts || !field.range) return named;
   const value = Number(error.value);
-  if (inRange(field.range, value)) return error.message; // refused for another reason than its range
+  if (inRange(field.range, value)) return named; // refused for another reason than its range
   return `${fieldName(def)} = ${uiValueText(def, def.toUi(value))} is not allowed: must be in ${rangeText(def, field)}`;
 }
 

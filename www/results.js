@@ -87,7 +87,7 @@ export function renderResults(container, runs) {
     runs.map((r) => h('td', { class: 'hs-stop', dataset: { metric: 'integrator', case: r.key, value: r.scenario.integrator.method },
       text: `${METHOD[r.scenario.integrator.method]?.(r.scenario.integrator) ?? r.scenario.integrator.method}${r.fallback ? ' (too stiff for the fixed step)' : ''}` })));
   const table = h('table', { class: 'hs-table' }, h('thead', {}, head), h('tbody', {}, rows, stop, integrators));
-  container.append(h('div', { class: 'hs-table-wrap' }, table));
+  container.append(h('div', { class: 'hs-table-wrap', attrs: { tabindex: '0', role: 'region', 'aria-label': 'Results table' } }, table));
   const warnings = runs.flatMap((r) => r.summary.warnings.map((w) => `${r.label}: ${w.message}`));
   if (warnings.length) {
     container.append(h('ul', { class: 'hs-warnings', attrs: { 'aria-label': 'Warnings' } }, warnings.map((w) => h('li', { text: w }))));

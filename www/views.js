@@ -127,6 +127,13 @@ export class Views {
       this.algorithmBox);
   }
 
+  /** The time charts' heading, focusable (the skip link's target). */
+  chartsHeading() {
+    const el = this.app.root.querySelector('[data-panel=charts] .hs-h2');
+    if (el) el.tabIndex = -1;
+    return el;
+  }
+
   /** "Start here": the assignment's order, each step a button that loads it. */
   buildStart(main) {
     const app = this.app;

@@ -104,4 +104,46 @@ export async function classroomChecks(t) {
     await p.screenshot({ path: path.join(t.SHOTS, 'classroom-host.png'), fullPage: true });
     await closePage(p);
   });
+
+  await check('classroom: axe-core finds no serious or critical violation on any view (every preset at 1280 px, phone, embed, host page; explanation and a data table open)', async () => {
+    const axe = fs.readFileSync(path.join(t.ROOT, 'node_modules', 'axe-core', 'axe.min.js'), 'utf8');
+    const presets = cliPresets(t.cli);
+    const views = [
+      ...presets.map((name) => ({ url: `${HOME}?preset=${name}`, width: 1280 })),
+      { url: `${HOME}?preset=assignment-part2`, width: 375 },
+      { url: `${HOME}?preset=elbow-flexion`, width: 375 },
+      { url: `${origin}/embed.html?preset=assignment-part1`, width: 900 },
+      { url: `${origin}/embed.html?preset=assignment-part2&answer=shown&lock=tau,mass`, width: 375 },
+      { url: `${origin}/tests/e2e/classroom-host.html`, width: 1000, host: true },
+    ];
+    const found = [];
+    for (const v of views) {
+      const p = await openPage(v.url, { width: v.width, height: 800, ready: !v.host });
+      if (v.host) await p.waitForFunction(() => window.hillsimMounted && document.querySelectorAll('#mounted td[data-metric]').length > 0, null, { timeout: 15000 });
+      else {
+        const toggle = p.locator('.hs-answer-toggle');
+        if (await toggle.count() && await toggle.isVisible()) await toggle.click();
+        const data = p.locator('[data-chart=force] .hs-data > summary');
+        if (await data.count()) await data.click();
+        await p.waitForTimeout(300);
+      }
+      const bad = await axeSerious(p, axe);
+      if (bad.length) found.push(`${v.url} at ${v.width} px: ${bad.join('; ')}`);
+      await closePage(p);
+    }
+    assert(!found.length, found.join('\n'));
+  });
+}
+
+/** The preset names `hillsim presets` lists. */
+function cliPresets(cli) {
+  return cli(['presets']).split('--set keys:')[0].split('\n').slice(1).map((l) => l.trim().split(/\s+/)[0]).filter(Boolean);
+}
+
+/** axe-core's violations of `impact` serious or critical on the page (axe injected, as a test tool, past the CSP). */
+export async function axeSerious(page, axeSource) {
+  await page.evaluate(axeSource);
+  const res = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }));
+  return res.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
+    .map((v) => `${v.impact} ${v.id} (${v.nodes.length}): ${v.nodes.slice(0, 2).map((n) => n.target.join(' ')).join(' | ')}`);
 }

@@ -437,7 +437,8 @@ async function main() {
     const err = page.locator('[data-param=mass] .hs-error');
     assert(await err.isVisible(), 'no inline error');
     const text = await err.textContent();
-    assert(/system\.mass = -5(\.0)? kg is not allowed/.test(text), `message: ${text}`);
+    // in the field's name, not its path (issue 18)
+    assert(/^Mass m = -5(\.0)? kg is not allowed/.test(text), `message: ${text}`);
     assert(JSON.stringify(await readResults(page)) === JSON.stringify(shown), 'results changed');
     assert((await chartPixels(page, 'force')) === before, 'charts changed');
     const n2 = await updateCount(page);
