@@ -323,6 +323,8 @@ export class Chart {
     const xy = s.xy;
     return {
       mode: xy ? 2 : 1,
+      // room on the right for the last tick's label
+      padding: [px(10), px(14), null, null],
       width: this.width || this.plot.clientWidth || 400,
       height: this.height(),
       scales,
