@@ -10,6 +10,7 @@ import { fmt } from './format.js';
 
 const STRIPES = 9; // Z-lines in the contractile element
 const COILS = 10; // tendon spring coils
+const LABEL_H = 14; // a horizontal lane's label line [css px]
 const BOX = 30; // mass box size [css px]
 const MARGIN = 26;
 
@@ -114,7 +115,7 @@ export class MassView extends CanvasView {
     if (!n) return;
     const { hasMass } = this.runs[0];
     // one scale for every lane and every instant, so lengths compare honestly
-    const span = (this.vertical ? H : W) - 2 * MARGIN - (hasMass ? BOX + 8 : 8) - (this.vertical ? 30 : 70);
+    const span = (this.vertical ? H : W) - 2 * MARGIN - (hasMass ? BOX + 8 : 8) - (this.vertical ? 44 : 70);
     const scale = span / this.maxLength; // px per m
     const parts = [];
     for (let k = 0; k < n; k += 1) {
@@ -140,8 +141,10 @@ export class MassView extends CanvasView {
 
   drawHorizontal(k, n, run, lm, lmt, act, scale, hasMass) {
     const { ctx, cssHeight: H } = this;
+    // each lane: its label on top, the drawing below it (the canvas grows with the cases: Views)
     const laneH = (H - 20) / n;
-    const y = 10 + laneH * (k + 0.5);
+    const top = 10 + laneH * k;
+    const y = top + LABEL_H + (laneH - LABEL_H) / 2;
     const x0 = MARGIN + 40;
     const xm = x0 + lm * scale;
     const xe = x0 + lmt * scale;
@@ -157,14 +160,14 @@ export class MassView extends CanvasView {
     } else {
       this.wall(xe, y, true);
     }
-    this.laneLabel(run, 6, y - laneH / 2 + 14);
+    this.laneLabel(run, x0 + 6, top + 11, this.cssWidth - x0 - 12);
   }
 
   drawVertical(k, n, run, lm, lmt, act, scale, hasMass) {
     const { ctx, cssWidth: W } = this;
     const laneW = W / n;
     const x = laneW * (k + 0.5);
-    const y0 = MARGIN + 16;
+    const y0 = MARGIN + 30; // under a label of up to two lines
     ctx.fillStyle = 'rgba(0,0,0,0.18)';
     ctx.fillRect(x - 34, y0 - 8, 68, 8); // ceiling
     const ym = y0 + lm * scale;
@@ -172,7 +175,7 @@ export class MassView extends CanvasView {
     this.muscle(x, y0, x, ym, act, run.color);
     this.spring(x, ym, x, ye);
     if (hasMass) this.massBox(x - BOX / 2, ye, run, true);
-    this.laneLabel(run, x - laneW / 2 + 6, 14);
+    this.laneLabel(run, x - laneW / 2 + 6, 14, laneW - 10);
   }
 
   /** The contractile element: a block whose fill deepens with activation, with Z-lines. */
@@ -246,10 +249,21 @@ export class MassView extends CanvasView {
     }
   }
 
-  laneLabel(run, x, y) {
+  /** The lane's label, within `maxWidth`: on one line, or the letter and the tendon on two, smaller if need be. */
+  laneLabel(run, x, y, maxWidth) {
     const { ctx } = this;
     ctx.fillStyle = run.color;
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'alphabetic';
+    const one = `${run.letter} · ${run.stiffnessText}`;
     ctx.font = 'bold 12px system-ui, sans-serif';
-    ctx.fillText(`${run.letter} · ${run.stiffnessText}`, x, y);
+    if (ctx.measureText(one).width <= maxWidth) {
+      ctx.fillText(one, x, y);
+      return;
+    }
+    const size = Math.max(8, Math.min(11, Math.floor((11 * maxWidth) / Math.max(1, ctx.measureText(run.stiffnessText).width))));
+    ctx.fillText(run.letter, x, y);
+    ctx.font = `bold ${size}px system-ui, sans-serif`;
+    ctx.fillText(run.stiffnessText, x, y + 13);
   }
 }

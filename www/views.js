@@ -237,6 +237,8 @@ export class Views {
     }
     next.setRuns(runs);
     this.canvas.classList.toggle('hs-anim-tall', !joint && this.massView.vertical);
+    // horizontal lanes need room for their labels: the canvas grows with the cases
+    this.canvas.style.minHeight = !joint && !this.massView.vertical ? `${24 + 44 * runs.length}px` : '';
     this.canvas.classList.toggle('hs-anim-joint', joint);
     this.canvas.classList.toggle('hs-anim-flight', joint && this.hingeView.hasFlight);
     this.canvas.setAttribute('aria-label', joint
