@@ -10,8 +10,10 @@
 
 import { loadCore } from './core.js';
 import { App } from './app.js';
+import { PANELS } from './classroom.js';
 
-export { PANELS } from './classroom.js';
+/** The panels `hide` takes, by name, with what each holds. */
+export { PANELS };
 
 /**
  * Mount the page into `el`.
