@@ -97,9 +97,9 @@ export async function classroomChecks(t) {
       return { frame: f.clientHeight, content: f.contentDocument.documentElement.scrollHeight, inner: f.contentWindow.innerHeight };
     });
     assert(fit.content <= fit.inner + 2, `the frame scrolls: content ${fit.content} px in ${fit.inner} px`);
-    // it follows the content: fold a group and the frame fits again
+    // it follows the content: a third case makes the page taller, and the frame follows
     const before = fit.frame;
-    await frame.locator('[data-panel=activation] summary').click();
+    await frame.locator('text=Add case').click();
     await p.waitForFunction((b) => document.querySelector('iframe.hillsim').clientHeight !== b, before, { timeout: 5000 });
     await p.screenshot({ path: path.join(t.SHOTS, 'classroom-host.png'), fullPage: true });
     await closePage(p);

@@ -372,7 +372,8 @@ async function main() {
     const legends = await page.$$eval('[data-chart]', (cards) => Object.fromEntries(cards.map((c) => [c.dataset.chart, [...c.querySelectorAll('.u-legend .u-label')].map((l) => l.textContent)])));
     for (const id of ['activation', 'force', 'length', 'velocity', 'power']) {
       const labels = legends[id] || [];
-      assert(labels.some((l) => l.startsWith('A ·')) && labels.some((l) => l.startsWith('B ·')), `${id}: legend ${labels.join(', ')}`);
+      // each case named by what differs (issue 18): "A: K_SE = 500 N/m"
+      assert(labels.some((l) => l.startsWith('A: K_SE = 500 N/m')) && labels.some((l) => l.startsWith('B: K_SE = 10000 N/m')), `${id}: legend ${labels.join(', ')}`);
     }
     const axes = await page.$eval('[data-chart=force]', (c) => c.dataset.axes);
     assert(/\[N\]/.test(axes) && /\[s\]/.test(axes), `force axes lack units: ${axes}`);
@@ -389,6 +390,8 @@ async function main() {
   await check('τ slider moved by the mouse: charts change, results equal the CLI', async () => {
     const before = await chartPixels(page, 'force');
     const n = await updateCount(page);
+    // (the controls scroll on their own: bring the slider into view first, as a user would)
+    await page.locator('[data-param=tau] input[type=range]').scrollIntoViewIfNeeded();
     const box = await page.locator('[data-param=tau] input[type=range]').boundingBox();
     await page.mouse.click(box.x + box.width * 0.7, box.y + box.height / 2);
     await waitUpdate(page, n);
@@ -619,7 +622,7 @@ async function main() {
     const text = await page.textContent('.hs-answer');
     const r = await readResults(page);
     for (const key of ['A:peak_muscle_power', 'A:peak_mass_power', 'B:peak_mass_power']) {
-      assert(text.includes(r[key].text), `answer lacks ${key} = ${r[key].text}: ${text.slice(0, 200)}`);
+      assert(text.includes(r[key].text), `answer lacks ${key} = ${r[key].text}: ${text.slice(0, 3000)}`);
     }
   });
 
@@ -754,7 +757,8 @@ async function main() {
     await typeInto(p, K_A, '0');
     await p.waitForSelector('.hs-case[data-case=A] .hs-error:not([hidden])');
     const err = await p.textContent('.hs-case[data-case=A] .hs-error');
-    assert(/model\.k_se = 0 N\/m is not allowed/.test(err) && /Still using 500 N\/m/.test(err), `error: ${err}`);
+    // named by its label, not its path (issue 18)
+    assert(/Tendon stiffness K_SE \(case A\) = 0 N\/m is not allowed/.test(err) && /Still using 500 N\/m/.test(err), `error: ${err}`);
     await typeInto(p, K_A, '', 'Tab');
     assert((await inputValue(p, K_A)) === '500', `box shows ${await inputValue(p, K_A)}`);
     assert((await visibleErrors(p)).length === 0, `errors stay: ${await visibleErrors(p)}`);
@@ -913,14 +917,14 @@ async function main() {
   const RELEASE = ['release_time', 'release_angle', 'release_speed', 'release_velocity_angle', 'release_range', 'muscle_work_at_release', 'load_kinetic_energy_at_release'];
   const insertionBox = (letter) => `.hs-case[data-case=${letter}] [data-param=insertion] input.hs-number`;
   const insertionSet = (x, y = 0) => `system.insertion=[${x},${y}]`;
-  /** How many pixels of the animation canvas are near each case colour (A blue, B vermilion). */
+  /** How many pixels of the animation canvas are near each case colour (A blue, B dark vermilion). */
   const animColours = (page) => page.$eval('canvas.hs-anim', (c) => {
     const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
     const near = (k, [r, g, b]) => Math.abs(data[k] - r) + Math.abs(data[k + 1] - g) + Math.abs(data[k + 2] - b) < 60;
     const out = { A: 0, B: 0 };
     for (let k = 0; k < data.length; k += 4) {
       if (near(k, [0, 114, 178])) out.A += 1;
-      if (near(k, [213, 94, 0])) out.B += 1;
+      if (near(k, [153, 51, 0])) out.B += 1; // #993300, the palette's B (AA as text)
     }
     return out;
   });
@@ -965,7 +969,7 @@ async function main() {
     for (const id of ['joint_angle', 'torque', 'moment_arm']) {
       assert(await p.isVisible(`[data-chart=${id}] canvas`), `${id} chart not drawn`);
       const legend = await p.$$eval(`[data-chart=${id}] .u-legend .u-label`, (ls) => ls.map((l) => l.textContent));
-      assert(legend.some((l) => l.startsWith('A ·')) && legend.some((l) => l.startsWith('B ·')), `${id}: legend ${legend}`);
+      assert(legend.some((l) => l.startsWith('A: insertion')) && legend.some((l) => l.startsWith('B: insertion')), `${id}: legend ${legend}`);
     }
     const text = await answerText(p);
     for (const key of ['A:peak_joint_angular_velocity', 'B:peak_joint_angular_velocity', 'A:peak_muscle_torque', 'B:peak_muscle_torque']) {
@@ -1254,6 +1258,7 @@ async function main() {
     // drag τ_act end to end: each frame's update (all cases re-simulated, charts drawn) stays short
     await p.evaluate(() => { window.__updates = []; new PerformanceObserver((l) => { for (const e of l.getEntries()) if (e.name === 'hillsim:update') window.__updates.push(e.duration); }).observe({ type: 'measure' }); });
     const n = await expShown(p);
+    await p.locator('[data-param=tau_act] input[type=range]').scrollIntoViewIfNeeded();
     const box = await p.locator('[data-param=tau_act] input[type=range]').boundingBox();
     const y = box.y + box.height / 2;
     await p.mouse.move(box.x + 3, y);
@@ -1313,12 +1318,13 @@ async function main() {
     assert(!/^\s*import\s|^\s*export\s/m.test(html), 'the single file still has ES import/export statements');
     const p = await openPage(pathToFileURL(file).href);
     const r = await readResults(p);
-    expectMatches(r, 'A', part2.A);
-    expectMatches(r, 'B', part2.B);
+    // the default: Part 1, as the assignment has it
+    expectMatches(r, 'A', cliRun('assignment-part1', ['k_se=500']).summary);
+    expectMatches(r, 'B', cliRun('assignment-part1', ['k_se=10000']).summary);
     const n = await updateCount(p);
     await p.fill('[data-param=tau] input.hs-number', '0.03');
     await waitUpdate(p, n);
-    expectMatches(await readResults(p), 'A', cliRun('assignment-part2', ['k_se=500', 'tau=0.03']).summary);
+    expectMatches(await readResults(p), 'A', cliRun('assignment-part1', ['k_se=500', 'tau=0.03']).summary);
     await p.screenshot({ path: path.join(SHOTS, 'dist-file-1280.png') });
     const foreign = p.requests.filter((u) => !/^(file|data|blob):/.test(u));
     assert(!foreign.length, `network requests: ${foreign.join(', ')}`);
@@ -1347,7 +1353,7 @@ async function main() {
 
   await check('dist/site/ works from a static server (with the CSP header)', async () => {
     const site = await startServer(path.join(ROOT, 'dist', 'site'), { csp: true });
-    const p = await openPage(`${site.url}/index.html`);
+    const p = await openPage(`${site.url}/index.html?preset=assignment-part2`);
     expectMatches(await readResults(p), 'A', part2.A);
     assert((await cspViolations(p)).length === 0, 'CSP violations');
     expectClean(p, site.url);
