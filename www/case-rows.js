@@ -39,12 +39,11 @@ export class CaseRows {
     this.addButton = h('button', { type: 'button', class: 'hs-btn', text: 'Add case', on: { click: () => this.addCase() } });
     this.pinButton = h('button', { type: 'button', class: 'hs-btn', text: 'Pin', attrs: { title: 'Keep the current runs as faint traces, labelled with their settings' }, on: { click: () => app.pin() } });
     this.unpinButton = h('button', { type: 'button', class: 'hs-btn', text: 'Clear pins', on: { click: () => app.unpin() } });
-    this.strainNote = h('p', { class: 'hs-note', text: `ε0 is the tendon's strain at F0max, its stiffness as Millard's model (and OpenSim) gives it: physiological tendons stretch about ${PHYSIOLOGICAL_STRAIN[0] * 100}–${PHYSIOLOGICAL_STRAIN[1] * 100} %. Case A starts at OpenSim's default, ε0 = 0.049, the tendon hillsim's Millard model is checked against OpenSim 4.6 with (it matches to 2·10⁻⁸ N).` });
+    this.strainNote = h('p', { class: 'hs-note', text: `ε0: the tendon's strain at F0max, as Millard's model and OpenSim give its stiffness (physiological tendons: about ${PHYSIOLOGICAL_STRAIN[0] * 100}–${PHYSIOLOGICAL_STRAIN[1] * 100} %). Case A starts at OpenSim's default, ε0 = 0.049: the tendon hillsim's Millard model is checked against OpenSim 4.6 with, and matches to 2·10⁻⁸ N.` });
     this.strainNote.hidden = true;
-    parent.append(this.strainNote);
     this.pinNote = h('p', { class: 'hs-note', attrs: { role: 'status' } });
     this.pinNote.hidden = true;
-    parent.append(this.box, h('div', { class: 'hs-btn-row' }, this.addButton, this.pinButton, this.unpinButton), this.pinNote);
+    parent.append(this.box, h('div', { class: 'hs-btn-row' }, this.addButton, this.pinButton, this.unpinButton), this.pinNote, this.strainNote);
   }
 
   /** Rebuild the rows when the cases, their controls or a tendon's rigidity change. */
