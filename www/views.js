@@ -143,8 +143,10 @@ export class Views {
     ].filter((st) => app.schema.hasPreset(st.preset));
     if (!steps.length) return;
     const body = section(main, 'Start here', 'hs-start', 'start');
+    const fixed = app.classroom.locks.choice('preset');
     this.startButtons = steps.map((st) => h('button', {
-      type: 'button', class: 'hs-btn hs-start-step', dataset: { preset: st.preset },
+      type: 'button', class: 'hs-btn hs-start-step', dataset: { preset: st.preset }, disabled: fixed,
+      attrs: { title: fixed ? 'The preset is fixed for this exercise' : `Load ${st.title} of the assignment` },
       on: { click: () => app.loadPreset(st.preset) },
     }, h('strong', { text: st.title }), h('span', { class: 'hs-start-more', text: ` ${st.text}` })));
     const question = h('a', { href: '#', class: 'hs-start-q', on: { click: (e) => { e.preventDefault(); this.revealAnswer(); } } },

@@ -61,6 +61,7 @@ export async function classroomChecks(t) {
     for (const n of [0, 1, 2]) assert(await p.$eval(`.hs-scenario select >> nth=${n}`.split(' >> ')[0], () => true), 'no select');
     const selects = await p.$$eval('.hs-scenario select', (els) => els.map((e) => e.disabled));
     assert(selects.length === 3 && selects.every(Boolean), `selects disabled: ${selects}`);
+    assert(await p.$$eval('[data-panel=start] button', (bs) => bs.length > 0 && bs.every((b) => b.disabled)), 'the Start strip still loads presets');
     assert(await p.$eval('text=Add case', (e) => e.disabled), 'Add case enabled');
     assert(!(await p.$('[aria-label="Remove case B"]')), 'Remove offered');
     const ks = await p.$$eval('.hs-case input.hs-range', (els) => els.map((e) => e.disabled));
