@@ -222,7 +222,7 @@ export class Views {
     this.playback.setDuration(Math.max(...runs.map((r) => r.summary.stop_time)));
     // uPlot applies new data and scales before the next frame: place the cursor then
     this.timeline.requestDraw();
-    if (this.sweep) {
+    if (this.sweep && this.app.shows('sweep')) {
       if (sweep) this.sweep.start(s0, this.app.params.caseParam(s0));
       else this.sweepChart.redraw();
     }
@@ -293,7 +293,8 @@ export class Views {
     const app = this.app;
     return {
       shows: (panel) => Boolean(app.root.querySelector(`[data-panel="${panel}"]:not([hidden])`)),
-      sweep: this.sweepOptimum ?? null,
+      // the sweep's figures only when its chart is on the page to check them against
+      sweep: app.shows('sweep') ? this.sweepOptimum ?? null : null,
     };
   }
 
