@@ -100,6 +100,11 @@ export class App {
     for (const el of this.root.querySelectorAll('[data-panel]')) {
       if (this.classroom.hidden.has(el.dataset.panel)) el.hidden = true;
     }
+    // no control group left: the charts take the whole width
+    const side = this.root.querySelector('.hs-side');
+    const none = side && [...side.querySelectorAll('[data-panel]')].every((el) => el.hidden);
+    if (none) side.hidden = true;
+    this.root.querySelector('.hs-layout')?.classList.toggle('hs-no-side', Boolean(none));
   }
 
   /** Whether a panel is shown (not hidden by the instructor, and built: compact pages leave some out). */
