@@ -190,7 +190,10 @@ export class Chart {
       this.legendToggles();
     }
     this.showTitle();
-    this.describe();
+    // the text alternative is not needed every frame of a slider's drag: once, then after a pause
+    clearTimeout(this.describeTimer);
+    if (!this.summary.textContent) this.describe();
+    else this.describeTimer = setTimeout(() => this.describe(), 150);
   }
 
   /** The title for the series shown: a chart of several quantities names only those visible. */
@@ -439,6 +442,7 @@ export class Chart {
   }
 
   destroy() {
+    clearTimeout(this.describeTimer);
     this.observer.disconnect();
     if (this.u) this.u.destroy();
     this.u = null;
