@@ -95,6 +95,7 @@ function chartsOf(r) {
 
 export class ExperimentsView {
   constructor(app, main) {
+    this.app = app;
     this.names = app.core.experimentNames();
     this.name = this.names[0].name;
     this.shown = 0;
@@ -172,7 +173,7 @@ export class ExperimentsView {
       for (const c of this.charts) c.destroy();
       this.charts = specs.map((spec) => {
         const chart = new Chart(this.grid, { ...spec, xy: true });
-        chart.pngButton.addEventListener('click', () => chart.toPNG().then((blob) => download(blob, `hillsim-${name}-${spec.id.slice(4)}.png`)));
+        chart.pngButton.addEventListener('click', () => chart.toPNG({ width: this.app.share.figureWidth() }).then((blob) => download(blob, `hillsim-${name}-${spec.id.slice(4)}.png`)));
         return chart;
       });
     }

@@ -2,12 +2,13 @@
 // page does this), Copy link, and the downloads — CSV of all cases, results JSON and each
 // case's scenario JSON (what `hillsim run` reads).
 
-import { h, clear } from './dom.js';
+import { h, clear, uniqueId } from './dom.js';
 import { encodeHash, CASE_LETTERS } from './state.js';
 import { toCSV, scenarioJSON, resultsJSON, download, textBlob, zipBlob } from './export.js';
 import { alignRuns } from './charts.js';
 
 const HASH_DELAY_MS = 150;
+const FIGURE_WIDTHS = [1600, 2400, 3200];
 
 export class Share {
   constructor(app, syncUrl) {
@@ -28,7 +29,12 @@ export class Share {
     this.linkBox.hidden = true;
     this.scenarioButtons = h('div', { class: 'hs-btn-row' });
     const button = (text, click) => h('button', { type: 'button', class: 'hs-btn', text, on: { click } });
+    // the width of exported figures [px]: print resolution, or larger for a poster
+    const widthId = uniqueId('hs-figure-width');
+    this.widthSelect = h('select', { id: widthId, class: 'hs-select hs-figure-width' },
+      FIGURE_WIDTHS.map((w) => h('option', { value: String(w), text: `${w} px` })));
     parent.append(
+      h('div', { class: 'hs-control hs-control-inline' }, h('label', { htmlFor: widthId, class: 'hs-label', text: 'Figure width' }), this.widthSelect),
       h('div', { class: 'hs-btn-row' },
         button('Download all figures', () => this.exportFigures()),
         button('Copy link', () => this.copyLink()),
@@ -91,6 +97,11 @@ export class Share {
     this.save(toCSV(this.app.runs, alignRuns), 'text/csv', 'hillsim-cases.csv');
   }
 
+  /** The chosen width of exported figures [px]. */
+  figureWidth() {
+    return Number(this.widthSelect?.value) || FIGURE_WIDTHS[0];
+  }
+
   /** Every chart on screen as a print-resolution PNG, with the cases' CSV, in one ZIP. */
   async exportFigures() {
     const charts = this.app.views.figureCharts().filter((c) => c.u && c.card.isConnected && !c.card.hidden
@@ -98,7 +109,7 @@ export class Share {
     this.status.textContent = `Drawing ${charts.length} figures…`;
     const files = [];
     for (const c of charts) {
-      const blob = await c.toPNG();
+      const blob = await c.toPNG({ width: this.figureWidth() });
       files.push({ name: `hillsim-${c.spec.id}.png`, bytes: new Uint8Array(await blob.arrayBuffer()) });
     }
     files.push({ name: 'hillsim-cases.csv', bytes: new TextEncoder().encode(toCSV(this.app.runs, alignRuns)) });

@@ -89,7 +89,7 @@ export class Views {
     if (!app.compact) this.buildFullPage(main);
     timeline.attach({ playback: this.playback, massView: { draw: (t) => this.anim.draw(t) }, timeCharts: this.timeCharts, curveCharts: this.curveCharts });
     for (const chart of this.charts()) {
-      chart.pngButton.addEventListener('click', () => chart.toPNG().then((blob) => download(blob, `hillsim-${chart.spec.id}.png`)));
+      chart.pngButton.addEventListener('click', () => chart.toPNG({ width: app.share.figureWidth() }).then((blob) => download(blob, `hillsim-${chart.spec.id}.png`)));
     }
   }
 

@@ -209,6 +209,11 @@ export async function classroomChecks(t) {
     const hgt = png.readUInt32BE(20);
     assert(png.subarray(1, 4).toString() === 'PNG' && w >= 1600 && hgt >= 600, `PNG ${w}×${hgt}`);
     fs.copyFileSync(file, path.join(t.SHOTS, 'classroom-export-power.png'));
+    // or a chosen width
+    await p.selectOption('.hs-figure-width', '2400');
+    const wide = fs.readFileSync(await t.download(p, () => p.click('[data-chart=force] .hs-card-head .hs-btn')));
+    assert(wide.readUInt32BE(16) === 2400, `chosen width: ${wide.readUInt32BE(16)} px`);
+    await p.selectOption('.hs-figure-width', '1600');
     const legend = await p.$$eval('[data-chart=power] .u-legend .u-label', (ls) => ls.map((l) => l.textContent));
     assert(legend.some((l) => l.startsWith('A: K_SE = 500 N/m')) && legend.some((l) => l.startsWith('B: K_SE = 10000 N/m')), `legend: ${legend}`);
     // a hidden series leaves the title
