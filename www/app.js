@@ -9,15 +9,18 @@ import { h, clear } from './dom.js';
 import { clone } from './scenario.js';
 import { schemaOf } from './schema.js';
 import { bindParams } from './params.js';
-import { DEFAULT_PRESET, CASE_LETTERS, defaultState, decodeHash, replaceCase, unknownPresetMessage } from './state.js';
+import { runProblem, UNSTABLE } from './validity.js';
+import { DEFAULT_PRESET, CASE_LETTERS, defaultState, presetCases, withIntegrator, ADAPTIVE, decodeHash, replaceCase, unknownPresetMessage } from './state.js';
 import { messageForControl } from './messages.js';
 import { makeRun } from './runs.js';
 import { DEFAULT_SPEED } from './playback.js';
 import { Sidebar } from './sidebar.js';
 import { Views } from './views.js';
 import { Share } from './share.js';
+import { readClassroom } from './classroom.js';
 
 const MAX_MEASURES = 200;
+
 
 export class App {
   constructor(root, core, options = {}) {
@@ -33,10 +36,13 @@ export class App {
     this.listeners = new Map();
     this.share = new Share(this, Boolean(options.syncUrl));
 
+    // the instructor's hide / lock / answer (unknown names are said in the banner)
+    this.classroom = readClassroom(options, this.schema, this.params);
     const { state, banner, preset } = this.initialState(options);
     this.state = state;
     this.buildDom();
-    this.installState(this.state, banner, preset);
+    this.applyHidden();
+    this.installState(this.state, [banner, ...this.classroom.problems].filter(Boolean).join(' '), preset);
     this.render({ sweep: true });
     this.share.listen();
     performance.mark('hillsim:ready');
@@ -71,13 +77,47 @@ export class App {
     this.bannerTarget = { setError: (m) => this.showBanner(m) };
     const header = this.compact ? null : h('header', { class: 'hs-header' },
       h('h1', { class: 'hs-title' }, 'hillsim ', h('span', { class: 'hs-subtitle', text: 'Hill-type muscle simulator' })),
-      h('p', { class: 'hs-lede', text: 'How does a springy tendon change the power a muscle can deliver? Every number and curve on this page is computed by the hillsim core (Rust compiled to WebAssembly) in your browser.' }),
-      h('p', { class: 'hs-version', text: `core version ${this.core.version()}` }));
+      h('p', { class: 'hs-version', text: `core version ${this.core.version()}` }),
+      h('p', { class: 'hs-lede', text: 'How does a springy tendon change the power a muscle can deliver? Every number here is computed in your browser by the hillsim core (Rust, as WebAssembly).' }));
     const side = h('aside', { class: 'hs-side', attrs: { 'aria-label': 'Controls' } });
-    const main = h('div', { class: 'hs-main' });
-    root.append(...[header, this.banner, h('div', { class: 'hs-layout' }, side, main)].filter(Boolean));
+    // the page's own main landmark (and title) when it is the page, not a part of a host's
+    const own = root.parentElement === document.body;
+    const main = h('div', { class: 'hs-main', attrs: { role: own ? 'main' : 'region', 'aria-label': own ? null : 'hillsim: simulation' } });
+    const heading = this.compact && own ? h('h1', { class: 'hs-sr', text: 'hillsim: Hill-type muscle simulator' }) : null;
+    // skip links: past the controls to the playback and the charts
+    const skip = (text, target) => h('a', { href: '#', class: 'hs-skip', text, on: { click: (e) => { e.preventDefault(); target()?.focus(); } } });
+    const skips = h('nav', { class: 'hs-skips', attrs: { 'aria-label': 'Skip links' } },
+      skip('Skip to playback', () => this.views.playback.button),
+      skip('Skip to the charts', () => this.views.chartsHeading()));
+    if (heading) main.append(heading);
+    root.append(...[skips, header, this.banner, h('div', { class: 'hs-layout' }, side, main)].filter(Boolean));
     this.sidebar = new Sidebar(this, side);
     this.views = new Views(this, main);
+  }
+
+  /** Hide the panels the instructor named (data-panel). */
+  applyHidden() {
+    for (const el of this.root.querySelectorAll('[data-panel]')) {
+      if (this.classroom.hidden.has(el.dataset.panel)) el.hidden = true;
+    }
+    // no control group left: the charts take the whole width
+    const side = this.root.querySelector('.hs-side');
+    const none = side && [...side.querySelectorAll('[data-panel]')].every((el) => el.hidden);
+    if (none) side.hidden = true;
+    this.root.querySelector('.hs-layout')?.classList.toggle('hs-no-side', Boolean(none));
+  }
+
+  /** Whether a panel is shown (not hidden by the instructor, and built: compact pages leave some out). */
+  shows(panel) {
+    return !this.classroom.hidden.has(panel) && Boolean(this.root.querySelector(`[data-panel="${panel}"]`));
+  }
+
+  /** Load a preset's cases (the Start strip's steps, the Preset menu). */
+  loadPreset(name) {
+    this.request({
+      control: this.sidebar.presetSelect, resetsControls: true, apply: () => presetCases(this.core, this.schema, name),
+      after: () => { this.state.preset = name; this.sidebar.forgetMasses(); },
+    });
   }
 
   /** Simulate a state's cases and pins; fall back to the defaults if the core refuses them. */
@@ -90,7 +130,7 @@ export class App {
       this.state = defaultState(this.core, this.schema, preset);
       this.runs = this.simulateCases(this.state.cases);
     }
-    this.state.cases = this.runs.map((r) => r.scenario);
+    this.state.cases = this.runs.map((r) => r.requested ?? r.scenario);
     this.clearControlErrors();
     this.sidebar.forgetMasses();
     try {
@@ -124,12 +164,28 @@ export class App {
   simulateCases(cases) {
     return cases.map((s, i) => {
       try {
-        return this.runOf(this.core.simulate(s), i, false);
+        return this.simulateStable(s, i);
       } catch (e) {
         e.caseIndex = i;
         throw e;
       }
     });
+  }
+
+  /**
+   * A case's run. One the core flags as unstable under a fixed-step integrator is run again with
+   * the adaptive one, and the run says so (run.fallback; the case rows, results and legends show
+   * it); the state keeps the user's integrator (run.requested), so a softer tendon goes back to it.
+   */
+  simulateStable(s, i) {
+    const result = this.core.simulate(s);
+    if (s.integrator.method === ADAPTIVE || runProblem(result.summary)?.kind !== UNSTABLE || !this.schema.variants.integrator.has(ADAPTIVE)) {
+      return this.runOf(result, i, false);
+    }
+    const run = this.runOf(this.core.simulate(withIntegrator(this.schema, s, ADAPTIVE)), i, false);
+    run.requested = s;
+    run.fallback = { from: s.integrator, warning: runProblem(result.summary).warning };
+    return run;
   }
 
   /**
@@ -187,8 +243,11 @@ export class App {
       if (c.control) { c.control.setError(null); this.errorControls.delete(c.control); }
     }
     this.bannerTarget.setError(null);
+    this.forgetStalePins(runs[0].scenario);
     this.runs = runs;
-    this.state.cases = runs.map((r) => r.scenario);
+    this.state.cases = runs.map((r) => r.requested ?? r.scenario);
+    // any edit makes the state the user's own: a preset's change names its preset again in after()
+    this.state.preset = '';
     for (const c of changes) c.after?.();
     this.render({ sweep: changes.some((c) => c.caseIndex == null), resetControls });
     this.emit('run', this.runEvent());
@@ -207,9 +266,18 @@ export class App {
   }
 
   pin() {
-    this.state.pins = clone(this.state.cases);
+    this.state.pins = this.runs.map((r) => clone(r.scenario)); // what ran (the adaptive fallback's too)
     this.pinRuns = this.runs.map((r, i) => this.runOf(r.result, i, true));
     this.render({ sweep: false });
+  }
+
+  /** Pins of another model or system than the cases' would be compared as if alike: clear them, and say so. */
+  forgetStalePins(s0) {
+    const p = this.state.pins[0];
+    if (!p || (p.model.type === s0.model.type && p.system.type === s0.system.type)) return;
+    this.state.pins = [];
+    this.pinRuns = [];
+    this.sidebar.cases.setPinNote('The pinned runs were cleared: they were of another model or system.');
   }
 
   unpin() {

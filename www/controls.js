@@ -4,8 +4,11 @@
 import { h, uniqueId } from './dom.js';
 import { inputText, parseNumberText, looksUnfinished } from './format.js';
 import { fieldName, uiValueText } from './messages.js';
+import { LOCKED_NOTE } from './classroom.js';
 
-const STEPS = 1000; // log sliders: integer positions 0..STEPS
+const STEPS = 1000; // linear sliders: positions 0..STEPS
+// log sliders: one step (an arrow key) changes the value by about 1.5 %
+const LOG_STEP = Math.log(1.015);
 const TYPING_PAUSE_MS = 400; // typed text is run after this pause, so "1e400" is not run as 1, 1e4, …
 
 /**
@@ -20,8 +23,9 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
   const uiMin = def.min;
   const uiMax = def.max;
   const range = h('input', { type: 'range', id, class: 'hs-range' });
+  const steps = def.log ? Math.max(1, Math.round(Math.log(uiMax / uiMin) / LOG_STEP)) : STEPS;
   if (def.log) {
-    range.min = '0'; range.max = String(STEPS); range.step = '1';
+    range.min = '0'; range.max = String(steps); range.step = '1';
   } else {
     range.min = String(uiMin); range.max = String(uiMax); range.step = String((uiMax - uiMin) / STEPS);
   }
@@ -41,16 +45,19 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
   extra.hidden = true;
   const label = h('label', { htmlFor: id, class: 'hs-label' }, def.label, ' ', h('span', { class: 'hs-sym' }, def.sym),
     def.context ? h('span', { class: 'hs-sr', text: ` (${def.context})` }) : null);
+  const lockNote = h('div', { class: 'hs-lock-note', text: LOCKED_NOTE });
+  lockNote.hidden = true;
+  let locked = false;
   const el = h('div', { class: 'hs-control', dataset: { param: def.id } },
     label,
     h('div', { class: 'hs-control-row' }, range, number, h('span', { class: 'hs-unit' }, unitText || '–')),
-    extra, hint, error);
+    extra, lockNote, hint, error);
 
   const toPos = (ui) => (def.log
-    ? Math.round((Math.log(ui / uiMin) / Math.log(uiMax / uiMin)) * STEPS)
+    ? Math.round((Math.log(ui / uiMin) / Math.log(uiMax / uiMin)) * steps)
     : ui);
   // 4 significant digits: values read well and can be retyped on the CLI with --set
-  const fromPos = (pos) => Number((def.log ? uiMin * (uiMax / uiMin) ** (pos / STEPS) : pos).toPrecision(4));
+  const fromPos = (pos) => Number((def.log ? uiMin * (uiMax / uiMin) ** (pos / steps) : pos).toPrecision(4));
   const withUnit = (ui) => uiValueText(def, ui);
 
   let lastValid = NaN; // the value in use, UI units
@@ -59,7 +66,7 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
 
   function show(ui, { skipNumber = false } = {}) {
     const clamped = Math.min(uiMax, Math.max(uiMin, ui));
-    range.value = String(def.log ? Math.max(0, Math.min(STEPS, toPos(clamped))) : clamped);
+    range.value = String(def.log ? Math.max(0, Math.min(steps, toPos(clamped))) : clamped);
     range.setAttribute('aria-valuetext', withUnit(ui));
     if (!skipNumber) {
       number.value = inputText(ui);
@@ -145,7 +152,14 @@ export function createSlider(def, onValue, { onBadText = () => {}, onRevert = ()
       extra.hidden = !text;
     },
     setVisible(visible) { el.hidden = !visible; },
-    setDisabled(disabled) { range.disabled = disabled; number.disabled = disabled; },
+    setDisabled(disabled) { range.disabled = disabled || locked; number.disabled = disabled || locked; },
+    /** Shown but not editable (an instructor's lock). */
+    setLocked(on) {
+      locked = on;
+      this.setDisabled(on);
+      el.classList.toggle('hs-locked', on);
+      lockNote.hidden = !on;
+    },
     range,
     number,
   };
@@ -166,6 +180,7 @@ export function createSelect(labelText, options, onChange, { className = '' } = 
     set(value) { select.value = value; },
     setError(message) { error.textContent = message || ''; error.hidden = !message; },
     setVisible(visible) { el.hidden = !visible; },
+    setLocked(on) { select.disabled = on; el.classList.toggle('hs-locked', on); select.title = on ? LOCKED_NOTE : ''; },
   };
 }
 
@@ -175,5 +190,8 @@ export function createCheckbox(labelText, onChange) {
   const input = h('input', { type: 'checkbox', id, class: 'hs-checkbox' });
   input.addEventListener('change', () => onChange(input.checked));
   const el = h('div', { class: 'hs-control hs-control-check' }, input, h('label', { htmlFor: id, class: 'hs-label', text: labelText }));
-  return { el, input, set(checked) { input.checked = checked; }, setVisible(v) { el.hidden = !v; } };
+  return {
+    el, input, set(checked) { input.checked = checked; }, setVisible(v) { el.hidden = !v; },
+    setLocked(on) { input.disabled = on; el.classList.toggle('hs-locked', on); input.title = on ? LOCKED_NOTE : ''; },
+  };
 }

@@ -95,6 +95,7 @@ function chartsOf(r) {
 
 export class ExperimentsView {
   constructor(app, main) {
+    this.app = app;
     this.names = app.core.experimentNames();
     this.name = this.names[0].name;
     this.shown = 0;
@@ -112,7 +113,7 @@ export class ExperimentsView {
     this.definition = h('p', { class: 'hs-note' });
     this.answer = h('div', { class: 'hs-answer' });
     this.grid = h('div', { class: 'hs-grid' });
-    this.table = h('div', { class: 'hs-table-wrap' });
+    this.table = h('div', { class: 'hs-table-wrap', attrs: { tabindex: '0', role: 'region', 'aria-label': 'Experiment table' } });
     this.results = h('div', {}, this.answer, this.grid,
       h('details', { class: 'hs-exp-more' }, h('summary', { text: 'How the core measures it' }), this.definition), this.table);
     body.append(
@@ -172,7 +173,7 @@ export class ExperimentsView {
       for (const c of this.charts) c.destroy();
       this.charts = specs.map((spec) => {
         const chart = new Chart(this.grid, { ...spec, xy: true });
-        chart.pngButton.addEventListener('click', () => chart.toPNG().then((blob) => download(blob, `hillsim-${name}-${spec.id.slice(4)}.png`)));
+        chart.pngButton.addEventListener('click', () => chart.toPNG({ width: this.app.share.figureWidth() }).then((blob) => download(blob, `hillsim-${name}-${spec.id.slice(4)}.png`)));
         return chart;
       });
     }

@@ -8,6 +8,7 @@ import { fmt } from './format.js';
 import { clone } from './scenario.js';
 import { CASE_LETTERS, replaceCase, loadPreset } from './state.js';
 import { REAL_MUSCLES, REAL_MUSCLES_OSIM } from './real-muscles.js';
+import { LOCKED_NOTE } from './classroom.js';
 
 const MAX_FILE_BYTES = 32 << 20; // the core's limit too (osim::MAX_FILE_BYTES): refused before reading
 const DEG = 180 / Math.PI;
@@ -112,8 +113,18 @@ export class OsimPanel {
     this.syncButtons(Boolean(m?.supported));
   }
 
+  /** An instructor's lock on the model (the choice, or any of its fields) locks the real muscles too. */
+  locked() {
+    const locks = this.app.classroom?.locks;
+    return Boolean(locks?.any && (locks.choice('model') || locks.choice('preset') || [...locks.paths].some((p) => p.startsWith('model.'))));
+  }
+
   syncButtons(enabled = true) {
     clear(this.useButtons);
+    if (this.locked()) {
+      this.useButtons.append(h('p', { class: 'hs-note', text: `The muscle: ${LOCKED_NOTE}` }));
+      return;
+    }
     this.app.state.cases.forEach((_, i) => {
       const letter = CASE_LETTERS[i];
       this.useButtons.append(h('button', { type: 'button', class: 'hs-btn', text: `Use for case ${letter}`, disabled: !enabled || !this.muscleSelect.value, on: { click: () => this.use(i) } }));

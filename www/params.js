@@ -41,8 +41,8 @@ const SHARED = [
   { id: 'f0', group: 'Muscle', label: 'Max isometric force', sym: 'F0max', unit: 'N', min: 1, max: 5000, log: true, fields: ['model.max_isometric_force'] },
   { id: 'lo', group: 'Muscle', label: 'Optimal length', sym: 'Lo', unit: 'm', min: 0.01, max: 1, log: true, fields: ['model.optimal_length', 'model.optimal_fiber_length'] },
   { id: 'slack', group: 'Muscle', label: 'Tendon slack length', sym: 'L_ts', unit: 'm', min: 0.01, max: 1, log: true, fields: ['model.tendon_slack_length'] },
-  { id: 'hill_a', group: 'Muscle', label: 'Hill constant a', sym: 'a', unit: 'F0max', min: 0.05, max: 1, log: true, fields: ['model.hill_a'] },
-  { id: 'hill_b', group: 'Muscle', label: 'Hill constant b', sym: 'b', unit: 'Lo/s', min: 0.2, max: 10, log: true, fields: ['model.hill_b'] },
+  { id: 'hill_a', group: 'Muscle', label: 'Hill constant', sym: 'a', unit: 'F0max', min: 0.05, max: 1, log: true, fields: ['model.hill_a'] },
+  { id: 'hill_b', group: 'Muscle', label: 'Hill constant', sym: 'b', unit: 'Lo/s', min: 0.2, max: 10, log: true, fields: ['model.hill_b'] },
   { id: 'damping', group: 'Muscle', label: 'Fiber damping', sym: 'β', unit: '', min: 0, max: 1, fields: ['model.fiber_damping'] },
   { id: 'pennation', group: 'Muscle', label: 'Pennation at Lo', sym: 'φ0', unit: '°', min: 0, max: 60,
     toUi: (rad) => rad * DEG, fromUi: (deg) => deg / DEG, fields: ['model.pennation_angle_at_optimal'] },
@@ -58,7 +58,7 @@ const SHARED = [
  */
 const PER_CASE = [
   { id: 'k_se', label: 'Tendon stiffness', sym: 'K_SE', unit: 'N/m', min: 100, max: 100000, log: true, fields: ['model.k_se'] },
-  { id: 'strain', label: 'Tendon strain at F0', sym: 'ε0', unit: '', min: 0.003, max: 1, log: true, showsStiffness: true,
+  { id: 'strain', label: 'Tendon strain at F0max', sym: 'ε0', unit: '', min: 0.01, max: 0.2, log: true, showsStiffness: true,
     fields: ['model.tendon_strain_at_one_norm_force'] },
 ];
 
