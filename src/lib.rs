@@ -94,3 +94,10 @@ pub fn simulate_json(text: &str) -> Result<Run> {
 pub fn simulate(scenario: &Scenario) -> Result<Run> {
     run::simulate(scenario)
 }
+
+/// Run a validated scenario and keep only its summary: no columns are recorded, and the
+/// summary equals `simulate`'s (bit for bit).
+#[inline(never)]
+pub fn summarize(scenario: &Scenario) -> Result<Summary> {
+    run::summarize(scenario)
+}

@@ -416,3 +416,38 @@ fn millard_undamped() {
 fn millard_rigid() {
     property("millard rigid", millard_scenario(Tendon::Rigid), CASES);
 }
+
+// ---- the summary-only path ------------------------------------------------------------------
+
+/// `summarize` (no columns) gives `simulate`'s summary, bit for bit (as JSON text: shortest
+/// round-trip f64s), or the same error.
+fn same_summary(value: &Value) -> Result<(), TestCaseError> {
+    let Ok(scenario) = Scenario::from_value(value) else { return Ok(()) };
+    let full = hillsim::simulate(&scenario).map(|run| serde_json::to_string(&run.summary).unwrap()).map_err(|e| e.to_string());
+    let lean = hillsim::summarize(&scenario).map(|summary| serde_json::to_string(&summary).unwrap()).map_err(|e| e.to_string());
+    prop_assert_eq!(full, lean, "{}", value);
+    Ok(())
+}
+
+fn summary_property(name: &str, strategy: impl Strategy<Value = Value>, cases: u32) {
+    let mut seed = [7u8; 32];
+    for (i, b) in name.bytes().enumerate() {
+        seed[i % 32] ^= b;
+    }
+    let mut runner = TestRunner::new_with_rng(config(cases), TestRng::from_seed(RngAlgorithm::ChaCha, &seed));
+    if let Err(e) = runner.run(&strategy, |value| same_summary(&value)) {
+        panic!("{name}: {e}");
+    }
+}
+
+#[test]
+fn summary_only_course() {
+    summary_property("summary-only course", course_scenario(), 400);
+}
+
+#[test]
+fn summary_only_millard() {
+    summary_property("summary-only millard damped", millard_scenario(Tendon::Damped), 150);
+    summary_property("summary-only millard undamped", millard_scenario(Tendon::Undamped), 150);
+    summary_property("summary-only millard rigid", millard_scenario(Tendon::Rigid), 150);
+}

@@ -8,18 +8,23 @@
 //! - [`adaptive`]: Dormand–Prince 5(4) with dense output on the output grid;
 //! - [`recorder`]: the columns, and the peaks of the steps between rows;
 //! - [`summary`]: the summary figures, t90 and the energy balance;
-//! - [`stability`]: the signatures of an explicit step past its stability limit.
+//! - [`stability`]: the signatures of an explicit step past its stability limit;
+//! - `stream`: the summary's reductions, row by row (live in a summary-only run).
+//!
+//! [`summarize`] runs without columns (the first and last rows only) and gives the same
+//! summary as [`simulate`], bit for bit: both reduce the same rows with the same code.
 
 mod adaptive;
 mod fixed_step;
 mod recorder;
 mod stability;
+mod stream;
 mod summary;
 
 use crate::error::{Error, Result};
 use crate::integrate::{Ode, StepStats};
 use crate::muscles::{AnyMuscle, Muscle, MuscleSample, Path};
-use crate::output::{Run, StopReason, WarningCode};
+use crate::output::{Run, StopReason, Summary, WarningCode};
 use crate::scenario::{Integrator, Scenario};
 use crate::systems::{AnySystem, Drive, Start, System};
 use recorder::Recorder;
@@ -57,10 +62,37 @@ pub fn simulate(scenario: &Scenario) -> Result<Run> {
     run(muscle, system, &RunOptions::of(scenario))
 }
 
+/// Run a validated scenario and keep only its summary (the same as `simulate`'s).
+pub fn summarize(scenario: &Scenario) -> Result<Summary> {
+    let muscle = AnyMuscle::from_model(&scenario.model, scenario.t_end);
+    let system = AnySystem::from_spec(&scenario.system, muscle.architecture());
+    summarize_run(muscle, system, &RunOptions::of(scenario))
+}
+
+/// [`run`] without columns: the summary only.
+pub fn summarize_run<M: Muscle + Clone, S: System + Clone>(muscle: M, system: S, options: &RunOptions) -> Result<Summary> {
+    // a system whose figures read whole columns (a joint's time to 90°) needs them
+    if system.summary_needs_rows() {
+        return run(muscle, system, options).map(|run| run.summary);
+    }
+    let (summary, truncated) = run_with(muscle.clone(), system.clone(), options, true)?;
+    // an unstable stretch is dropped from the rows, and the reductions cannot drop it: the
+    // run again with rows (rare: only unstable runs pay twice)
+    if truncated {
+        return run(muscle, system, options).map(|run| run.summary);
+    }
+    Ok(summary.summary)
+}
+
 /// Run any muscle model on any system.
 pub fn run<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions) -> Result<Run> {
+    run_with(muscle, system, options, false).map(|(run, _)| run)
+}
+
+/// The run, with its columns or summary-only (then also whether rows were dropped).
+fn run_with<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions, summary_only: bool) -> Result<(Run, bool)> {
     let (mut sim, y0, start) = Simulation::start(muscle, system)?;
-    let mut recorder = Recorder::new(&sim, options);
+    let mut recorder = Recorder::new(&sim, options, summary_only);
     for note in start.notes {
         recorder.warn(note.code, note.message);
     }
@@ -87,7 +119,8 @@ pub fn run<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions) -> 
             }
         }
     };
-    Ok(recorder.finish(&sim, options, stop, name, stats, start.initialization))
+    let truncated = recorder.truncated;
+    Ok((recorder.finish(&sim, options, stop, name, stats, start.initialization), truncated))
 }
 
 /// Where the muscle's or the system's right-hand side jumps in (0, t_end), in order.

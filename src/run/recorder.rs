@@ -3,6 +3,9 @@
 //! depend on output_dt.
 //!
 //! A row is [time, the common muscle columns, the model's columns, the system's columns].
+//!
+//! A summary-only recorder keeps the first row and the latest one (a buffer of two rows) and
+//! feeds every row to the summary's reductions (`stream.rs`) as it comes.
 
 use super::Simulation;
 use crate::math::{larger, smaller};
@@ -11,6 +14,7 @@ use crate::output::{ColumnInfo, Warning, WarningCode, COMMON_COLUMNS};
 use crate::scenario::{Integrator, DEFAULT_ADAPTIVE_OUTPUT_DT};
 use crate::systems::System;
 
+use super::stream::{Layout, RowStream};
 use super::RunOptions;
 
 /// Most figures a system may ask the recorder to take peaks of over every step.
@@ -51,6 +55,21 @@ pub(super) struct Recorder {
     pub(super) interval_peaks: Vec<(f64, f64)>,
     interval_rows: usize,
     pub(super) warnings: Vec<Warning>,
+    /// Summary only: no columns kept beyond the first and the latest row.
+    pub(super) summary_only: bool,
+    /// Rows pushed (= `rows` in a full run).
+    pub(super) pushed: usize,
+    /// Where the summary's reductions read a row; the reductions themselves (fed live when
+    /// summary-only, replayed from the columns at the end otherwise).
+    pub(super) layout: Layout,
+    pub(super) stream: RowStream,
+    /// Between-row peaks already fed to `stream` (summary-only).
+    fed_intervals: usize,
+    /// Summary-only: largest |residual| and clamped rows, and whether rows were dropped (an
+    /// unstable stretch: the caller re-runs it in full).
+    pub(super) max_residual: f64,
+    pub(super) clamped_rows: usize,
+    pub(super) truncated: bool,
 }
 
 /// Between-row steps whose peaks can be undone (more than the stability watch's window).
@@ -113,7 +132,7 @@ impl Recorder {
     /// 512: columns 4 KiB apart share cache sets.)
     const ROWS_BEFORE_A_STOP: f64 = 600.0;
 
-    pub(super) fn new<M: Muscle, S: System>(sim: &Simulation<M, S>, options: &RunOptions) -> Recorder {
+    pub(super) fn new<M: Muscle, S: System>(sim: &Simulation<M, S>, options: &RunOptions, summary_only: bool) -> Recorder {
         let mut columns: Vec<&'static ColumnInfo> = COMMON_COLUMNS.iter().collect();
         let model_at = columns.len();
         columns.extend(sim.muscle.columns());
@@ -139,8 +158,15 @@ impl Recorder {
         // mostly left unused
         let moving = sim.system.state_count() > 0;
         let rows = if moving && options.stop_norm_muscle_length.is_some() { rows.min(Self::ROWS_BEFORE_A_STOP) } else { rows };
-        let capacity = rows.min(1e5) as usize;
+        let capacity = if summary_only { 2 } else { rows.min(1e5) as usize };
         let architecture = sim.muscle.architecture();
+        let find = |name: &str| columns.iter().position(|c| c.name == name);
+        let layout = Layout {
+            system_peaks: system_peak_columns.clone(),
+            energies: sim.system.energy_columns().map(|names| names.iter().filter_map(|name| find(name)).collect()),
+            mass_power: find("mass_power"),
+        };
+        let stream = RowStream::new(&layout);
         Recorder {
             data: vec![0.0; columns.len() * capacity],
             row: vec![0.0; columns.len() - system_at],
@@ -153,14 +179,22 @@ impl Recorder {
             optimal_length: architecture.optimal_length,
             max_isometric_force: architecture.max_isometric_force,
             initial_tendon_energy: f64::NAN,
-            residuals: Vec::with_capacity(capacity),
-            clamps: Vec::with_capacity(capacity),
+            residuals: Vec::with_capacity(if summary_only { 0 } else { capacity }),
+            clamps: Vec::with_capacity(if summary_only { 0 } else { capacity }),
             between_rows: BetweenRows::default(),
             between_history: [(0.0, BetweenRows::ZERO); BETWEEN_HISTORY],
             between_steps: 0,
             interval_peaks: Vec::new(),
             interval_rows: usize::MAX,
             warnings: Vec::new(),
+            summary_only,
+            pushed: 0,
+            layout,
+            stream,
+            fed_intervals: 0,
+            max_residual: 0.0,
+            clamped_rows: 0,
+            truncated: false,
         }
     }
 
@@ -170,10 +204,16 @@ impl Recorder {
 
     /// Drop the rows after time `t` (an unstable stretch of a fixed-step run); keeps row 0.
     pub(super) fn truncate_after(&mut self, t: f64) {
+        if self.summary_only {
+            // the reductions cannot be undone: the caller runs it again with columns
+            self.truncated = true;
+            return;
+        }
         let time = &self.data[..self.rows];
         self.rows = time.iter().position(|&time| time > t).unwrap_or(self.rows).max(1);
         self.residuals.truncate(self.rows);
         self.clamps.truncate(self.rows);
+        self.pushed = self.rows;
         if self.between_steps > 0 {
             self.forget_between_rows_after(t);
         }
@@ -191,8 +231,8 @@ impl Recorder {
         self.between_history[self.between_steps % BETWEEN_HISTORY] = (t, self.between_rows);
         self.between_steps += 1;
         // a row was written since the open interval began: this step opens the next one
-        if self.interval_rows != self.rows {
-            self.interval_rows = self.rows;
+        if self.interval_rows != self.pushed {
+            self.interval_rows = self.pushed;
             self.interval_peaks.push((t, s.tendon_force));
         } else if let Some(peak) = self.interval_peaks.last_mut() {
             if s.tendon_force > peak.1 {
@@ -214,6 +254,7 @@ impl Recorder {
     }
 
     pub(super) fn last_time(&self) -> f64 {
+        // (column 0 is time, in either layout)
         if self.rows > 0 { self.data[self.rows - 1] } else { 0.0 }
     }
 
@@ -271,6 +312,9 @@ impl Recorder {
         if !finite {
             return false;
         }
+        if self.summary_only {
+            return self.push_summary_only(&common, parts, s);
+        }
         if self.rows == self.capacity {
             self.grow();
         }
@@ -289,7 +333,49 @@ impl Recorder {
         }
         self.residuals.push(s.residual.abs());
         self.clamps.push(s.clamped);
+        self.pushed += 1;
         true
+    }
+
+    /// A summary-only row: reduced at once; kept as the latest (row 0 stays).
+    #[inline(always)]
+    fn push_summary_only(&mut self, common: &[f64; COMMON_COLUMNS.len()], parts: &[f64], s: &MuscleSample) -> bool {
+        // the between-row peaks before this row come first in t90's time order
+        for &(t, force) in &self.interval_peaks[self.fed_intervals..] {
+            self.stream.feed_force(t, force);
+        }
+        self.fed_intervals = self.interval_peaks.len();
+        let n = common.len();
+        self.stream.observe(&self.layout, |k| if k < n { common[k] } else { parts[k - n] });
+        let at = self.rows.min(1);
+        let (common_data, parts_data) = self.data.split_at_mut(n * 2);
+        for (k, &value) in common.iter().enumerate() {
+            common_data[k * 2 + at] = value;
+        }
+        for (k, &value) in parts.iter().enumerate() {
+            parts_data[k * 2 + at] = value;
+        }
+        self.rows = at + 1;
+        self.pushed += 1;
+        self.max_residual = larger(self.max_residual, s.residual.abs());
+        self.clamped_rows += s.clamped as usize;
+        true
+    }
+
+    /// Feed the recorded columns through the summary's reductions (a full run, at its end).
+    pub(super) fn replay(&mut self) {
+        let (rows, mut next) = (self.rows, 0);
+        let mut stream = RowStream::new(&self.layout);
+        let data = &self.data;
+        for i in 0..rows {
+            let t = data[i];
+            while next < self.interval_peaks.len() && self.interval_peaks[next].0 < t {
+                stream.feed_force(self.interval_peaks[next].0, self.interval_peaks[next].1);
+                next += 1;
+            }
+            stream.observe(&self.layout, |k| data[k * rows + i]);
+        }
+        self.stream = stream;
     }
 
     /// Double the rows per column (a run longer than expected).

@@ -298,6 +298,11 @@ impl System for Hinge {
         !(y[0] >= low && y[0] <= high)
     }
 
+    /// (time_to_90_degrees interpolates through the joint angle's rows)
+    fn summary_needs_rows(&self) -> bool {
+        true
+    }
+
     fn summarize(&self, run: &Finished, summary: &mut Summary) {
         let figures = &mut summary.figures;
         figures.insert("peak_joint_angular_velocity", run.peaks[0]);

@@ -128,6 +128,11 @@ impl System for Isotonic {
         Some(&["lever_work"])
     }
 
+    /// (the peak shortening velocity after lift-off is searched over the rows)
+    fn summary_needs_rows(&self) -> bool {
+        true
+    }
+
     fn summarize(&self, run: &Finished, summary: &mut Summary) {
         let Some((time, step, force)) = self.released else { return };
         let figures = &mut summary.figures;

@@ -150,6 +150,12 @@ pub trait System: Clone {
 
     /// The system's summary figures and notes on a finished run.
     fn summarize(&self, _run: &Finished, _summary: &mut Summary) {}
+
+    /// Whether `summarize` reads whole columns, not only peaks and last values (a summary-only
+    /// run then records them all).
+    fn summary_needs_rows(&self) -> bool {
+        false
+    }
 }
 
 /// Registration: every system the scenario can name. Each arm forwards to its part.
@@ -173,6 +179,7 @@ macro_rules! register_systems {
             #[inline] fn at_limit(&self, y: &[f64]) -> bool { match self { $(AnySystem::$variant(s) => s.at_limit(y)),* } }
             #[inline] fn peaks(&self) -> &'static [&'static str] { match self { $(AnySystem::$variant(s) => s.peaks()),* } }
             fn summarize(&self, run: &Finished, summary: &mut Summary) { match self { $(AnySystem::$variant(s) => s.summarize(run, summary)),* } }
+            fn summary_needs_rows(&self) -> bool { match self { $(AnySystem::$variant(s) => s.summary_needs_rows()),* } }
         }
 
         /// Every column any registered system adds.
