@@ -73,6 +73,7 @@ pub mod run;
 pub mod scenario;
 pub mod schema;
 pub mod sto;
+pub mod map;
 pub mod sweep;
 pub mod systems;
 

@@ -408,6 +408,17 @@ impl Scenario {
         Scenario::from_value(&value)
     }
 
+    /// A scenario from `value` (this scenario's JSON, made once by the caller) with each
+    /// `(key, number)` set, validated once: a map's point, without JSON text.
+    pub fn value_with_numbers(value: &Value, sets: &[(&str, f64)]) -> Result<Scenario> {
+        let mut value = value.clone();
+        for &(key, number) in sets {
+            let json = serde_json::Number::from_f64(number).map_or_else(|| Value::String(number.to_string()), Value::Number);
+            set_override(&mut value, key.trim(), json, || format!("{key}={number:?}"))?;
+        }
+        Scenario::from_value(&value)
+    }
+
     /// The scenario with the field `key` (as in [`Scenario::with_overrides`]) set to `number`:
     /// what a sweep does at each point, without writing and re-reading `key=value` text.
     pub fn with_number(&self, key: &str, number: f64) -> Result<Scenario> {

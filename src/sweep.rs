@@ -34,9 +34,7 @@ pub struct Sweep {
     pub figures: std::collections::BTreeMap<&'static str, Vec<f64>>,
 }
 
-/// The key that sets the tendon stiffness [N/m] whichever the model (see
-/// [`Scenario::with_tendon_stiffness`]).
-pub const TENDON_STIFFNESS_KEY: &str = "tendon_stiffness";
+pub use crate::map::TENDON_STIFFNESS_KEY;
 
 /// The scenario with `key` (as in `--set`, or [`TENDON_STIFFNESS_KEY`]) set to `value`.
 pub fn with_value(scenario: &Scenario, key: &str, value: f64) -> Result<Scenario> {
@@ -47,7 +45,7 @@ pub fn with_value(scenario: &Scenario, key: &str, value: f64) -> Result<Scenario
     }
 }
 
-/// Run `scenario` once per value of `key`.
+/// Run `scenario` once per value of `key`: the map's one-axis case.
 pub fn sweep(scenario: &Scenario, key: &str, values: &[f64]) -> Result<Sweep> {
     if values.len() > MAX_SWEEP_POINTS {
         return Err(Error::InvalidField {
@@ -57,35 +55,25 @@ pub fn sweep(scenario: &Scenario, key: &str, values: &[f64]) -> Result<Sweep> {
             allowed: format!("must have at most {MAX_SWEEP_POINTS} values"),
         });
     }
-    let mut out = Sweep { key: key.to_string(), ..Sweep::default() };
-    for &value in values {
-        out.values.push(value);
-        // a value the field does not take is the request's error; a run that cannot start is the point's
-        let run = crate::simulate(&with_value(scenario, key, value)?);
-        let (figures, stop, warnings, error) = match &run {
-            Ok(run) => {
-                let s = &run.summary;
-                let figures = [s.peak_muscle_power, s.peak_mass_power.unwrap_or(f64::NAN), s.power_amplification.unwrap_or(f64::NAN), s.muscle_work, s.peak_tendon_force, s.stop_time];
-                (figures, Some(s.stop_reason), s.warnings.iter().map(|w| w.code).collect(), None)
-            }
-            Err(e) => ([f64::NAN; 6], None, Vec::new(), Some(e.to_string())),
-        };
-        for (column, figure) in [&mut out.peak_muscle_power, &mut out.peak_mass_power, &mut out.power_amplification, &mut out.muscle_work, &mut out.peak_tendon_force, &mut out.stop_time].into_iter().zip(figures) {
-            column.push(figure);
-        }
-        // the system's figures: a new name starts with NaN for the points before it
-        let point = out.values.len() - 1;
-        if let Ok(run) = &run {
-            for (&name, &value) in &run.summary.figures {
-                out.figures.entry(name).or_insert_with(|| vec![f64::NAN; point]).push(value);
-            }
-        }
-        for values in out.figures.values_mut() {
-            values.resize(point + 1, f64::NAN);
-        }
-        out.stop_reason.push(stop);
-        out.warnings.push(warnings);
-        out.error.push(error);
+    let mut out = Sweep { key: key.to_string(), values: values.to_vec(), ..Sweep::default() };
+    if values.is_empty() {
+        return Ok(out);
     }
+    let mut map = crate::map::map(scenario, &crate::map::Axis { key: key.to_string(), values: values.to_vec() }, None)?;
+    let mut take = |name: &str| map.figures.remove(name).unwrap_or_default();
+    out.peak_muscle_power = take("peak_muscle_power");
+    out.peak_mass_power = take("peak_mass_power");
+    out.power_amplification = take("power_amplification");
+    out.muscle_work = take("muscle_work");
+    out.peak_tendon_force = take("peak_tendon_force");
+    out.stop_time = take("stop_time");
+    // the system's own figures (the common ones are Summary fields, not `figures`)
+    for name in crate::map::FIGURES {
+        map.figures.remove(name);
+    }
+    out.figures = map.figures;
+    out.stop_reason = map.stop_reason;
+    out.warnings = map.warnings;
+    out.error = map.error;
     Ok(out)
 }

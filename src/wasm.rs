@@ -365,7 +365,7 @@ pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsVal
 #[wasm_bindgen]
 pub fn summarize(scenario: &JsValue) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
-    to_js(&crate::simulate(&scenario).map_err(js_error)?.summary)
+    to_js(&crate::summarize(&scenario).map_err(js_error)?)
 }
 
 /// Re-run `scenario` for each of `values` of the field `key` (a `--set` key such as `k_se`, a
@@ -398,6 +398,53 @@ pub fn sweep(scenario: &JsValue, key: &str, values: &[f64]) -> Result<JsValue, J
     ] {
         out.set(&name.into(), &float64_array(data));
     }
+    let figures: PlainObject = Object::new().unchecked_into();
+    for (name, data) in &result.figures {
+        figures.set(&(*name).into(), &float64_array(data));
+    }
+    out.set(&"figures".into(), &figures);
+    Ok(out.into())
+}
+
+/// One axis of a map from JS: `{ key, values }` (values an array or a Float64Array).
+fn read_axis(axes: &JsValue, name: &str) -> Result<Option<crate::map::Axis>, JsValue> {
+    let axis = Reflect::get(axes, &name.into()).unwrap_or(JsValue::UNDEFINED);
+    if axis.is_undefined() || axis.is_null() {
+        return Ok(None);
+    }
+    let field = |what: &str, value: String, allowed: &str| js_error(crate::Error::InvalidField { field: format!("map.{name}.{what}"), value, unit: "", allowed: allowed.into() });
+    let key = Reflect::get(&axis, &"key".into()).ok().and_then(|k| k.as_string()).ok_or_else(|| field("key", "not text".into(), "must name a scenario field as --set does (e.g. k_se, mass, tau)"))?;
+    let values = Reflect::get(&axis, &"values".into()).unwrap_or(JsValue::UNDEFINED);
+    if !(Array::is_array(&values) || values.is_instance_of::<Float64Array>()) {
+        return Err(field("values", "not an array".into(), "must be an array of numbers"));
+    }
+    // (a non-number becomes NaN here, which the core refuses by name)
+    Ok(Some(crate::map::Axis { key, values: Float64Array::new(&values).to_vec() }))
+}
+
+/// Run `scenario` over a grid: `axes = { x: { key, values }, y: { key, values } }` (y
+/// optional; keys as in `--set`, or `tendon_stiffness` [N/m]). The scenario is read once and
+/// each point runs summary-only. Returns `{ nx, ny, x, y, figures: { name: Float64Array(nx·ny) },
+/// stop_reason, warnings, error }`, x fastest (point (i, j) at j·nx + i), NaN where a point did
+/// not run or lacks the figure. Throws naming the axis or the field on bad input.
+#[wasm_bindgen]
+pub fn map(scenario: &JsValue, axes: &JsValue) -> Result<JsValue, JsValue> {
+    let scenario = read_scenario(scenario)?;
+    let x = read_axis(axes, "x")?.ok_or_else(|| js_error(crate::Error::InvalidField { field: "map.x".into(), value: "missing".into(), unit: "", allowed: "must be { key, values }".into() }))?;
+    let y = read_axis(axes, "y")?;
+    let result = crate::map::map(&scenario, &x, y.as_ref()).map_err(js_error)?;
+    #[derive(Serialize)]
+    struct PerPoint<'a> {
+        nx: usize,
+        ny: usize,
+        x: &'a Option<crate::map::Axis>,
+        y: &'a Option<crate::map::Axis>,
+        stop_reason: &'a [Option<crate::output::StopReason>],
+        warnings: &'a [Vec<crate::output::WarningCode>],
+        error: &'a [Option<String>],
+    }
+    let head = PerPoint { nx: result.nx, ny: result.ny, x: &result.x, y: &result.y, stop_reason: &result.stop_reason, warnings: &result.warnings, error: &result.error };
+    let out: PlainObject = to_js(&head)?.unchecked_into();
     let figures: PlainObject = Object::new().unchecked_into();
     for (name, data) in &result.figures {
         figures.set(&(*name).into(), &float64_array(data));

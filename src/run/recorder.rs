@@ -70,6 +70,8 @@ pub(super) struct Recorder {
     pub(super) max_residual: f64,
     pub(super) clamped_rows: usize,
     pub(super) truncated: bool,
+    /// Summary-only: the latest row's time, states and sample (its row is written at the end).
+    last: Option<(f64, Vec<f64>, MuscleSample)>,
 }
 
 /// Between-row steps whose peaks can be undone (more than the stability watch's window).
@@ -167,6 +169,8 @@ impl Recorder {
             mass_power: find("mass_power"),
         };
         let stream = RowStream::new(&layout);
+        // the live reductions read the common and the system's columns only
+        let summary_only = summary_only && layout.system_peaks.iter().chain(layout.energies.iter().flatten()).chain(&layout.mass_power).all(|&k| k < model_at || k >= system_at);
         Recorder {
             data: vec![0.0; columns.len() * capacity],
             row: vec![0.0; columns.len() - system_at],
@@ -195,6 +199,7 @@ impl Recorder {
             max_residual: 0.0,
             clamped_rows: 0,
             truncated: false,
+            last: None,
         }
     }
 
@@ -254,6 +259,9 @@ impl Recorder {
     }
 
     pub(super) fn last_time(&self) -> f64 {
+        if let Some((t, _, _)) = &self.last {
+            return *t;
+        }
         // (column 0 is time, in either layout)
         if self.rows > 0 { self.data[self.rows - 1] } else { 0.0 }
     }
@@ -261,6 +269,9 @@ impl Recorder {
     /// Append one output row. A row with any non-finite value is not recorded: returns false.
     #[inline]
     pub(super) fn push<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>, t: f64, y: &[f64], s: &MuscleSample) -> bool {
+        if self.summary_only && self.rows > 0 {
+            return self.push_lean(sim, t, y, s);
+        }
         let tendon_energy = sim.muscle.tendon_energy(s);
         let path = s.path;
         // tendon lengthening rate = path lengthening + fiber shortening along the tendon
@@ -335,6 +346,73 @@ impl Recorder {
         self.clamps.push(s.clamped);
         self.pushed += 1;
         true
+    }
+
+    /// A summary-only row after the first: only what the reductions read is computed; the
+    /// sample is kept, and its row written when the run ends.
+    #[inline]
+    fn push_lean<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>, t: f64, y: &[f64], s: &MuscleSample) -> bool {
+        let w = sim.work_index;
+        let tendon_energy = sim.muscle.tendon_energy(s);
+        if !self.row.is_empty() {
+            sim.system.record(t, sim.system_states(y), s, &mut self.row);
+        }
+        // the values the full row is made of (a product of finite values overflowing to
+        // infinity is the one case told apart from a full run's check)
+        let mut finite = s.residual.is_finite() & y[w].is_finite() & y[w + 1].is_finite() & tendon_energy.is_finite();
+        for v in [s.excitation, s.activation, s.muscle_force, s.tendon_force, s.muscle_length, s.tendon_length, s.muscle_velocity, s.muscle_velocity_along_tendon, s.path.length, s.path.lengthening_speed, s.active_force_length_multiplier, s.force_velocity_multiplier] {
+            finite &= v.is_finite();
+        }
+        for v in &self.row {
+            finite &= v.is_finite();
+        }
+        if !finite {
+            return false;
+        }
+        for &(t, force) in &self.interval_peaks[self.fed_intervals..] {
+            self.stream.feed_force(t, force);
+        }
+        self.fed_intervals = self.interval_peaks.len();
+        let (row, system_at) = (&self.row, self.system_at);
+        let power = s.muscle_force * s.muscle_velocity;
+        self.stream.observe(&self.layout, |k| match k {
+            0 => t,
+            3 => s.muscle_force,
+            4 => s.tendon_force,
+            5 => s.muscle_length,
+            8 => s.muscle_velocity,
+            9 => power,
+            11 => y[w],
+            13 => tendon_energy,
+            _ => row[k - system_at],
+        });
+        match &mut self.last {
+            Some((time, states, sample)) => {
+                *time = t;
+                crate::math::copy_small(states, y);
+                *sample = *s;
+            }
+            None => self.last = Some((t, y.to_vec(), *s)),
+        }
+        self.rows = 2;
+        self.pushed += 1;
+        self.max_residual = larger(self.max_residual, s.residual.abs());
+        self.clamped_rows += s.clamped as usize;
+        true
+    }
+
+    /// Summary-only, at the end: the latest row written after the first.
+    pub(super) fn write_last_row<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>) {
+        if let Some((t, y, s)) = self.last.take() {
+            // (through the full path, as the first row: slot 1, then back to the count)
+            let pushed = self.pushed;
+            let (summary_only, rows) = (std::mem::replace(&mut self.summary_only, false), self.rows);
+            self.rows = 1;
+            self.push(sim, t, &y, &s);
+            self.residuals.clear();
+            self.clamps.clear();
+            (self.summary_only, self.rows, self.pushed) = (summary_only, rows, pushed);
+        }
     }
 
     /// A summary-only row: reduced at once; kept as the latest (row 0 stays).

@@ -22,6 +22,9 @@ const COARSE_ADAPTIVE_OUTPUT_DT: f64 = 0.005;
 
 impl Recorder {
     pub(super) fn finish<M: Muscle, S: System>(mut self, sim: &Simulation<M, S>, options: &RunOptions, stop: StopReason, integrator: &'static str, stats: StepStats, init: Initialization) -> Run {
+        if self.summary_only {
+            self.write_last_row(sim);
+        }
         self.compact();
         // a full run's rows go through the same reductions a summary-only run fed as it stepped
         if !self.summary_only {
