@@ -78,6 +78,36 @@ enum Command {
     },
     /// List the experiments.
     Experiments,
+    /// Run a scenario over a grid of two fields' values (x fastest) on every core and print
+    /// each point's summary figures (CSV: one row per point; JSON: the figures as arrays).
+    /// Threads: RAYON_NUM_THREADS (default: every core).
+    Map {
+        /// A preset name or a scenario JSON file ("-" = stdin).
+        scenario: String,
+        /// The x axis: KEY=FROM:TO:N[:log] (KEY as in --set, or tendon_stiffness [N/m]).
+        #[arg(long, value_name = "KEY=FROM:TO:N[:log]")]
+        x: String,
+        /// The y axis (optional), as --x.
+        #[arg(long, value_name = "KEY=FROM:TO:N[:log]")]
+        y: Option<String>,
+        /// A figure to print (repeatable; default: all). See the list in the error for a wrong name.
+        #[arg(long = "figure", value_name = "NAME")]
+        figure: Vec<String>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        #[arg(long, value_enum, default_value_t = MapFormat::Csv)]
+        format: MapFormat,
+    },
+    /// Read scenarios as JSON Lines on stdin (one scenario object a line; blank lines are
+    /// skipped) and print one summary JSON a line, in input order ({"line": N, "error": "..."}
+    /// for a line that cannot run), on every core (RAYON_NUM_THREADS).
+    Batch,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MapFormat {
+    Csv,
+    Json,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -183,6 +213,33 @@ fn run(cli: Cli) -> Result<String, String> {
                 _ => Err("an experiment is written as csv or json".into()),
             }
         }
+        Command::Map { scenario, x, y, figure, set, format } => {
+            let scenario = load(&scenario, &set)?;
+            let x = parse_axis("--x", &x)?;
+            let y = y.map(|y| parse_axis("--y", &y)).transpose()?;
+            let map = parallel_map(&scenario, &x, y.as_ref()).map_err(|e| e.to_string())?;
+            let all = map.figure_names();
+            for name in &figure {
+                if !all.contains(&name.as_str()) {
+                    return Err(format!("--figure = \"{name}\" is not allowed: must be one of {}", all.join(", ")));
+                }
+            }
+            let chosen: Vec<&str> = if figure.is_empty() { all } else { figure.iter().map(String::as_str).collect() };
+            for (k, error) in map.error.iter().enumerate() {
+                if let Some(error) = error {
+                    eprintln!("warning: point {k} (x index {}, y index {}) did not run: {error}", k % map.nx, k / map.nx);
+                }
+            }
+            match format {
+                MapFormat::Csv => Ok(map.to_csv(&chosen)),
+                MapFormat::Json => {
+                    let mut value = serde_json::to_value(&map).map_err(|e| e.to_string())?;
+                    value["figures"] = serde_json::Value::Object(chosen.iter().map(|&n| (n.to_string(), serde_json::json!(map.figures[n]))).collect());
+                    Ok(serde_json::to_string(&value).map_err(|e| e.to_string())? + "\n")
+                }
+            }
+        }
+        Command::Batch => batch(),
         Command::Experiments => Ok(hillsim::experiments::EXPERIMENTS.iter().map(|e| format!("{:<20} {}\n", e.name, e.description)).collect()),
         Command::Presets => {
             let mut out = String::from("presets:\n");
@@ -233,6 +290,56 @@ fn muscle_table(file: &hillsim::osim::OsimFile) -> String {
         out.push_str(&format!("{:<24} {:<30} {row}\n", m.name, m.kind));
     }
     out
+}
+
+/// `KEY=FROM:TO:N[:log]` as an axis; `option` names it in errors.
+fn parse_axis(option: &str, text: &str) -> Result<hillsim::map::Axis, String> {
+    let (key, range) = text.split_once('=').ok_or_else(|| format!("{option} = \"{text}\" is not allowed: must be KEY=FROM:TO:N[:log] (e.g. k_se=100:10000:40:log)"))?;
+    let values = hillsim::map::parse_range(option, range).map_err(|e| e.to_string())?;
+    Ok(hillsim::map::Axis { key: key.trim().to_string(), values })
+}
+
+/// The map with its points on every core (rayon): each point to its own slot, so the map is
+/// the one `hillsim::map::map` gives on one thread.
+fn parallel_map(scenario: &Scenario, x: &hillsim::map::Axis, y: Option<&hillsim::map::Axis>) -> hillsim::Result<hillsim::map::Map> {
+    use rayon::prelude::*;
+    let grid = hillsim::map::Grid::new(scenario, x, y)?;
+    let points = (0..grid.nx * grid.ny).into_par_iter().map(|k| grid.run(k)).collect::<hillsim::Result<Vec<_>>>()?;
+    Ok(grid.collect(points))
+}
+
+/// Lines read before their summaries are written (bounds memory on a long stream).
+const BATCH_CHUNK: usize = 4096;
+
+/// `hillsim batch`: JSON Lines in, one summary a line out, in order, in chunks on every core.
+fn batch() -> Result<String, String> {
+    use rayon::prelude::*;
+    use std::io::{BufRead, Write};
+    let stdin = std::io::stdin().lock();
+    let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
+    let mut lines = stdin.lines().enumerate();
+    loop {
+        let chunk: Vec<(usize, String)> = lines.by_ref().take(BATCH_CHUNK).map(|(n, line)| line.map(|l| (n + 1, l))).collect::<Result<_, _>>().map_err(|e| format!("cannot read stdin: {e}"))?;
+        if chunk.is_empty() {
+            break;
+        }
+        let out: Vec<String> = chunk
+            .par_iter()
+            .filter(|(_, line)| !line.trim().is_empty())
+            .map(|(n, line)| {
+                let summary = Scenario::from_json(line).and_then(|s| hillsim::summarize(&s));
+                match summary {
+                    Ok(summary) => serde_json::to_string(&summary).unwrap_or_default(),
+                    Err(e) => serde_json::json!({ "line": n, "error": e.to_string() }).to_string(),
+                }
+            })
+            .collect();
+        for line in out {
+            writeln!(stdout, "{line}").map_err(|e| format!("cannot write stdout: {e}"))?;
+        }
+    }
+    stdout.flush().map_err(|e| format!("cannot write stdout: {e}"))?;
+    Ok(String::new())
 }
 
 /// Largest |X| `hillsim curve` takes (the curves' own domains are within [-10, 10]).
