@@ -85,6 +85,8 @@ step cli cargo build --release --bin hillsim
 
 # ---- 2 + 6. wasm vs plain JS vs native, scaling ------------------------------------------------
 step wasm node tools/bench-wasm.mjs --native "$BENCH_BIN" --out "$OUT/wasm.json" $QFLAG
+# maps (issue 17): per point against the bare JS loop, call fixed costs, Millard tolerance, native threads
+step map node tools/bench-map.mjs --cli target/release/hillsim --out "$OUT/map.json" $QFLAG
 
 # ---- 3. OpenSim ---------------------------------------------------------------------------------
 if ! python3 -c 'import opensim' >/dev/null 2>&1; then
