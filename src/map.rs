@@ -229,8 +229,21 @@ pub fn parse_range(field: &str, text: &str) -> Result<Vec<f64>> {
         Some(&"log") => true,
         Some(other) => return Err(bad(format!("the fourth part \"{other}\" must be \"log\" or absent; {syntax}"))),
     };
+    axis_values(from, to, n, log).map_err(|e| bad(e.to_string()))
+}
+
+/// N values from `from` to `to` inclusive, evenly spaced (in log when `log`; both ends > 0):
+/// the values of `FROM:TO:N[:log]`, the page's and the CLI's alike.
+pub fn axis_values(from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f64>> {
+    let bad = |allowed: &str| axis_error("axis", format!("{from}:{to}:{n}{}", if log { ":log" } else { "" }), allowed.into());
+    if !(from.is_finite() && to.is_finite()) {
+        return Err(bad("FROM and TO must be finite numbers"));
+    }
+    if n == 0 || n > MAX_AXIS_VALUES {
+        return Err(bad("N must be from 1 to 10000"));
+    }
     if log && !(from > 0.0 && to > 0.0) {
-        return Err(bad("a log axis needs FROM > 0 and TO > 0".into()));
+        return Err(bad("a log axis needs FROM > 0 and TO > 0"));
     }
     if n == 1 {
         return Ok(vec![from]);

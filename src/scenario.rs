@@ -536,6 +536,12 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Resu
     let mut node = root;
     let parts: Vec<&str> = path.split('.').collect();
     for (i, part) in parts.iter().enumerate() {
+        // an element of a pair field (system.insertion.0): only the last part, in range
+        if let (Value::Array(items), true) = (&mut *node, i + 1 == parts.len()) {
+            let index = part.parse::<usize>().ok().filter(|&k| k < items.len()).ok_or_else(|| format!("{} has {} elements: give an index from 0 to {}", parts[..i].join("."), items.len(), items.len().saturating_sub(1)))?;
+            items[index] = new_value;
+            return Ok(());
+        }
         let Value::Object(map) = node else {
             // e.g. model.tau.x: model.tau is a number, it has no fields
             return Err(format!("{} is {}, not an object with fields", parts[..i].join("."), crate::schema::type_name(node)));

@@ -437,13 +437,14 @@ pub fn map(scenario: &JsValue, axes: &JsValue) -> Result<JsValue, JsValue> {
     struct PerPoint<'a> {
         nx: usize,
         ny: usize,
+        names: Vec<&'static str>,
         x: &'a Option<crate::map::Axis>,
         y: &'a Option<crate::map::Axis>,
         stop_reason: &'a [Option<crate::output::StopReason>],
         warnings: &'a [Vec<crate::output::WarningCode>],
         error: &'a [Option<String>],
     }
-    let head = PerPoint { nx: result.nx, ny: result.ny, x: &result.x, y: &result.y, stop_reason: &result.stop_reason, warnings: &result.warnings, error: &result.error };
+    let head = PerPoint { nx: result.nx, ny: result.ny, names: result.figure_names(), x: &result.x, y: &result.y, stop_reason: &result.stop_reason, warnings: &result.warnings, error: &result.error };
     let out: PlainObject = to_js(&head)?.unchecked_into();
     let figures: PlainObject = Object::new().unchecked_into();
     for (name, data) in &result.figures {
@@ -451,6 +452,13 @@ pub fn map(scenario: &JsValue, axes: &JsValue) -> Result<JsValue, JsValue> {
     }
     out.set(&"figures".into(), &figures);
     Ok(out.into())
+}
+
+/// N axis values from `from` to `to` inclusive, evenly spaced (in log when `log`): exactly the
+/// values `hillsim map --x KEY=FROM:TO:N[:log]` runs.
+#[wasm_bindgen(js_name = mapAxis)]
+pub fn map_axis(from: f64, to: f64, n: u32, log: bool) -> Result<Float64Array, JsValue> {
+    Ok(float64_array(&crate::map::axis_values(from, to, n as usize, log).map_err(js_error)?))
 }
 
 /// Benchmark hook: parse the scenario once, then run it `repeats` times inside wasm with no
