@@ -1,7 +1,7 @@
 // Stiffness sweep: peak muscle power, peak mass power and muscle work against tendon
-// stiffness on a log grid, computed by the core's sweep(scenario, key, values). The grid is
-// in N/m; the core converts each stiffness into the model's own parameter
-// (withTendonStiffness), which is the field swept. The points are handed to the core a few at
+// stiffness on a log grid, computed by the core's sweep(scenario, 'tendon_stiffness', values)
+// (the map's one-axis case). The grid is in N/m; the core converts each stiffness into the
+// model's own parameter. The points are handed to the core a few at
 // a time, as many as fit in a few ms, one call per animation frame, so sliders stay smooth;
 // a new start() abandons the sweep in progress.
 
@@ -12,42 +12,20 @@ export const SWEEP_RANGE = [100, 100000];
 const FRAME_BUDGET_MS = 6;
 
 /**
- * The grid's points the model can take, sorted by stiffness: { k (as the core reports it),
- * value (of the swept field), scenario }. A stiffness the model's parameter cannot express
- * (a Millard strain above 1) is left out, and so are repeats.
+ * The grid's points: { k } [N/m], rising. The core's sweep sets each as the tendon stiffness
+ * (key `tendon_stiffness`: K_SE, or Millard's strain at one norm force); a stiffness the model
+ * cannot take (a Millard strain above 1) is refused by the core and left a gap.
  */
-function sweepPoints(core, base, def) {
+function sweepPoints() {
   const [lo, hi] = SWEEP_RANGE;
-  const points = [];
-  for (let i = 0; i < SWEEP_POINTS; i += 1) {
-    let s;
-    try {
-      s = core.withTendonStiffness(base, lo * (hi / lo) ** (i / (SWEEP_POINTS - 1)));
-    } catch {
-      continue;
-    }
-    const k = core.tendonStiffness(s);
-    if (Number.isFinite(k)) points.push({ k, value: def.get(s), scenario: s });
-  }
-  points.sort((a, b) => a.k - b.k);
-  return points.filter((p, i) => i === 0 || Math.abs(p.k - points[i - 1].k) > 1e-9 * p.k);
-}
-
-/**
- * Why each run of a sweep result stopped. The core's sweep does not return this yet (asked
- * for: a `stop_reason` code per value); until it does, a run that stopped before t_end (an
- * unstable run always does) is summarized once more to learn whether it went unstable.
- */
-function stopReasons(core, result, points, tEnd) {
-  if (result.stop_reason) return result.stop_reason;
-  return points.map((p, j) => (result.stop_time[j] < tEnd ? core.summarize(p.scenario).stop_reason : 'time_limit'));
+  return Array.from({ length: SWEEP_POINTS }, (_, i) => ({ k: lo * (hi / lo) ** (i / (SWEEP_POINTS - 1)) }));
 }
 
 /** The core's sweep of `points`; a chunk the core refuses is run point by point, and a point it refuses is a gap (null). */
 function runChunk(core, base, key, points) {
   try {
-    const result = core.sweep(base, key, Float64Array.from(points, (p) => p.value));
-    const reasons = stopReasons(core, result, points, base.t_end);
+    const result = core.sweep(base, key, Float64Array.from(points, (p) => p.k));
+    const reasons = result.stop_reason;
     return points.map((p, j) => ({
       unstable: reasons[j] === UNSTABLE,
       figures: [result.peak_muscle_power[j], result.peak_mass_power[j], result.muscle_work[j]],
@@ -74,8 +52,8 @@ export class Sweep {
   start(base, def) {
     this.token += 1;
     const token = this.token;
-    const key = def?.field(base);
-    const points = key ? sweepPoints(this.core, base, def) : [];
+    const key = def?.field(base) ? 'tendon_stiffness' : null;
+    const points = key ? sweepPoints() : [];
     const n = points.length;
     const data = [Float64Array.from(points, (p) => p.k), new Array(n).fill(null), new Array(n).fill(null), new Array(n).fill(null)];
     const flagged = [];

@@ -19,6 +19,7 @@ import { Sweep } from './sweep.js';
 import { isHinge } from './state.js';
 import { forceLength, forceVelocity, fvColumn, fvNote, hasCurves } from './curves.js';
 import { ExperimentsView } from './experiments.js';
+import { MapView } from './map-view.js';
 
 // the question the answer answers: the assignment's, or for a joint the moment arm's
 const QUESTION = {
@@ -105,6 +106,7 @@ export class Views {
       drawHook: (u) => drawStiffnessMarkers(u, app.runs),
     });
     this.sweep = new Sweep(this.core, (data, done, info) => this.showSweep(data, done, info));
+    this.mapView = new MapView(app, main);
 
     this.algorithmBox = h('div', { class: 'hs-algorithm' });
     section(main, 'Algorithm', 'hs-algo').append(
@@ -138,6 +140,7 @@ export class Views {
       if (sweep) this.sweep.start(s0, this.app.params.caseParam(s0));
       else this.sweepChart.redraw();
     }
+    this.mapView?.update(runs);
   }
 
   /** The joint's view for a joint, the mass view for any other load; the canvas is sized for the one in use. */
@@ -227,6 +230,7 @@ export class Views {
 
   destroy() {
     this.sweep?.stop();
+    this.mapView?.destroy();
     this.experiments?.destroy();
     this.timeline.destroy();
     this.playback.destroy();
