@@ -248,7 +248,7 @@ pub fn axis_values(from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f64>> 
     if n == 1 {
         return Ok(vec![from]);
     }
-    let (a, b) = if log { (from.ln(), to.ln()) } else { (from, to) };
+    let (a, b) = if log { (ln(from), ln(to)) } else { (from, to) };
     Ok((0..n)
         .map(|i| {
             // the ends exactly as given
@@ -259,9 +259,25 @@ pub fn axis_values(from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f64>> 
                 return to;
             }
             let v = a + (b - a) * i as f64 / (n - 1) as f64;
-            if log { v.exp() } else { v }
+            if log { crate::math::exp(v) } else { v }
         })
         .collect())
+}
+
+/// ln x for a finite x > 0, the same bits natively and in wasm (whose `f64::ln`/`exp` are not
+/// the platform's): Newton on the crate's own exp, y ← y − 1 + x·e^(−y), from the binary
+/// exponent, to a fixed point (or 100 steps).
+fn ln(x: f64) -> f64 {
+    let exponent = ((x.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let mut y = exponent as f64 * std::f64::consts::LN_2;
+    for _ in 0..100 {
+        let next = y - 1.0 + x / crate::math::exp(y);
+        if next == y {
+            break;
+        }
+        y = next;
+    }
+    y
 }
 
 impl Map {

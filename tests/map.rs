@@ -85,6 +85,12 @@ fn ranges_parse_with_their_ends_exact() {
     assert_eq!((log[0], log[2]), (100.0, 10000.0));
     assert!((log[1] - 1000.0).abs() < 1e-9);
     assert_eq!(parse_range("--x", "5:9:1").unwrap(), vec![5.0]);
+    // log values: within rounding of the geometric progression, over many decades
+    let values = parse_range("--x", "1e-6:1e6:121:log").unwrap();
+    for (i, v) in values.iter().enumerate() {
+        let exact = 10f64.powf(-6.0 + 0.1 * i as f64);
+        assert!((v / exact - 1.0).abs() < 1e-13, "{i}: {v} against {exact}");
+    }
     for bad in ["1:2", "1:2:0", "1:2:x", "a:2:3", "0:10:5:log", "1:2:3:lin", "1:2:100001", "1:inf:3"] {
         let e = parse_range("--x", bad).unwrap_err().to_string();
         assert!(e.contains("--x") && e.contains(bad), "{bad}: {e}");

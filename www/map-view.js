@@ -49,8 +49,10 @@ function axesFor(app, s) {
     if (!def.applies(s) || def.derived || def.converts) continue;
     const field = def.field(s);
     if (def.id === 'strain') {
-      const k0 = core.tendonStiffness(s);
-      if (Number.isFinite(k0)) out.push({ id: 'stiffness', key: 'tendon_stiffness', label: 'tendon stiffness', unit: 'N/m', min: k0 / 5, max: k0 * 5, log: true, get: (x) => core.tendonStiffness(x) });
+      // a decade either side of case A's stiffness, within the strain slider's span (k ∝ 1/ε0)
+      const k0 = core.tendonStiffness(s), e0 = def.get(s);
+      const [lo, hi] = [Math.max(k0 / 5, (k0 * e0) / def.max), Math.min(k0 * 5, (k0 * e0) / def.min)];
+      if (Number.isFinite(k0) && hi > lo) out.push({ id: 'stiffness', key: 'tendon_stiffness', label: 'tendon stiffness', unit: 'N/m', min: lo, max: hi, log: true, get: (x) => core.tendonStiffness(x) });
       continue;
     }
     const key = def.id === 'insertion' ? `${field}.0` : field;
@@ -206,6 +208,7 @@ export class MapView {
       const grid = { nx: n, ny: n, x, y, ax, ay, names: null, figures: {}, stop: new Array(n * n).fill(null), error: new Array(n * n).fill(null), filled: 0, base };
       this.pool.run(base, x, y, (j0, rows, result) => {
         if (generation !== this.maps) return;
+        const t1 = performance.now();
         grid.names ??= result.names;
         for (const [name, values] of Object.entries(result.figures)) {
           (grid.figures[name] ??= new Float64Array(n * n).fill(NaN)).set(values, j0 * n);
@@ -227,6 +230,8 @@ export class MapView {
           if (next) next();
           else this.panel.removeAttribute('aria-busy');
         }
+        // what the map costs the main thread (a block of rows taken in, and the drawing)
+        performance.measure('hillsim:map-main', { start: t1, end: performance.now() });
       }, null, (error) => {
         if (generation !== this.maps) return;
         this.panel.dataset.state = 'error';
@@ -451,10 +456,12 @@ export class MapView {
     const grid = this.grid;
     if (!grid) return '';
     const names = grid.names ?? Object.keys(grid.figures);
+    // shortest round-trip numbers, −0 kept (as the CLI writes it)
+    const num = (v) => (Object.is(v, -0) ? '-0' : String(v));
     const lines = [[grid.x.key, grid.y.key, ...names, 'stop_reason'].join(',')];
     for (let k = 0; k < grid.nx * grid.ny; k += 1) {
-      const cells = [String(grid.x.values[k % grid.nx]), String(grid.y.values[Math.floor(k / grid.nx)])];
-      for (const name of names) cells.push(String(grid.figures[name][k]));
+      const cells = [num(grid.x.values[k % grid.nx]), num(grid.y.values[Math.floor(k / grid.nx)])];
+      for (const name of names) cells.push(num(grid.figures[name][k]));
       cells.push(grid.stop[k] ?? '');
       lines.push(cells.join(','));
     }

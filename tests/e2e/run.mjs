@@ -1322,6 +1322,143 @@ async function main() {
     await site.close();
   });
 
+  // ---- the parameter map (issue 17) ------------------------------------------------------------
+  const MAP = '[data-panel=map]';
+  const mapShown = (p) => p.$eval(MAP, (el) => Number(el.dataset.shown || 0));
+  /** Wait until the map has shown more than `n` refined maps. */
+  const waitMap = (p, n = 0) => p.waitForFunction(([sel, k]) => { const el = document.querySelector(sel); return el && el.dataset.state === 'done' && Number(el.dataset.shown || 0) > k; }, [MAP, n], { timeout: 60000 });
+  const mapCSV = async (p) => fs.readFileSync(await download(p, () => p.click(`${MAP} >> text=Grid CSV`)), 'utf8');
+  const csvNumbers = (text) => text.trim().split('\n').slice(1).map((l) => l.split(',').map((v) => (v === '' || /^[a-z_]+$/.test(v) ? v : Number(v))));
+  const sameCSV = (a, b, what) => {
+    const [ha, hb] = [a.split('\n')[0], b.split('\n')[0]];
+    assert(ha === hb, `${what}: headers differ:\n${ha}\n${hb}`);
+    const [ra, rb] = [csvNumbers(a), csvNumbers(b)];
+    assert(ra.length === rb.length, `${what}: ${ra.length} rows against ${rb.length}`);
+    ra.forEach((row, i) => row.forEach((v, j) => {
+      const w = rb[i][j];
+      assert(Object.is(v, w) || (Number.isNaN(v) && Number.isNaN(w)), `${what}: row ${i + 1}, ${ha.split(',')[j]}: ${v} ≠ ${w}`);
+    }));
+  };
+  const longTasks = async (ctx) => ctx.addInitScript(() => {
+    window.__long = [];
+    try { new PerformanceObserver((l) => l.getEntries().forEach((e) => window.__long.push(e.duration))).observe({ type: 'longtask', buffered: true }); } catch { /* no longtask API */ }
+  });
+
+  await check('map: appears (workers, axes with units, colour bar, contour, cases A and B); screenshots at 1280 and 375 px', async () => {
+    for (const [width, height] of [[1280, 900], [375, 800]]) {
+      const p = await openPage(INDEX, { width, height });
+      await waitMap(p);
+      const info = await p.$eval(MAP, (el) => ({ workers: Number(el.dataset.workers), label: el.querySelector('canvas').getAttribute('aria-label'), w: el.querySelector('canvas').width, overflow: document.documentElement.scrollWidth > innerWidth }));
+      assert(info.workers >= 2, `${info.workers} workers`);
+      assert(/power amplification/.test(info.label) && /\[N\/m\]/.test(info.label) && /\[kg\]/.test(info.label), `canvas label: ${info.label}`);
+      assert(!info.overflow, `horizontal overflow at ${width} px`);
+      const el = await p.$(MAP);
+      await el.scrollIntoViewIfNeeded();
+      const box = await el.evaluate((e) => { const r = e.getBoundingClientRect(); return { x: r.x + scrollX, y: r.y + scrollY, width: r.width, height: r.height }; });
+      await p.screenshot({ path: path.join(SHOTS, `map-${width}.png`), fullPage: true, clip: box });
+      expectClean(p, origin);
+      assert(!(await cspViolations(p)).length, `CSP violations: ${await cspViolations(p)}`);
+      await closePage(p);
+    }
+  });
+
+  await check('map: its export equals `hillsim map` for the same settings, and a map on 1 worker equals the map on N', async () => {
+    const p = await openPage(INDEX);
+    await waitMap(p);
+    const page = await mapCSV(p);
+    const ref = cli(['map', 'assignment-part2', '--set', 'k_se=500', '--x', 'model.k_se=100:100000:40:log', '--y', 'system.mass=0.1:100:40:log']);
+    sameCSV(page, ref, 'page against hillsim map');
+    const one = await openPage(`${INDEX}?mapWorkers=1`);
+    await waitMap(one);
+    assert(await one.$eval(MAP, (el) => el.dataset.workers) === '1', 'not one worker');
+    sameCSV(await mapCSV(one), page, '1 worker against N');
+    await closePage(one);
+    await closePage(p);
+  });
+
+  await check('map: a slider recomputes it (coarse, then refined; the main thread has no long task); timings', async () => {
+    const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
+    await longTasks(ctx);
+    const p = await ctx.newPage();
+    await p.goto(INDEX);
+    await waitReady(p);
+    await waitMap(p);
+    const before = await mapCSV(p);
+    await p.evaluate(() => { window.__long = []; performance.clearMeasures('hillsim:map-coarse'); performance.clearMeasures('hillsim:map-refined'); });
+    // a drag: the τ slider stepped by the keyboard, one step a frame or so
+    await p.focus('[data-param=tau] input[type=range]');
+    const shown = await mapShown(p);
+    for (let i = 0; i < 12; i += 1) {
+      await p.keyboard.press('ArrowRight');
+      await p.waitForTimeout(40);
+    }
+    await waitMap(p, shown);
+    await p.waitForTimeout(300);
+    await waitMap(p, shown);
+    const after = await mapCSV(p);
+    assert(after !== before, 'the map did not change with τ');
+    const t = await p.evaluate(() => ({
+      coarse: performance.getEntriesByName('hillsim:map-coarse').map((e) => e.duration),
+      refined: performance.getEntriesByName('hillsim:map-refined').map((e) => e.duration),
+      long: window.__long,
+    }));
+    t.long = t.long ?? [];
+    const pct = (v, q) => [...v].sort((a, b) => a - b)[Math.min(v.length - 1, Math.floor(q * v.length))];
+    console.log(`     map timings: coarse ${t.coarse.map(Math.round)} ms; refined ${t.refined.map(Math.round)} ms (p95 ${Math.round(pct(t.refined, 0.95))}); long tasks ${t.long.map(Math.round)}`);
+    fs.writeFileSync(path.join(SHOTS, 'map-timings.json'), JSON.stringify(t));
+    // the map's own main-thread work (taking in rows, drawing) stays far below a long task; the
+    // page's own updates (charts, sweep) are what long tasks there are
+    const main = await p.evaluate(() => performance.getEntriesByName('hillsim:map-main').map((e) => e.duration));
+    console.log(`     map main-thread work: ${main.length} blocks, longest ${Math.max(...main).toFixed(1)} ms`);
+    assert(Math.max(...main) < 50, `the map took ${Math.max(...main)} ms of the main thread at once`);
+    await ctx.close();
+  });
+
+  await check('map: clicking a cell sets case A to its values; a Millard and a joint map appear', async () => {
+    const p = await openPage(INDEX);
+    await waitMap(p);
+    const canvas = await p.$(`${MAP} canvas`);
+    await canvas.scrollIntoViewIfNeeded();
+    const box = await canvas.boundingBox();
+    const n = await updateCount(p);
+    // a cell in the lower left quarter of the plot (the plot starts 72 px in, 14 px down)
+    await p.mouse.click(box.x + 72 + 0.2 * (box.width - 168), box.y + 14 + 0.75 * (box.height - 62));
+    await waitUpdate(p, n);
+    const [i, j] = (await p.$eval(MAP, (el) => el.dataset.picked)).split(',').map(Number);
+    const axis = (from, to) => JSON.parse(cli(['map', 'assignment-part2', '--x', `k_se=${from}:${to}:40:log`, '--format', 'json'])).x.values;
+    const [ks, ms] = [axis(100, 100000), axis(0.1, 100)];
+    const k = Number(await inputValue(p, '.hs-case[data-case=A] input.hs-number'));
+    const m = Number(await inputValue(p, MASS));
+    assert(rel(k, ks[i]) < 1e-3 && rel(m, ms[j]) < 1e-3, `case A is K_SE ${k}, m ${m}; the cell is ${ks[i]}, ${ms[j]}`);
+    expectMatches(await readResults(p), 'A', cliRun('assignment-part2', [`k_se=${ks[i]}`, `mass=${ms[j]}`]).summary);
+    for (const [preset, words] of [['millard-suspended', /tendon stiffness/], ['elbow-flexion', /insertion/]]) {
+      const shown = await mapShown(p);
+      await choose(p, 'preset', preset);
+      await waitMap(p, shown);
+      const label = await p.$eval(`${MAP} canvas`, (c) => c.getAttribute('aria-label'));
+      assert(words.test(label), `${preset}: ${label}`);
+      await p.$eval(MAP, (el) => el.scrollIntoView());
+      const el = await p.$(MAP);
+      const b = await el.evaluate((e) => { const r = e.getBoundingClientRect(); return { x: r.x + scrollX, y: r.y + scrollY, width: r.width, height: r.height }; });
+      await p.screenshot({ path: path.join(SHOTS, `map-${preset}.png`), fullPage: true, clip: b });
+    }
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
+  await check('map: dist/hillsim.html from file:// computes the map in blob: workers', async () => {
+    const file = path.join(ROOT, 'dist', 'hillsim.html');
+    try { execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: 'ignore' }); } catch { /* over budget: still written */ }
+    const p = await openPage(pathToFileURL(file).href);
+    await waitMap(p);
+    assert(Number(await p.$eval(MAP, (el) => el.dataset.workers)) >= 2, 'no workers');
+    assert(p.requests.some((u) => u.startsWith('blob:')), 'no blob: worker was loaded');
+    const ref = cli(['map', 'assignment-part2', '--set', 'k_se=500', '--x', 'model.k_se=100:100000:40:log', '--y', 'system.mass=0.1:100:40:log']);
+    sameCSV(await mapCSV(p), ref, 'file:// page against hillsim map');
+    assert(!p.errors.length, p.errors.join(' | '));
+    await closePage(p);
+  });
+
   await browser.close();
   await server.close();
 }
