@@ -36,10 +36,14 @@ fn log_axis(key: &str, from: f64, to: f64, n: usize) -> Axis {
 
 fn main() {
     let part2 = Scenario::preset("assignment-part2").unwrap();
-    // (for a profiler: only summary-only Part 2 runs)
+    // (for a profiler: N runs of one kind, HILLSIM_PROFILE_KIND = summarize | simulate | map,
+    // the last as N points of a one-axis K_SE map)
     if let Ok(n) = std::env::var("HILLSIM_PROFILE_RUNS") {
-        for _ in 0..n.parse::<usize>().unwrap_or(1000) {
-            black_box(hillsim::summarize(&part2).unwrap());
+        let n = n.parse::<usize>().unwrap_or(1000);
+        match std::env::var("HILLSIM_PROFILE_KIND").as_deref() {
+            Ok("simulate") => (0..n).for_each(|_| drop(black_box(hillsim::simulate(&part2).unwrap()))),
+            Ok("map") => drop(black_box(map(&part2, &log_axis("k_se", 400.0, 600.0, n), None).unwrap())),
+            _ => (0..n).for_each(|_| drop(black_box(hillsim::summarize(&part2).unwrap()))),
         }
         return;
     }

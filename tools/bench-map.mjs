@@ -85,16 +85,19 @@ if (base) {
 out.call_us = time(jobs, quick ? 100 : 400, rounds);
 
 // Millard suspended: 40×40 over stiffness × mass; the tolerance where every figure is within
-// 1e-4 relative of a tight run
+// 1e-4 relative of a tight (1e-11) run
 const suspended = h.presetScenario('millard-suspended');
 const k0 = h.tendonStiffness(suspended);
 const mAxes = { x: { key: 'tendon_stiffness', values: logAxis(0.3 * k0, 3 * k0, 40) }, y: { key: 'mass', values: logAxis(0.2, 5, 40) } };
 const withTol = (tol) => ({ ...suspended, integrator: { ...suspended.integrator, tolerance: tol } });
 const n = quick ? 10 : 40;
 const small = { x: { ...mAxes.x, values: mAxes.x.values.filter((_, i) => i % (40 / n) === 0) }, y: { ...mAxes.y, values: mAxes.y.values.filter((_, i) => i % (40 / n) === 0) } };
-const tight = h.map(withTol(1e-10), small);
+const tight = h.map(withTol(1e-11), small);
+// relative to the tight run's value, or to 1e-9 of the figure's largest over the map where the
+// value itself is round-off (the peak mass power of a mass that cannot be lifted: ~1e-12 W)
+const floorOf = (name) => 1e-9 * Math.max(...tight.figures[name].filter(Number.isFinite).map(Math.abs));
 out.millard = {};
-for (const tol of [1e-9, 1e-8, suspended.integrator.tolerance, 1e-6]) {
+for (const tol of [1e-9, 1e-8, suspended.integrator.tolerance]) {
   const t0 = performance.now();
   const m = h.map(withTol(tol), small);
   const ms = performance.now() - t0;
@@ -102,7 +105,7 @@ for (const tol of [1e-9, 1e-8, suspended.integrator.tolerance, 1e-6]) {
   for (const name of ['peak_mass_power', 'peak_muscle_power', 'power_amplification', 'muscle_work', 'peak_tendon_force']) {
     for (let k = 0; k < m.figures[name].length; k++) {
       const a = m.figures[name][k], b = tight.figures[name][k];
-      if (Number.isFinite(a) && Number.isFinite(b)) worstFigure = Math.max(worstFigure, Math.abs(a - b) / Math.max(Math.abs(b), 1e-9));
+      if (Number.isFinite(a) && Number.isFinite(b)) worstFigure = Math.max(worstFigure, Math.abs(a - b) / Math.max(Math.abs(b), floorOf(name)));
     }
   }
   out.millard[`tolerance ${tol}`] = { points: n * n, ms, us_per_point: (ms * 1000) / (n * n), worst_relative_difference_to_tight: worstFigure };

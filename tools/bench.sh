@@ -103,6 +103,7 @@ step size node tools/bench-size.mjs --out "$OUT/size.json"
 
 # ---- 4. page ------------------------------------------------------------------------------------
 step page node tools/bench-page.mjs --out "$OUT/page.json" $QFLAG
+step map-page node tools/bench-map-page.mjs --out "$OUT/map-page.json" $QFLAG
 
 # ---- report -------------------------------------------------------------------------------------
 python3 -c "import os, json; m = json.load(open('$OUT/machine.json')); m['load_end'] = os.getloadavg(); m['total_s'] = $(date +%s) - $START; json.dump(m, open('$OUT/machine.json', 'w'), indent=1)"

@@ -143,7 +143,11 @@ export class MapView {
       this.axes = axesFor(this.app, s0);
       this.chosen = defaultAxes(this.axes, s0);
       const joint = s0.system.type === 'hinge';
-      const figures = FIGURES.filter((f) => !f.joint || joint).filter((f) => !joint || !['power_amplification', 'peak_mass_power'].includes(f.name));
+      // a joint's own figures first; no mass power there
+      const figures = joint ? [...FIGURES.filter((f) => f.joint), ...FIGURES.filter((f) => !f.joint && !['power_amplification', 'peak_mass_power'].includes(f.name))] : FIGURES.filter((f) => !f.joint);
+      this.figure = figures[0].name;
+      this.hot = null;
+      this.readout.textContent = 'Hover a cell to read it; click to set case A there.';
       this.figures = figures;
       if (!figures.some((f) => f.name === this.figure)) this.figure = figures[0].name;
       this.fillSelects();

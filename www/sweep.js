@@ -52,7 +52,8 @@ export class Sweep {
   start(base, def) {
     this.token += 1;
     const token = this.token;
-    const key = def?.field(base) ? 'tendon_stiffness' : null;
+    // (a rigid tendon has no stiffness to sweep: infinite)
+    const key = def?.field(base) && Number.isFinite(this.core.tendonStiffness(base)) ? 'tendon_stiffness' : null;
     const points = key ? sweepPoints() : [];
     const n = points.length;
     const data = [Float64Array.from(points, (p) => p.k), new Array(n).fill(null), new Array(n).fill(null), new Array(n).fill(null)];
