@@ -110,20 +110,22 @@ export class MapView {
     this.xSelect = select('x axis', (id) => this.chooseAxis(0, id));
     this.ySelect = select('y axis', (id) => this.chooseAxis(1, id));
     this.figureSelect = select('figure', (name) => { this.figure = name; this.draw(); });
-    this.canvas = h('canvas', { class: 'hs-map-canvas', attrs: { role: 'img', 'aria-label': 'Parameter map' } });
+    // focusable: the arrow keys move the cell read out, Enter sets case A there
+    this.canvas = h('canvas', { class: 'hs-map-canvas', attrs: { role: 'img', tabindex: 0, 'aria-label': 'Parameter map' } });
     this.readout = h('p', { class: 'hs-readout hs-map-readout', attrs: { 'aria-live': 'polite' }, text: 'Hover a cell to read it; click to set case A there.' });
     this.status = h('p', { class: 'hs-note hs-map-status' });
     const button = (text, fn) => h('button', { type: 'button', class: 'hs-btn', text, on: { click: fn } });
     this.csvButton = button('Grid CSV', () => download(textBlob(this.toCSV(), 'text/csv'), 'hillsim-map.csv'));
     this.pngButton = button('PNG', () => this.canvas.toBlob((blob) => blob && download(blob, 'hillsim-map.png')));
     body.append(
-      h('p', { class: 'hs-note', text: 'One figure of case A over two of its numbers, each point a full run of the core. The white line is where the power amplification (peak mass power / peak muscle power) is 1; grey cells did not run or went unstable.' }),
+      h('p', { class: 'hs-note', text: 'One figure of case A over two of its numbers, each point a full run of the core. The white line is where the power amplification (peak mass power / peak muscle power) is 1; grey cells did not run or went unstable. Hover or use the arrow keys to read a cell; click or Enter sets case A there.' }),
       h('div', { class: 'hs-map-controls' }, this.xSelect.el, this.ySelect.el, this.figureSelect.el),
       this.canvas, this.readout, h('div', { class: 'hs-map-actions' }, this.csvButton, this.pngButton), this.status);
 
     this.canvas.addEventListener('mousemove', (e) => this.hover(e));
     this.canvas.addEventListener('mouseleave', () => { this.hot = null; this.draw(); });
-    this.canvas.addEventListener('click', (e) => this.pick(e));
+    this.canvas.addEventListener('click', (e) => this.pick(this.cellAt(e)));
+    this.canvas.addEventListener('keydown', (e) => this.key(e));
     this.resize = new ResizeObserver(() => this.draw());
     this.resize.observe(this.panel);
     this.axes = [];
@@ -224,6 +226,8 @@ export class MapView {
         grid.filled += rows;
         // the coarse map is drawn when complete; the refined one replaces it when complete
         if (grid.filled === n) {
+          // (a cell of the old grid is no cell of this one)
+          if (this.grid?.nx !== grid.nx) this.hot = null;
           this.grid = grid;
           this.draw();
           const what = n === COARSE ? 'coarse' : 'refined';
@@ -428,8 +432,26 @@ export class MapView {
   }
 
   hover(e) {
-    const cell = this.cellAt(e);
-    if (!cell) return;
+    this.show(this.cellAt(e));
+  }
+
+  key(e) {
+    if (!this.grid) return;
+    const move = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] }[e.key];
+    if (move) {
+      const at = this.hot ?? { i: Math.floor(this.grid.nx / 2), j: Math.floor(this.grid.ny / 2) };
+      this.show({ i: Math.min(this.grid.nx - 1, Math.max(0, at.i + move[0])), j: Math.min(this.grid.ny - 1, Math.max(0, at.j + move[1])) });
+    } else if ((e.key === 'Enter' || e.key === ' ') && this.hot) {
+      this.pick(this.hot);
+    } else {
+      return;
+    }
+    e.preventDefault();
+  }
+
+  /** Read out `cell` ({ i, j }) and outline it. */
+  show(cell) {
+    if (!cell || !this.grid) return;
     this.hot = cell;
     const { grid } = this;
     const k = cell.j * grid.nx + cell.i;
@@ -437,14 +459,13 @@ export class MapView {
     const v = grid.figures[this.figure]?.[k];
     const at = `${grid.ax.label} ${fmt(grid.x.values[cell.i])}${grid.ax.unit ? ` ${grid.ax.unit}` : ''}, ${grid.ay.label} ${fmt(grid.y.values[cell.j])}${grid.ay.unit ? ` ${grid.ay.unit}` : ''}`;
     const what = grid.error[k] ? `did not run (${grid.error[k]})` : grid.stop[k] === 'unstable' ? 'unstable run (not physics)' : `${f?.label ?? this.figure} ${fmt(v)}${f?.unit ? ` ${f.unit}` : ''}`;
-    this.readout.textContent = `${at}: ${what}. Click to set case A here.`;
+    this.readout.textContent = `${at}: ${what}. Click (or Enter) to set case A here.`;
     this.draw();
   }
 
-  /** Set case A to the clicked cell's two values. */
-  pick(e) {
-    const cell = this.cellAt(e);
-    if (!cell || !this.runs) return;
+  /** Set case A to the two values of `cell` ({ i, j }). */
+  pick(cell) {
+    if (!cell || !this.runs || !this.grid) return;
     const { grid } = this;
     let s = clone(this.app.state.cases[0]);
     for (const [axis, v] of [[grid.ax, grid.x.values[cell.i]], [grid.ay, grid.y.values[cell.j]]]) {

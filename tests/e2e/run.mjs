@@ -1376,7 +1376,7 @@ async function main() {
     await closePage(p);
   });
 
-  await check('map: a slider recomputes it (coarse, then refined; the main thread has no long task); timings', async () => {
+  await check('map: a slider recomputes it (coarse, then refined; the map's own main-thread blocks under 50 ms); timings', async () => {
     const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
     await longTasks(ctx);
     const p = await ctx.newPage();
@@ -1414,7 +1414,7 @@ async function main() {
     await ctx.close();
   });
 
-  await check('map: clicking a cell sets case A to its values; a Millard and a joint map appear', async () => {
+  await check('map: clicking a cell (or arrow keys and Enter) sets case A to its values; a Millard and a joint map appear', async () => {
     const p = await openPage(INDEX);
     await waitMap(p);
     const canvas = await p.$(`${MAP} canvas`);
@@ -1431,6 +1431,15 @@ async function main() {
     const m = Number(await inputValue(p, MASS));
     assert(rel(k, ks[i]) < 1e-3 && rel(m, ms[j]) < 1e-3, `case A is K_SE ${k}, m ${m}; the cell is ${ks[i]}, ${ms[j]}`);
     expectMatches(await readResults(p), 'A', cliRun('assignment-part2', [`k_se=${ks[i]}`, `mass=${ms[j]}`]).summary);
+    // the keyboard: the arrow keys move the cell read out, Enter sets case A there
+    await p.focus(`${MAP} canvas`);
+    const n2 = await updateCount(p);
+    await p.keyboard.press('ArrowLeft');
+    await p.keyboard.press('ArrowUp');
+    await p.keyboard.press('Enter');
+    await waitUpdate(p, n2);
+    assert(await p.$eval(MAP, (el) => el.dataset.picked) === `${i - 1},${j + 1}`, `keyboard pick ${await p.$eval(MAP, (el) => el.dataset.picked)}`);
+    assert(rel(Number(await inputValue(p, MASS)), ms[j + 1]) < 1e-3, 'the keyboard pick did not set the mass');
     for (const [preset, words] of [['millard-suspended', /tendon stiffness/], ['elbow-flexion', /insertion/]]) {
       const shown = await mapShown(p);
       await choose(p, 'preset', preset);
