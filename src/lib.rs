@@ -73,6 +73,7 @@ pub mod run;
 pub mod scenario;
 pub mod schema;
 pub mod sto;
+pub mod map;
 pub mod sweep;
 pub mod systems;
 
@@ -93,4 +94,11 @@ pub fn simulate_json(text: &str) -> Result<Run> {
 #[inline(never)]
 pub fn simulate(scenario: &Scenario) -> Result<Run> {
     run::simulate(scenario)
+}
+
+/// Run a validated scenario and keep only its summary: no columns are recorded, and the
+/// summary equals `simulate`'s (bit for bit).
+#[inline(never)]
+pub fn summarize(scenario: &Scenario) -> Result<Summary> {
+    run::summarize(scenario)
 }

@@ -408,6 +408,17 @@ impl Scenario {
         Scenario::from_value(&value)
     }
 
+    /// A scenario from `value` (this scenario's JSON, made once by the caller) with each
+    /// `(key, number)` set, validated once: a map's point, without JSON text.
+    pub fn value_with_numbers(value: &Value, sets: &[(&str, f64)]) -> Result<Scenario> {
+        let mut value = value.clone();
+        for &(key, number) in sets {
+            let json = serde_json::Number::from_f64(number).map_or_else(|| Value::String(number.to_string()), Value::Number);
+            set_override(&mut value, key.trim(), json, || format!("{key}={number:?}"))?;
+        }
+        Scenario::from_value(&value)
+    }
+
     /// The scenario with the field `key` (as in [`Scenario::with_overrides`]) set to `number`:
     /// what a sweep does at each point, without writing and re-reading `key=value` text.
     pub fn with_number(&self, key: &str, number: f64) -> Result<Scenario> {
@@ -525,6 +536,12 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Resu
     let mut node = root;
     let parts: Vec<&str> = path.split('.').collect();
     for (i, part) in parts.iter().enumerate() {
+        // an element of a pair field (system.insertion.0): only the last part, in range
+        if let (Value::Array(items), true) = (&mut *node, i + 1 == parts.len()) {
+            let index = part.parse::<usize>().ok().filter(|&k| k < items.len()).ok_or_else(|| format!("{} has {} elements: give an index from 0 to {}", parts[..i].join("."), items.len(), items.len().saturating_sub(1)))?;
+            items[index] = new_value;
+            return Ok(());
+        }
         let Value::Object(map) = node else {
             // e.g. model.tau.x: model.tau is a number, it has no fields
             return Err(format!("{} is {}, not an object with fields", parts[..i].join("."), crate::schema::type_name(node)));
