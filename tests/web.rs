@@ -100,6 +100,46 @@ fn sweep_over_stiffness_returns_one_figure_per_value() {
     assert!(amplification[0] > amplification[2], "{amplification:?}");
 }
 
+/// `{ x: { key, values }, y: { key, values } }` as JS builds it.
+fn axes(x: (&str, &[f64]), y: (&str, &[f64])) -> JsValue {
+    let out = js_sys::Object::new();
+    for (name, (key, values)) in [("x", x), ("y", y)] {
+        let axis = js_sys::Object::new();
+        Reflect::set(&axis, &"key".into(), &key.into()).unwrap();
+        Reflect::set(&axis, &"values".into(), &js_sys::Array::from_iter(values.iter().map(|&v| JsValue::from(v)))).unwrap();
+        Reflect::set(&out, &name.into(), &axis).unwrap();
+    }
+    out.into()
+}
+
+#[wasm_bindgen_test]
+fn a_map_point_is_the_summary_of_its_scenario() {
+    let (ks, masses) = ([400.0, 3000.0], [1.0, 5.0, 20.0]);
+    let base = preset("assignment-part2");
+    let map = wasm::map(&base, &axes(("k_se", &ks), ("mass", &masses))).map_err(JsValue::from).unwrap();
+    assert_eq!((get(&map, "nx").as_f64(), get(&map, "ny").as_f64()), (Some(2.0), Some(3.0)));
+    let amplification = get(&get(&map, "figures"), "power_amplification").dyn_into::<Float64Array>().unwrap().to_vec();
+    for (j, &m) in masses.iter().enumerate() {
+        for (i, &k) in ks.iter().enumerate() {
+            let s = preset("assignment-part2");
+            set(&s, &["model", "k_se"], k.into());
+            set(&s, &["system", "mass"], m.into());
+            let summary = wasm::summarize(&s).map_err(JsValue::from).unwrap();
+            assert_eq!(amplification[j * 2 + i].to_bits(), get(&summary, "power_amplification").as_f64().unwrap().to_bits());
+        }
+    }
+    // bad axes name their part
+    let error = wasm::map(&base, &axes(("k_se", &[f64::NAN]), ("mass", &[1.0]))).unwrap_err();
+    assert_eq!(get(&error, "field").as_string().unwrap(), "map.x.values");
+    let error = wasm::map(&base, &axes(("k_se", &[500.0]), ("k_se", &[1.0]))).unwrap_err();
+    assert_eq!(get(&error, "field").as_string().unwrap(), "map.y.key");
+    let error = wasm::map(&base, &axes(("k_se", &[-500.0]), ("mass", &[1.0]))).unwrap_err();
+    assert_eq!(get(&error, "field").as_string().unwrap(), "model.k_se");
+    // the axis values are the CLI's
+    let values = wasm::map_axis(100.0, 100000.0, 40, true).map_err(JsValue::from).unwrap().to_vec();
+    assert_eq!(values, hillsim::map::axis_values(100.0, 100000.0, 40, true).unwrap());
+}
+
 #[wasm_bindgen_test]
 fn errors_and_warnings_are_typed() {
     // a field error carries its parts, so that the page never parses the message

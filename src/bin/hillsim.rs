@@ -302,10 +302,22 @@ fn parse_axis(option: &str, text: &str) -> Result<hillsim::map::Axis, String> {
 /// The map with its points on every core (rayon): each point to its own slot, so the map is
 /// the one `hillsim::map::map` gives on one thread.
 fn parallel_map(scenario: &Scenario, x: &hillsim::map::Axis, y: Option<&hillsim::map::Axis>) -> hillsim::Result<hillsim::map::Map> {
-    use rayon::prelude::*;
     let grid = hillsim::map::Grid::new(scenario, x, y)?;
-    let points = (0..grid.nx * grid.ny).into_par_iter().map(|k| grid.run(k)).collect::<hillsim::Result<Vec<_>>>()?;
+    let points = each((0..grid.nx * grid.ny).collect(), |&k| grid.run(k)).into_iter().collect::<hillsim::Result<Vec<_>>>()?;
     Ok(grid.collect(points))
+}
+
+/// `f` of each item, in order, on every core (rayon).
+#[cfg(not(target_arch = "wasm32"))]
+fn each<T: Sync, R: Send>(items: Vec<T>, f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    use rayon::prelude::*;
+    items.par_iter().map(f).collect()
+}
+
+/// (the binary built for wasm32 by `wasm-pack test`, where rayon is not a dependency: in turn)
+#[cfg(target_arch = "wasm32")]
+fn each<T: Sync, R: Send>(items: Vec<T>, f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    items.iter().map(f).collect()
 }
 
 /// Lines read before their summaries are written (bounds memory on a long stream).
@@ -313,7 +325,6 @@ const BATCH_CHUNK: usize = 4096;
 
 /// `hillsim batch`: JSON Lines in, one summary a line out, in order, in chunks on every core.
 fn batch() -> Result<String, String> {
-    use rayon::prelude::*;
     use std::io::{BufRead, Write};
     let stdin = std::io::stdin().lock();
     let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
@@ -323,17 +334,14 @@ fn batch() -> Result<String, String> {
         if chunk.is_empty() {
             break;
         }
-        let out: Vec<String> = chunk
-            .par_iter()
-            .filter(|(_, line)| !line.trim().is_empty())
-            .map(|(n, line)| {
-                let summary = Scenario::from_json(line).and_then(|s| hillsim::summarize(&s));
-                match summary {
-                    Ok(summary) => serde_json::to_string(&summary).unwrap_or_default(),
-                    Err(e) => serde_json::json!({ "line": n, "error": e.to_string() }).to_string(),
-                }
-            })
-            .collect();
+        let lines: Vec<(usize, String)> = chunk.into_iter().filter(|(_, line)| !line.trim().is_empty()).collect();
+        let out = each(lines, |(n, line)| {
+            let summary = Scenario::from_json(line).and_then(|s| hillsim::summarize(&s));
+            match summary {
+                Ok(summary) => serde_json::to_string(&summary).unwrap_or_default(),
+                Err(e) => serde_json::json!({ "line": n, "error": e.to_string() }).to_string(),
+            }
+        });
         for line in out {
             writeln!(stdout, "{line}").map_err(|e| format!("cannot write stdout: {e}"))?;
         }
