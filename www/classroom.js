@@ -14,6 +14,7 @@ export const PANELS = {
   curves: 'force–length and force–velocity curves with the operating points',
   experiments: 'the classic experiments',
   sweep: 'the stiffness sweep',
+  map: 'the parameter map (a figure over two numbers)',
   algorithm: 'the algorithm, with case A\'s values',
   scenario: 'the preset, model and system choice',
   compare: 'the compared cases (their stiffness), Add case and Pin',
