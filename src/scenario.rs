@@ -7,6 +7,7 @@ use crate::activation::Excitation;
 use crate::error::{Error, Result};
 pub use crate::muscles::course::CourseParams;
 pub use crate::muscles::millard::MillardModel;
+pub use crate::muscles::huxley::HuxleyParams;
 use crate::muscles::millard::musculotendon::{self, MillardParams};
 use crate::systems::hinge::HingeSpec;
 use crate::schema::{format_number, round_to_digits, ObjectReader, Range};
@@ -60,6 +61,7 @@ pub struct Architecture {
 pub enum Model {
     Course(CourseParams),
     Millard(MillardModel),
+    Huxley(HuxleyParams),
 }
 
 /// What the musculotendon is attached to.
@@ -101,8 +103,18 @@ pub enum Integrator {
 pub const THROW_RELEASE_ANGLE: f64 = -0.6;
 
 /// Names accepted by [`Scenario::preset`].
-pub const PRESET_NAMES: [&str; 8] =
-    ["assignment-part1", "assignment-part2", "millard-isometric", "millard-suspended", "course-suspended", "elbow-flexion", "course-elbow", "throw"];
+pub const PRESET_NAMES: [&str; 10] = [
+    "assignment-part1",
+    "assignment-part2",
+    "millard-isometric",
+    "millard-suspended",
+    "course-suspended",
+    "elbow-flexion",
+    "course-elbow",
+    "throw",
+    "huxley-part1",
+    "huxley-part2",
+];
 
 impl Scenario {
     /// A named preset, complete and valid.
@@ -135,6 +147,14 @@ impl Scenario {
         };
         match name {
             "assignment-part1" => Ok(course(System::Isometric { musculotendon_length: None }, 1.0)),
+            // the assignment's Parts 1 and 2 with Huxley's cross-bridges for Hill's element
+            "huxley-part1" | "huxley-part2" => {
+                let system = if name == "huxley-part1" { System::Isometric { musculotendon_length: None } } else { System::Mass { mass: 5.0, initial_musculotendon_length: None } };
+                let mut scenario = course(system, if name == "huxley-part1" { 1.0 } else { 2.0 });
+                scenario.model = Model::Huxley(HuxleyParams::default());
+                scenario.integrator = HUXLEY_INTEGRATOR;
+                Ok(scenario)
+            }
             "assignment-part2" => Ok(course(System::Mass { mass: 5.0, initial_musculotendon_length: None }, 2.0)),
             "course-suspended" => Ok(course(System::Suspended { mass: 1.0, gravity: 9.81 }, 1.0)),
             "millard-isometric" => Ok(millard(System::Isometric { musculotendon_length: Some(0.3) })),
@@ -192,6 +212,7 @@ impl Scenario {
         match &self.model {
             Model::Course(p) => p.optimal_length,
             Model::Millard(m) => m.params.optimal_fiber_length,
+            Model::Huxley(p) => p.optimal_length,
         }
     }
 
@@ -199,6 +220,7 @@ impl Scenario {
         match &self.model {
             Model::Course(p) => p.tendon_slack_length,
             Model::Millard(m) => m.params.tendon_slack_length,
+            Model::Huxley(p) => p.tendon_slack_length,
         }
     }
 
@@ -206,6 +228,7 @@ impl Scenario {
         match &self.model {
             Model::Course(p) => p.max_isometric_force,
             Model::Millard(m) => m.params.max_isometric_force,
+            Model::Huxley(p) => p.max_isometric_force,
         }
     }
 
@@ -219,6 +242,7 @@ impl Scenario {
     pub fn tendon_stiffness(&self) -> f64 {
         match &self.model {
             Model::Course(p) => p.k_se,
+            Model::Huxley(p) => p.k_se,
             Model::Millard(m) if m.params.rigid_tendon => f64::INFINITY,
             Model::Millard(m) => musculotendon::Millard::new(m.params).linear_tendon_stiffness(),
         }
@@ -230,7 +254,7 @@ impl Scenario {
     /// ε0 = 1.375·F0/(K·l_ts). Validated like any other edit.
     pub fn with_tendon_stiffness(&self, stiffness: f64) -> Result<Scenario> {
         match &self.model {
-            Model::Course(_) => self.with_number("model.k_se", stiffness),
+            Model::Course(_) | Model::Huxley(_) => self.with_number("model.k_se", stiffness),
             Model::Millard(m) => {
                 let p = &m.params;
                 let strain = crate::curves::millard::TENDON_STIFFNESS_TIMES_STRAIN * p.max_isometric_force / (stiffness * p.tendon_slack_length);
@@ -280,19 +304,20 @@ impl Scenario {
             });
         }
         let name = root.string("name", "", 200)?;
-        let model = read_model(&mut root.child("model", "an object with \"type\": \"course\" or \"millard\"")?)?;
+        let model = read_model(&mut root.child("model", "an object with \"type\": \"course\", \"millard\" or \"huxley\"")?)?;
         let system = read_system(&mut root.child("system", "an object with \"type\": \"isometric\", \"mass\" or \"suspended\"")?, &model)?;
         let default_integrator = match model {
             Model::Course(_) => Integrator::Euler { dt: 0.001 },
             Model::Millard(_) => Integrator::Dopri45 { tolerance: 1e-7, max_step: None },
+            Model::Huxley(_) => HUXLEY_INTEGRATOR,
         };
         let integrator = match root.optional_child("integrator")? {
             Some(mut reader) => read_integrator(&mut reader)?,
             None => default_integrator,
         };
         let (default_t_end, default_stop) = match (&model, &system) {
-            (Model::Course(_), System::Mass { .. }) => (2.0, Some(0.6)),
-            (Model::Course(_), _) => (1.0, Some(0.6)),
+            (Model::Course(_) | Model::Huxley(_), System::Mass { .. }) => (2.0, Some(0.6)),
+            (Model::Course(_) | Model::Huxley(_), _) => (1.0, Some(0.6)),
             (Model::Millard(_), _) => (0.5, None),
         };
         let t_end = root.number("t_end", default_t_end, "s", Range::above(0.0, 1e4))?;
@@ -544,6 +569,7 @@ fn set_path(root: &mut Value, path: &str, new_value: Value) -> std::result::Resu
 fn read_model(reader: &mut ObjectReader) -> Result<Model> {
     let model = match reader.tag("type", &MODEL_TYPES)? {
         "course" => Model::Course(CourseParams::read(reader)?),
+        "huxley" => Model::Huxley(HuxleyParams::read(reader)?),
         _ => Model::Millard(MillardModel::read(reader)?),
     };
     reader.finish()?;
@@ -622,6 +648,16 @@ fn check_path_length(reader: &ObjectReader, model: &Model, key: &str, l: f64) ->
             });
         }
     }
+    // the Huxley fiber takes up the slack: the path must be longer than the tendon
+    if let (Some((key, l)), Model::Huxley(p)) = (fixed_length, model) {
+        let shortest = p.tendon_slack_length + 0.05 * p.optimal_length;
+        if l <= shortest {
+            return Err(reader.error(key, l, "m", format!(
+                "must be greater than model.tendon_slack_length + 0.05·model.optimal_length = {} m (the fiber takes up the rest of the path)",
+                format_number(round_to_digits(shortest, 12))
+            )));
+        }
+    }
     // a fixed length must leave room for the fiber
     if let (Some((key, l)), Model::Millard(m)) = (fixed_length, model) {
         let p = &m.params;
@@ -698,7 +734,11 @@ pub struct PresetInfo {
 }
 
 /// Model, system, integrator and excitation tags, as the readers take them.
-pub const MODEL_TYPES: [&str; 2] = ["course", "millard"];
+pub const MODEL_TYPES: [&str; 3] = ["course", "millard", "huxley"];
+
+/// Huxley's model's default integrator: RK4 at 1 ms (its kinetic rates reach g2 ≈ 200/s,
+/// where forward Euler's error is a few per cent).
+pub const HUXLEY_INTEGRATOR: Integrator = Integrator::Rk4 { dt: 0.001 };
 pub const SYSTEM_TYPES: [&str; 6] = ["isometric", "mass", "suspended", "hinge", "path", "isotonic"];
 pub const INTEGRATOR_METHODS: [&str; 3] = ["euler", "rk4", "dopri45"];
 pub const EXCITATION_TYPES: [&str; 3] = ["step", "ramp", "pulse_train"];

@@ -13,6 +13,9 @@ use crate::scenario::{Model, Scenario};
 /// Names accepted by [`sample_for_scenario`] for the course model.
 pub const COURSE_CURVE_NAMES: [&str; 2] = ["course_force_length", "course_force_velocity"];
 
+/// Names accepted by [`sample_for_scenario`] for Huxley's model.
+pub const HUXLEY_CURVE_NAMES: [&str; 1] = ["huxley_force_velocity"];
+
 /// Sample one of the scenario's curves at `x`: (values, first derivatives).
 ///
 /// Millard curves take OpenSim's own arguments (see [`millard::CURVE_NAMES`]). The course
@@ -33,6 +36,15 @@ pub fn sample_for_scenario(scenario: &Scenario, curve: &str, x: &[f64]) -> Resul
                 x.iter().map(|&f| -p.hill_b * (1.0 + p.hill_a) / ((f + p.hill_a) * (f + p.hill_a)).max(f64::MIN_POSITIVE)).collect(),
             )),
             _ => Err(unknown(&COURSE_CURVE_NAMES)),
+        },
+        // the steady shortening velocity [l_opt/s] against force [F0] at α = 1, and dv/dF
+        Model::Huxley(p) => match curve {
+            "huxley_force_velocity" => {
+                let mut muscle = crate::muscles::huxley::HuxleyMuscle::new(p);
+                let mut at = |f: f64| crate::muscles::Muscle::steady_velocity(&mut muscle, 1.0, 1.0, f);
+                Ok(x.iter().map(|&f| (at(f), (at(f + 1e-6) - at(f - 1e-6)) / 2e-6)).unzip())
+            }
+            _ => Err(unknown(&HUXLEY_CURVE_NAMES)),
         },
         Model::Millard(m) => {
             let curves = millard::MillardCurves::for_params(m.params.curve_mode(), &m.params.curve_params());

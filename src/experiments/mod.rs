@@ -161,6 +161,7 @@ impl Protocol {
             match &mut scenario.model {
                 Model::Course(p) => p.excitation = excitation,
                 Model::Millard(m) => m.excitation = excitation,
+                Model::Huxley(p) => p.excitation = excitation,
             }
         }
         // validated again: the protocol's lengths must suit the muscle

@@ -149,6 +149,7 @@ impl Muscle for CourseMuscle {
             iterations: 0,
             clamped: false,
             path,
+            model_values: [0.0; 3],
         }
     }
 

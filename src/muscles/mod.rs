@@ -7,12 +7,14 @@
 //! (see [`crate::systems`]). The run (see [`crate::run`]) knows only this interface.
 //!
 //! - [`course`]: the assignment's Hill model (Hill's equation, linear tendon);
-//! - [`millard`]: Millard 2013, as OpenSim 4.6's `Millard2012EquilibriumMuscle`.
+//! - [`millard`]: Millard 2013, as OpenSim 4.6's `Millard2012EquilibriumMuscle`;
+//! - [`huxley`]: Huxley's 1957 cross-bridge kinetics with the course model's tendon.
 //!
 //! Adding a model: its file(s) here, implementing [`Muscle`], and one line in [`AnyMuscle`]'s
 //! registration below (plus its schema reader's arm in `scenario.rs`).
 
 pub mod course;
+pub mod huxley;
 pub mod millard;
 
 use crate::error::Result;
@@ -53,6 +55,8 @@ pub struct MuscleSample {
     pub clamped: bool,
     /// The path the sample was taken on.
     pub path: Path,
+    /// Values the model records in its own columns (see [`Muscle::record`]).
+    pub model_values: [f64; 3],
 }
 
 /// How the muscle starts when its path holds a weight at rest (a hanging mass).
@@ -210,6 +214,7 @@ macro_rules! register_muscles {
 register_muscles! {
     Course(course::CourseMuscle),
     Millard(millard::MillardMuscle),
+    Huxley(huxley::HuxleyMuscle),
 }
 
 impl AnyMuscle {
@@ -218,6 +223,7 @@ impl AnyMuscle {
         match model {
             Model::Course(p) => AnyMuscle::Course(course::CourseMuscle::new(p, t_end)),
             Model::Millard(m) => AnyMuscle::Millard(millard::MillardMuscle::new(m)),
+            Model::Huxley(p) => AnyMuscle::Huxley(huxley::HuxleyMuscle::new(p)),
         }
     }
 }

@@ -353,6 +353,7 @@ impl Muscle for MillardMuscle {
             iterations: out.iterations,
             clamped: out.clamped,
             path,
+            model_values: [0.0; 3],
         }
     }
 
