@@ -17,12 +17,14 @@
 //!
 //! Numerics: method of characteristics. The bins move with the filament: bin i sits at
 //! x_i = x_min + ((i + ½)·Δx − δ) mod L, δ = (l_opt − l_M)·s/l_opt the sliding, and carries
-//! dn_i/dt = (1 − n_i)·f̄(x_i) − n_i·ḡ(x_i), the rates averaged over the bin's width (so that a
-//! bin's rate does not jump as it crosses x = 0 or x = h). The grid [x_min, x_min + L] covers
+//! dn_i/dt = (1 − n_i)·f(x_i) − n_i·g(x_i): each bin is a characteristic, so n_i is n(x_i)
+//! up to the time integration (whose error is first order in the step where a bin crosses
+//! x = 0 or x = h, where the rates jump). The grid [x_min, x_min + L] covers
 //! where n is not negligible: at the steady maximum shortening speed n decays below x = 0 as
-//! e^(g2·x/u), and 10 such lengths are kept; above h, 2·h. A bin that leaves one end re-enters
-//! at the other, where n is ~0 on the way out (fast lengthening can carry attached bridges past
-//! the right end: see the README). The force F_M = C·Σ x_i·n_i·Δx is second order in Δx.
+//! e^(g2·x/u), and 10 such lengths are kept; above h, 4·h. A bin that leaves one end re-enters
+//! at the other. So that it leaves empty, the detachment rate rises by up to 1000/s over the
+//! last h at either end: lengthening faster than about 1 l_opt/s (or shortening past
+//! v_max) loses there bridges that Huxley's model would keep (see the README). The force F_M = C·Σ x_i·n_i·Δx is second order in Δx.
 //!
 //! Sliding velocity from the force balance. The force depends on the distribution, not on the
 //! velocity. Along characteristics dx_i/dt = −u, so (with n ≈ 0 at the ends)
@@ -42,7 +44,8 @@
 //!
 //! The β term (β = 500/s) returns the balance after a jump of the path (a quick release moves
 //! the path at once; the bridges recoil within 1/β) and holds the integrator's drift; in a
-//! smooth run F_M − F_T stays at the integrator's error. A slack tendon has K_SE = 0 there.
+//! smooth run F_M − F_T stays at the integrator's error. A slack tendon adds no K_SE·dl_MT/dt
+//! (it keeps K_SE in the denominator, which bounds the speed of a fiber with no bridges).
 //!
 //! Activation: first order as Millard's (τ_act, τ_deact), or α = u(t) when
 //! `ignore_activation_dynamics`. Energy: each cycle splits one ATP; its energy is taken as
@@ -60,13 +63,19 @@ use crate::output::{ColumnInfo, Initialization};
 use crate::scenario::Architecture;
 use crate::schema::{ObjectReader, Range};
 use serde::Serialize;
+use std::cell::RefCell;
+use std::rc::Rc;
 
 /// The rate [1/s] at which the force balance is restored after a jump of the path.
 pub const BALANCE_RATE: f64 = 500.0;
 /// Decay lengths u_max/g2 of the tail below x = 0 that the grid keeps.
 const TAIL_LENGTHS: f64 = 10.0;
 /// The grid's extent above x = h [h].
-const RIGHT_EXTENT: f64 = 2.0;
+const RIGHT_EXTENT: f64 = 4.0;
+/// The detachment rate added at the grid's ends [1/s], ramping up over the last h: a bin
+/// reaches the end empty, so that it re-enters at the other end with n ≈ 0 and the force
+/// does not jump (Euler and RK4 at 1 ms stay stable under it).
+const SINK_RATE: f64 = 1000.0;
 /// The fastest sliding allowed, in maximum shortening speeds (a slack fiber with no bridges).
 const SPEED_CAP: f64 = 20.0;
 
@@ -299,27 +308,6 @@ impl Kinetics {
         let g = if x >= 0.0 { self.g1 * x / h } else { self.g2 };
         (f, g)
     }
-
-    /// (f̄/α, ḡ): the rates averaged over [x − w/2, x + w/2] [1/s].
-    #[inline]
-    fn cell_rates(&self, x: f64, w: f64) -> (f64, f64) {
-        let (a, b, h) = (x - 0.5 * w, x + 0.5 * w, self.h);
-        // away from x = 0 and x = h the rates are linear: their average is their value at x
-        if a >= 0.0 && b <= h {
-            return (self.f1 * x / h, self.g1 * x / h);
-        }
-        if b <= 0.0 {
-            return (0.0, self.g2);
-        }
-        if a >= h {
-            return (0.0, self.g1 * x / h);
-        }
-        // a cell across 0 or h: ∫ of the linear pieces over its parts
-        let ramp = |from: f64, to: f64| if to > from { (to * to - from * from) / (2.0 * h) } else { 0.0 };
-        let f = self.f1 * ramp(a.max(0.0), b.min(h)) / w;
-        let g = (self.g1 * ramp(a.max(0.0), b) + self.g2 * (0.0f64.min(b) - a).max(0.0)) / w;
-        (f, g)
-    }
 }
 
 // ---- the grid -----------------------------------------------------------------------------------
@@ -374,7 +362,27 @@ pub struct HuxleyMuscle {
     ratio: f64,
     /// Steady maximum speed, fiber [m/s].
     max_velocity: f64,
+    /// Where the states of the recorded rows go, when asked for (see [`distribution`]).
+    capture: Option<Rc<RefCell<Capture>>>,
 }
+
+/// The states behind recent samples, and those of the rows recorded.
+#[derive(Clone, Debug, Default)]
+struct Capture {
+    /// (a sample's fingerprint, its time, its states), the latest few.
+    recent: Vec<([u64; 4], f64, Vec<f64>)>,
+    next: usize,
+    /// (time, states) of each row recorded.
+    rows: Vec<(f64, Vec<f64>)>,
+}
+
+/// A sample's fingerprint: what the recorder hands back to [`Muscle::record`].
+fn fingerprint(s: &MuscleSample) -> [u64; 4] {
+    [s.muscle_length.to_bits(), s.muscle_force.to_bits(), s.path.length.to_bits(), s.activation.to_bits()]
+}
+
+/// How many recent samples the capture keeps (a row's sample is among the last few taken).
+const RECENT: usize = 8;
 
 /// The sums over the bins at one state.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -404,7 +412,7 @@ impl HuxleyMuscle {
         let scale = params.max_isometric_force / (kinetics.n_inf() * params.h * params.h / 2.0);
         let max_velocity = kinetics.max_speed() / ratio;
         let activation = FirstOrderActivation { tau_act: params.tau_act, tau_deact: params.tau_deact, minimum_activation: 0.0 };
-        HuxleyMuscle { params: params.clone(), kinetics, grid, activation, scale, ratio, max_velocity }
+        HuxleyMuscle { params: params.clone(), kinetics, grid, activation, scale, ratio, max_velocity, capture: None }
     }
 
     /// The sliding δ [m of x] at fiber length l_M [m].
@@ -419,16 +427,19 @@ impl HuxleyMuscle {
         if self.params.ignore_activation_dynamics { self.params.excitation.at(t).clamp(0.0, 1.0) } else { y[0].clamp(0.0, 1.0) }
     }
 
-    /// Visit each bin: (index, position, f̄/α, ḡ).
+    /// Visit each bin: (index, position, f/α, g).
     #[inline(always)]
     fn for_each_bin(&self, fiber_length: f64, mut visit: impl FnMut(usize, f64, f64, f64)) {
         let g = &self.grid;
         let (shift, first) = g.layout(self.sliding(fiber_length));
         let start = g.x_min + 0.5 * g.dx + shift;
+        let (h, x_max) = (self.kinetics.h, g.x_min + g.length);
         for i in 0..g.bins {
             let x = start + i as f64 * g.dx - if i >= first { g.length } else { 0.0 };
-            let (f, gr) = self.kinetics.cell_rates(x, g.dx);
-            visit(i, x, f, gr);
+            let (f, gr) = self.kinetics.rates(1.0, x);
+            // the sinks at the ends (see SINK_RATE)
+            let edge = larger((x - (x_max - h)) / h, (g.x_min + h - x) / h);
+            visit(i, x, f, if edge > 0.0 { gr + SINK_RATE * edge } else { gr });
         }
     }
 
@@ -502,11 +513,13 @@ impl Muscle for HuxleyMuscle {
         // the force balance, differentiated (see the module doc), with its restoring term
         let rate = self.scale * sums.moment_rate;
         let numerator = rate - tendon_stiffness * path.lengthening_speed + BALANCE_RATE * (muscle_force - tendon_force);
-        let velocity = numerator / larger(tendon_stiffness + bridge_stiffness, 1e-9 * p.k_se);
+        // (K_SE stays in the denominator when slack: with no bridges attached a fiber under no
+        // load would otherwise have no speed limit; it takes up slack at a finite rate)
+        let velocity = numerator / (p.k_se + bridge_stiffness);
         let cap = SPEED_CAP * self.max_velocity;
         let velocity = velocity.clamp(-cap, cap);
         let isometric = p.max_isometric_force * self.kinetics.steady_force(alpha, 0.0);
-        MuscleSample {
+        let sample = MuscleSample {
             excitation: p.excitation.at(t),
             activation: alpha,
             muscle_force,
@@ -525,7 +538,19 @@ impl Muscle for HuxleyMuscle {
             clamped: false,
             path,
             model_values: [self.energy_rate(sums.attachment_flux), bridge_stiffness, sums.attached / p.h],
+        };
+        if let Some(capture) = &self.capture {
+            let mut c = capture.borrow_mut();
+            let entry = (fingerprint(&sample), t, y.to_vec());
+            if c.recent.len() < RECENT {
+                c.recent.push(entry);
+            } else {
+                let slot = c.next;
+                c.recent[slot] = entry;
+            }
+            c.next = (c.next + 1) % RECENT;
         }
+        sample
     }
 
     #[inline]
@@ -572,7 +597,8 @@ impl Muscle for HuxleyMuscle {
     /// a passive element takes up any slack).
     fn start_at(&self, length: f64, y: &mut [f64]) -> Result<Initialization> {
         let p = &self.params;
-        let alpha = if p.ignore_activation_dynamics { p.excitation.at(0.0).clamp(0.0, 1.0) } else { p.initial_activation };
+        // (without activation dynamics α is the excitation just before t = 0, as the course model's)
+        let alpha = if p.ignore_activation_dynamics { p.excitation.at(0.0f64.next_down()).clamp(0.0, 1.0) } else { p.initial_activation };
         y[0] = alpha;
         let mut fiber_length = length - p.tendon_slack_length;
         // the bins sit where the fiber is: a few passes settle both
@@ -609,7 +635,7 @@ impl Muscle for HuxleyMuscle {
     fn stiffness_bound(&self) -> f64 {
         let k = &self.kinetics;
         let right = (self.grid.x_min + self.grid.length) / k.h;
-        BALANCE_RATE.max(k.g2).max(k.f1 + k.g1 * right)
+        BALANCE_RATE.max(k.g2).max(k.f1 + k.g1 * right).max(SINK_RATE)
     }
 
     fn columns(&self) -> &'static [ColumnInfo] {
@@ -619,5 +645,81 @@ impl Muscle for HuxleyMuscle {
     #[inline]
     fn record(&self, sample: &MuscleSample, out: &mut [f64]) {
         out[..3].copy_from_slice(&sample.model_values);
+        if let Some(capture) = &self.capture {
+            let mut c = capture.borrow_mut();
+            let key = fingerprint(sample);
+            if let Some((_, t, y)) = c.recent.iter().rev().find(|(k, _, _)| *k == key).cloned() {
+                c.rows.push((t, y));
+            }
+        }
     }
+}
+
+// ---- the distribution of a run ------------------------------------------------------------------
+
+/// n(x) at each row of a run, with the rates it came from: what the page draws.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Distribution {
+    pub bins: usize,
+    /// Bin width [m].
+    pub dx: f64,
+    /// h [m].
+    pub h: f64,
+    /// The run's row times [s].
+    pub time: Vec<f64>,
+    /// The lowest bin's position at each row [m]: row r's bins sit at x_start[r] + i·dx.
+    pub x_start: Vec<f64>,
+    /// n at each row, bins in increasing x (rows × bins, row-major).
+    pub n: Vec<f64>,
+    /// Points x [m] and the rates there at α = 1 [1/s]: f(x) and g(x).
+    pub rate_x: Vec<f64>,
+    pub rate_f: Vec<f64>,
+    pub rate_g: Vec<f64>,
+}
+
+/// Run a Huxley scenario and return the distribution n(x) at each of its rows (with the run).
+pub fn distribution(scenario: &crate::scenario::Scenario) -> Result<(Distribution, crate::output::Run)> {
+    let crate::scenario::Model::Huxley(params) = &scenario.model else {
+        return Err(crate::error::Error::InvalidField {
+            field: "model.type".into(),
+            value: "not \"huxley\"".into(),
+            unit: "",
+            allowed: "must be \"huxley\": only Huxley's model has a cross-bridge distribution".into(),
+        });
+    };
+    let mut muscle = HuxleyMuscle::new(params);
+    let capture = Rc::new(RefCell::new(Capture::default()));
+    muscle.capture = Some(capture.clone());
+    let shape = muscle.clone();
+    let system = crate::systems::AnySystem::from_spec(&scenario.system, muscle.architecture());
+    let run = crate::run::run(muscle, system, &crate::run::RunOptions::of(scenario))?;
+    let rows = std::mem::take(&mut capture.borrow_mut().rows);
+    let time = run.column("time").unwrap_or(&[]).to_vec();
+    let g = shape.grid;
+    let (mut x_start, mut n) = (Vec::with_capacity(time.len()), Vec::with_capacity(time.len() * g.bins));
+    // each row's states, matched by time (a row the recorder dropped has none)
+    let mut k = 0;
+    for &t in &time {
+        while k + 1 < rows.len() && rows[k].0 < t {
+            k += 1;
+        }
+        let y = rows.get(k).filter(|r| r.0 == t).map(|r| r.1.as_slice());
+        let Some(y) = y else {
+            x_start.push(f64::NAN);
+            n.extend(std::iter::repeat_n(f64::NAN, g.bins));
+            continue;
+        };
+        // the bins in increasing x: from the first that wrapped, round the period
+        let (_, first) = g.layout(shape.sliding(y[1]));
+        let first = first % g.bins;
+        x_start.push(g.position(first, shape.sliding(y[1])));
+        n.extend((0..g.bins).map(|i| y[2 + (first + i) % g.bins]));
+    }
+    let (rate_x, (rate_f, rate_g)): (Vec<f64>, (Vec<f64>, Vec<f64>)) = (0..=400)
+        .map(|i| {
+            let x = g.x_min + g.length * i as f64 / 400.0;
+            (x, shape.kinetics.rates(1.0, x))
+        })
+        .unzip();
+    Ok((Distribution { bins: g.bins, dx: g.dx, h: params.h, time, x_start, n, rate_x, rate_f, rate_g }, run))
 }
