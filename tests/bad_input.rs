@@ -134,7 +134,7 @@ fn cases() -> Vec<Case> {
         Case { name: "root null", input: json("null"), expect: &["scenario = null", "must be an object, not null"] },
         Case { name: "root a number", input: json("42"), expect: &["scenario = 42", "must be an object, not a number"] },
         // ---- missing fields ----
-        Case { name: "empty object", input: json("{}"), expect: &["model is missing", "expected an object with \"type\": \"course\" or \"millard\""] },
+        Case { name: "empty object", input: json("{}"), expect: &["model is missing", "expected an object with \"type\": \"course\", \"millard\" or \"huxley\""] },
         Case { name: "model.type missing", input: json(r#"{"model": {"k_se": 500}, "system": {"type": "isometric"}}"#), expect: &["model.type is missing", "expected one of \"course\", \"millard\""] },
         Case { name: "system missing", input: json(r#"{"model": {"type": "course"}}"#), expect: &["system is missing", "\"isometric\", \"mass\" or \"suspended\""] },
         Case { name: "system.type missing", input: json(r#"{"model": {"type": "course"}, "system": {"mass": 5}}"#), expect: &["system.type is missing", "expected one of \"isometric\", \"mass\", \"suspended\""] },

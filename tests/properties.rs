@@ -287,6 +287,8 @@ fn check_run(scenario: &Scenario, run: &Run) -> Result<(), String> {
     let (millard, rigid, min_fiber) = match &scenario.model {
         Model::Millard(m) => (true, m.params.rigid_tendon, minimum_fiber_length(&m.params)),
         Model::Course(_) => (false, false, 0.0),
+        // (its force balance is restored at a finite rate: tests/huxley.rs checks it)
+        Model::Huxley(_) => return Ok(()),
     };
     if !millard {
         if fm != ft {

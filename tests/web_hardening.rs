@@ -142,7 +142,7 @@ fn cases() -> Vec<(&'static str, JsValue, &'static [&'static str])> {
         ("system.type unknown", modified("assignment-part1", vec![("system.type", to("pendulum"))]), &["system.type = \"pendulum\"", "\"isometric\", \"mass\", \"suspended\""]),
         ("integrator unknown", modified("assignment-part1", vec![("integrator.method", to("leapfrog"))]), &["integrator.method = \"leapfrog\"", "\"euler\", \"rk4\", \"dopri45\""]),
         // missing fields (undefined and null count as absent)
-        ("model deleted", modified("assignment-part1", vec![("model", Change::Delete)]), &["model is missing", "\"course\" or \"millard\""]),
+        ("model deleted", modified("assignment-part1", vec![("model", Change::Delete)]), &["model is missing", "\"course\", \"millard\" or \"huxley\""]),
         ("model null", modified("assignment-part1", vec![("model", Change::Set(JsValue::NULL))]), &["model is missing"]),
         ("model undefined", modified("assignment-part1", vec![("model", Change::Set(JsValue::UNDEFINED))]), &["model is missing"]),
         ("model.type deleted", modified("assignment-part1", vec![("model.type", Change::Delete)]), &["model.type is missing", "\"course\", \"millard\""]),
