@@ -349,7 +349,8 @@ pub fn column_info() -> Result<JsValue, JsValue> {
 /// Sample a model's normalized curves for charts: `{ x, value, derivative }` for each `x`.
 /// `curve` is one of `active_force_length`, `fiber_force_length`, `force_velocity`,
 /// `force_velocity_inverse`, `tendon_force_length` (Millard, OpenSim's arguments and signs), or
-/// `course_force_length`, `course_force_velocity` (shortening velocity in Lo/s against force).
+/// `course_force_length`, `course_force_velocity` (shortening velocity in Lo/s against force),
+/// or `huxley_force_velocity` (Huxley's steady shortening velocity in l_opt/s against force).
 #[wasm_bindgen(js_name = curveSamples)]
 pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
@@ -358,6 +359,24 @@ pub fn curve_samples(scenario: &JsValue, curve: &str, x: &[f64]) -> Result<JsVal
     let _ = Reflect::set(&result, &"x".into(), &float64_array(x));
     let _ = Reflect::set(&result, &"value".into(), &float64_array(&values));
     let _ = Reflect::set(&result, &"derivative".into(), &float64_array(&derivatives));
+    Ok(result.into())
+}
+
+/// Run a Huxley scenario and return its cross-bridge distribution at each output row:
+/// `{ bins, dx, h, time, x_start, n, rate_x, rate_f, rate_g }` (SI; Float64Arrays). Row r's bins
+/// sit at `x_start[r] + i·dx` [m] with fractions `n[r·bins + i]`; `rate_f`, `rate_g` [1/s] are
+/// f(x) at α = 1 and g(x) at `rate_x` [m]. Throws for any other model.
+#[wasm_bindgen(js_name = huxleyDistribution)]
+pub fn huxley_distribution(scenario: &JsValue) -> Result<JsValue, JsValue> {
+    let scenario = read_scenario(scenario)?;
+    let (d, _) = crate::muscles::huxley::distribution(&scenario).map_err(js_error)?;
+    let result = Object::new();
+    let _ = Reflect::set(&result, &"bins".into(), &JsValue::from(d.bins as f64));
+    let _ = Reflect::set(&result, &"dx".into(), &JsValue::from(d.dx));
+    let _ = Reflect::set(&result, &"h".into(), &JsValue::from(d.h));
+    for (key, values) in [("time", &d.time), ("x_start", &d.x_start), ("n", &d.n), ("rate_x", &d.rate_x), ("rate_f", &d.rate_f), ("rate_g", &d.rate_g)] {
+        let _ = Reflect::set(&result, &key.into(), &float64_array(values));
+    }
     Ok(result.into())
 }
 

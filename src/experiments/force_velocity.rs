@@ -24,6 +24,8 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
     let loads = evenly(0.05, 0.95, 10);
     let (mut path_velocity, mut fiber_velocity, mut norm_velocity, mut model, mut activation, mut length) = (vec![], vec![], vec![], vec![], vec![], vec![]);
     let (mut summaries, mut traces) = (Vec::new(), Vec::new());
+    // a model that reports its energy rate (Huxley's): the rate and the power at each measurement
+    let (mut energy_rate, mut power) = (vec![], vec![]);
     for &fraction in &loads {
         let system = System::Isotonic(IsotonicSpec { load_force: fraction * f0, musculotendon_length: Some(held), release_time: None });
         let run = protocol.simulate(system, Some(Excitation::default()), DURATION)?;
@@ -39,6 +41,13 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
             l = fiber / lo;
             let force_along_fiber = series(&run, "tendon_force")[i] / protocol.muscle.cos_pennation(fiber) / f0;
             predicted = protocol.muscle.steady_velocity(a, l, force_along_fiber);
+            if let Some(rate) = run.column("atp_energy_rate") {
+                energy_rate.push(rate[i]);
+                power.push(series(&run, "muscle_power")[i]);
+            }
+        } else if run.column("atp_energy_rate").is_some() {
+            energy_rate.push(f64::NAN);
+            power.push(f64::NAN);
         }
         path_velocity.push(v_path.copied().unwrap_or(f64::NAN));
         fiber_velocity.push(v_fiber.copied().unwrap_or(f64::NAN));
@@ -50,22 +59,36 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
         traces.push(Trace { label: format!("{:.2} F0", fraction), run });
     }
     let forces = evenly(0.0, 1.0, 101);
-    let curve_velocity = forces.iter().map(|&f| protocol.muscle.steady_velocity(1.0, 1.0, f)).collect();
+    let curve_velocity: Vec<f64> = forces.iter().map(|&f| protocol.muscle.steady_velocity(1.0, 1.0, f)).collect();
+    let mut curves = vec![Curve { name: "force-velocity at full activation and optimal length", x_name: "norm_load", x_unit: "F0", y_name: "norm_fiber_velocity", y_unit: "l_opt/s", x: forces.clone(), y: curve_velocity.clone() }];
+    let mut table = vec![
+        column("load_force", "N", loads.iter().map(|f| f * f0).collect()),
+        column("norm_load", "F0", loads),
+        column("peak_musculotendon_velocity", "m/s", path_velocity),
+        column("fiber_velocity", "m/s", fiber_velocity),
+        column("norm_fiber_velocity", "l_opt/s", norm_velocity),
+        column("activation", "-", activation),
+        column("norm_fiber_length", "l_opt", length),
+        column("model_norm_velocity", "l_opt/s", model),
+    ];
+    if matches!(base.model, crate::scenario::Model::Huxley(_)) {
+        // Hill's equation with the course model's a/F0 and Huxley's v_max, to compare shapes:
+        // v = b·(1 − F)/(F + a), b = a·v_max
+        let a = crate::muscles::course::CourseParams::default().hill_a;
+        let vmax = curve_velocity[0];
+        let hill = forces.iter().map(|&f| a * vmax * (1.0 - f) / (f + a)).collect();
+        curves.push(Curve { name: "Hill's equation, a = 0.25 F0, the same v_max", x_name: "norm_load", x_unit: "F0", y_name: "norm_fiber_velocity", y_unit: "l_opt/s", x: forces, y: hill });
+    }
+    if !energy_rate.is_empty() {
+        table.push(column("atp_energy_rate", "W", energy_rate));
+        table.push(column("muscle_power", "W", power));
+    }
     Ok(Outcome {
         name: "force-velocity",
         definition: DEFINITION,
-        table: vec![
-            column("load_force", "N", loads.iter().map(|f| f * f0).collect()),
-            column("norm_load", "F0", loads),
-            column("peak_musculotendon_velocity", "m/s", path_velocity),
-            column("fiber_velocity", "m/s", fiber_velocity),
-            column("norm_fiber_velocity", "l_opt/s", norm_velocity),
-            column("activation", "-", activation),
-            column("norm_fiber_length", "l_opt", length),
-            column("model_norm_velocity", "l_opt/s", model),
-        ],
+        table,
         plots: vec![("norm_load", "norm_fiber_velocity")],
-        curves: vec![Curve { name: "force-velocity at full activation and optimal length", x_name: "norm_load", x_unit: "F0", y_name: "norm_fiber_velocity", y_unit: "l_opt/s", x: forces, y: curve_velocity }],
+        curves,
         summaries,
         traces,
     })
