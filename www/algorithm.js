@@ -93,6 +93,30 @@ const STEPS = {
     ));
     if (m.force_state) container.append(h('p', { class: 'hs-note', text: 'force_state is on: the tendon force is integrated instead, dF_T/dt = K_SE·(dL_MT/dt + v).' }));
   },
+  huxley(container, s, stiffness, { massStep, dtText, loadPower, start }) {
+    const m = s.model;
+    container.append(h('ol', { class: 'hs-steps' },
+      h('li', {}, `Start at rest${start ? ` (${start})` : ''}: no bridges attached at `, eq(`α(0) = ${fmt(m.initial_activation)}`),
+        ' (else the isometric distribution), the fiber where the tendon carries their force: ', eq('L_M(0) = L_MT − L_ts − F_M/K_SE'), '.'),
+      h('li', {}, 'Activation: ', m.ignore_activation_dynamics ? eq('α = u(t)') : eq(`dα/dt = (u − α)/τ(u, α)   (τ_act = ${fmt(m.tau_act)} s, τ_deact = ${fmt(m.tau_deact)} s)`), '.'),
+      h('li', {}, `Cross-bridges: ${m.bins} bins of the fraction attached n(x), x the bridge's displacement, riding with the filament (the method of characteristics): bin i sits at `,
+        eq('x_i = x_min + ((i + ½)Δx − δ) mod L'), ', ', eq('δ = (Lo − L_M)·s/Lo'), ` (s = ${fmt(m.half_sarcomere_length)} m).`),
+      h('li', {}, 'Each bin attaches and detaches: ', eq('dn_i/dt = (1 − n_i)·f(x_i) − n_i·g(x_i)'), ', ',
+        eq(`f = α·f1·x/h on [0, h], g = g1·x/h (x ≥ 0), g2 (x < 0)   (f1 = ${fmt(m.f1)}, g1 = ${fmt(m.g1)}, g2 = ${fmt(m.g2)} /s, h = ${fmt(m.h)} m)`), '.'),
+      h('li', {}, 'Muscle force from the distribution (not from the velocity): ', eq('F_M = C·Σ x_i·n_i·Δx'), ', ',
+        eq(`C = F0max/(f1/(f1+g1)·h²/2)   (F0max = ${fmt(m.max_isometric_force)} N)`), '.'),
+      h('li', {}, 'Tendon force from its stretch: ', eq(`F_T = K_SE · max(L_MT − L_M − L_ts, 0)   (K_SE = ${fmt(stiffness)} N/m)`), '.'),
+      h('li', {}, 'Sliding velocity from the force balance: the bins move with −u, so ', eq('dF_M/dt = R − K_M·v'),
+        ' with ', eq('R = C·Σ x_i·ṅ_i·Δx'), ' (the kinetics) and ', eq('K_M = C·Σ n_i·Δx·s/Lo'), ' (the bridges\' stiffness); ',
+        eq('dF_T/dt = K_SE·(dL_MT/dt + v)'), '. Keeping F_M = F_T: ', eq('v = (R − K_SE·dL_MT/dt + β·(F_M − F_T)) / (K_SE + K_M)'),
+        ', β = 500/s returning the balance after a jump of the path.'),
+      massStep,
+      h('li', {}, 'Integrate α, the fiber length (', eq('dL_M/dt = −v'), ') and the bins together', ` (${dtText}).`),
+      h('li', {}, 'Record ', eq('P_M = F_M · v'), ', ', loadPower, ' and the ATP energy rate ', eq('E = (Lo/s)·C·(h²/2)·Σ f_i·(1 − n_i)·Δx'),
+        ` (an energy of k·h²/2 per cycle); repeat until t = ${fmt(s.t_end)} s`,
+        s.stop_norm_muscle_length != null ? ` or L ≤ ${fmt(s.stop_norm_muscle_length)} Lo` : '', '.'),
+    ));
+  },
   millard(container, s, stiffness, { massStep, dtText, start }) {
     const m = s.model;
     container.append(h('ol', { class: 'hs-steps' },

@@ -48,7 +48,18 @@ export function composeAnswer(runs) {
     return [...notes, 'No conclusion can be drawn from the runs on screen: none of them is a valid case. Change the settings named above.'];
   }
   if (valid[0].isJoint) return [...notes, ...jointAnswer(valid, notes.length > 0)];
-  return [...notes, ...answerFrom(valid, notes.length > 0)];
+  const huxley = valid[0].scenario.model.type === 'huxley' ? [huxleyNote(valid)] : [];
+  return [...notes, ...answerFrom(valid, notes.length > 0), ...huxley];
+}
+
+/** With Huxley's cross-bridges for Hill's element: where the force and the power come from. */
+function huxleyNote(runs) {
+  const r = runs[0];
+  const s = r.summary;
+  const energy = r.columns.atp_energy_rate;
+  const peakEnergy = energy ? Math.max(...energy) : NaN;
+  const spent = Number.isFinite(peakEnergy) ? ` At its fastest it turns ATP over at up to ${W(peakEnergy)}, against ${W(s.peak_muscle_power)} of mechanical power at most: shortening costs more energy than holding (the Fenn effect), and the kinetics set how much.` : '';
+  return `Here the contractile element is Huxley's (1957) cross-bridges, not Hill's equation: the force of case ${r.letter} is the pull of the bridges attached at each displacement x, and the fiber slides at the speed that keeps that force equal to the tendon's. The velocity is not looked up from a curve; it follows from the bridges' stiffness against the tendon's. Hill's hyperbola reappears as the steady state of the kinetics (Force–velocity below), so the tendon helps in the same way: it lets the bridges work near their best speed while it stores energy and gives it back to the load.${spent}`;
 }
 
 // ---- the joint -------------------------------------------------------------------------------

@@ -41,6 +41,21 @@ const CURVES = {
     fvColumn: 'force_velocity_multiplier',
     fvNote: 'Dots: (v/Lo, fV) of each case. OpenSim\'s fV uses lengthening-positive velocity; it is flipped here so shortening is positive, as in the other charts.',
   },
+  // Huxley 1957 has no filament overlap, so no force–length relation; its force–velocity
+  // curve is the steady state of the cross-bridge kinetics (the core's closed form)
+  huxley: {
+    forceLength(core, s) {
+      const x = grid(0.4, 1.6, 2);
+      return { x, series: [{ label: 'no force–length relation (Huxley 1957)', values: Float64Array.from(x, () => 1) }] };
+    },
+    forceVelocity(core, s) {
+      const forces = grid(1, 0, 201);
+      const c = core.curveSamples(s, 'huxley_force_velocity', forces);
+      return { x: c.value, series: [{ label: 'Huxley steady state, α = 1', values: forces }], yLabel: 'force [F0max]' };
+    },
+    fvColumn: 'norm_muscle_force',
+    fvNote: 'Dots: (v/Lo, F_M/F0max). The curve is the steady state of Huxley\'s kinetics at full activation; away from it the force depends on the bridges\' history, not on the velocity.',
+  },
 };
 
 /** Whether the page knows the curves of the model of `s`. */

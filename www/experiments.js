@@ -62,9 +62,27 @@ function chartsOf(r) {
       series.push({ label: `measured: ${words(y)}`, stroke: CASE_COLORS[i], marker: i ? '#fff' : CASE_COLORS[i], width: 1.5, join: view.join });
       data.push(pairs(r.table[x], r.table[y]));
     });
+    // curves beyond the plots (Hill's equation beside Huxley's steady state)
+    r.curves.slice(r.plots.length).forEach((c) => {
+      series.push({ label: `for comparison: ${c.name}`, stroke: '#E69F00', width: 1.5, dash: DASH.dash });
+      data.push(pairs(c.x, c.y));
+    });
     out.push({
       id: 'exp-derived', title: r.curves.length ? 'Measured points on the model\'s curve' : `${words(yc)} against ${words(xc)}`,
       xLabel: withUnit(words(xc), r.units[xc]), yLabel: withUnit(view.yLabel ?? words(yc), r.units[yc]), series, data, height: 300,
+    });
+  }
+  if (r.table.atp_energy_rate) {
+    // Huxley's model: the energy spent and the work done at each measured speed (Fenn)
+    const v = r.table.norm_fiber_velocity;
+    out.push({
+      id: 'exp-energy', title: 'Energy rate and mechanical power against speed', xLabel: withUnit('fibre velocity', r.units.norm_fiber_velocity), yLabel: 'rate [W]', height: 300,
+      note: 'At each measurement: the ATP energy rate (the bridges\' cycling, k·h²/2 per cycle) and the mechanical power F_M·v. Shortening faster turns over more ATP than holding (the Fenn effect); the gap is heat.',
+      series: [
+        { label: 'ATP energy rate [W]', stroke: CASE_COLORS[0], marker: CASE_COLORS[0], width: 1.5, join: true },
+        { label: 'mechanical power [W]', stroke: CASE_COLORS[1], marker: '#fff', width: 1.5, join: true },
+      ],
+      data: [null, pairs(v, r.table.atp_energy_rate), pairs(v, r.table.muscle_power)],
     });
   }
   if (view.loops) {

@@ -72,7 +72,9 @@ export class Views {
 
     this.curveCharts = [];
     if (!app.compact) this.buildFullPage(main);
-    timeline.attach({ playback: this.playback, massView: { draw: (t) => this.anim.draw(t) }, timeCharts: this.timeCharts, curveCharts: this.curveCharts });
+    // the cross-bridge distribution follows the animation's time too
+    const draw = (t) => { this.anim.draw(t); this.drawBridges(t); };
+    timeline.attach({ playback: this.playback, massView: { draw }, timeCharts: this.timeCharts, curveCharts: this.curveCharts });
     for (const chart of this.charts()) {
       chart.pngButton.addEventListener('click', () => chart.toPNG().then((blob) => download(blob, `hillsim-${chart.spec.id}.png`)));
     }
@@ -95,6 +97,20 @@ export class Views {
     });
     this.curveCharts.push(this.flChart, this.fvChart);
 
+    // Huxley's model: the distribution n(x) in step with the playback, the rates beneath
+    const bridgeGrid = h('div', { class: 'hs-grid' });
+    const bridgeBody = section(main, 'Cross-bridges (Huxley 1957)', 'hs-bridges');
+    this.bridgeSection = bridgeBody.parentElement;
+    this.bridgeSection.hidden = true;
+    bridgeBody.append(h('p', { class: 'hs-note', text: 'Case A\'s bridges, from the core (huxleyDistribution): the fraction attached at each displacement x, at the animation time. Shortening carries them to negative x, where they detach fast; the force is the moment C·∫x·n dx.' }), bridgeGrid);
+    this.nChart = new Chart(bridgeGrid, {
+      id: 'huxley_distribution', title: 'Bridges attached n(x) at the animation time', xLabel: 'bridge displacement x [h]', xShort: 'x/h', yLabel: 'fraction attached n [–]', height: 240, yRange: [0, 1],
+    });
+    this.rateChart = new Chart(bridgeGrid, {
+      id: 'huxley_rates', title: 'Attachment f(x) (α = 1) and detachment g(x)', xLabel: 'bridge displacement x [h]', xShort: 'x/h', yLabel: 'rate [1/s]', height: 240,
+    });
+    this.bridges = null;
+
     this.experiments = new ExperimentsView(app, main);
 
     const sweepBox = h('div', { class: 'hs-grid hs-grid-wide' });
@@ -113,7 +129,48 @@ export class Views {
   }
 
   charts() {
-    return [...this.timeCharts, ...this.curveCharts, this.sweepChart].filter(Boolean);
+    return [...this.timeCharts, ...this.curveCharts, this.nChart, this.rateChart, this.sweepChart].filter(Boolean);
+  }
+
+  /** Case A's distribution (Huxley's model only), asked of the core; the rates drawn once. */
+  updateBridges(s0) {
+    if (!this.bridgeSection) return;
+    const huxley = s0.model.type === 'huxley';
+    this.bridgeSection.hidden = !huxley;
+    this.bridges = null;
+    if (!huxley) return;
+    let d;
+    try {
+      d = this.core.huxleyDistribution(s0);
+    } catch (e) {
+      this.nChart.setNote(e.message);
+      return;
+    }
+    const h = d.h;
+    this.bridges = { ...d, x: new Float64Array(d.bins), row: -1 };
+    const rx = d.rate_x.map((x) => x / h);
+    this.rateChart.update([
+      { label: 'f(x): attachment', stroke: INK, width: 2, dash: DASH.solid },
+      { label: 'g(x): detachment', stroke: '#E69F00', width: 2, dash: DASH.dash },
+    ], [rx, d.rate_f, d.rate_g], 'huxley|rates');
+    this.drawBridges(this.timeline.currentTime());
+  }
+
+  /** n(x) of the row at time t. */
+  drawBridges(t) {
+    const b = this.bridges;
+    if (!b || !b.time.length) return;
+    // the last row at or before t
+    let lo = 0, hi = b.time.length - 1;
+    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (b.time[mid] <= t) lo = mid; else hi = mid - 1; }
+    if (lo === b.row) return;
+    b.row = lo;
+    for (let i = 0; i < b.bins; i++) b.x[i] = (b.x_start[lo] + i * b.dx) / b.h;
+    const n = b.n.subarray(lo * b.bins, (lo + 1) * b.bins);
+    this.nChart.update([{ label: 'n(x), case A', stroke: this.app.runs[0]?.color ?? INK, width: 2, dash: DASH.solid }],
+      [Float64Array.from(b.x), Float64Array.from(n)], 'huxley|n');
+    this.nChart.card.dataset.time = String(b.time[lo]);
+    this.nChart.setNote(`t = ${fmt(b.time[lo])} s; ${b.bins} bins of ${fmt(b.dx / b.h)} h, x in units of h = ${fmt(b.h)} m.`);
   }
 
   setSpeed(speed) {
@@ -125,6 +182,7 @@ export class Views {
     const s0 = runs[0].scenario;
     this.updateTimeCharts([...runs, ...pins]);
     this.updateCurves(s0);
+    this.updateBridges(s0);
     this.experiments?.setScenario(s0);
     renderResults(this.resultsBox, [...runs, ...pins]);
     this.answerBox.replaceChildren(...composeAnswer(runs).map((p) => h('p', { text: p })));

@@ -1193,6 +1193,60 @@ async function main() {
     });
   }
 
+  await check('huxley: choosing the model shows the cross-bridge distribution and rates; a slider and the playback change them; results equal the CLI; F-V experiment over Hill\'s curve with the energy rate', async () => {
+    const p = await openPage(INDEX);
+    await choose(p, 'model', 'huxley');
+    assert(await p.isVisible('.hs-bridges'), 'the cross-bridge section is hidden');
+    for (const id of ['huxley_distribution', 'huxley_rates']) {
+      const legend = await p.$$eval(`[data-chart=${id}] .u-legend .u-series`, (r) => r.length);
+      assert(legend > 0, `${id} not drawn`);
+    }
+    // the results are the CLI's for the same scenario (Huxley's model on the assignment's mass)
+    let { hash, scenario } = await caseA(p);
+    assert(scenario.model.type === 'huxley', `case A model ${scenario.model.type}`);
+    const file = path.join(TMP, 'huxley-a.json');
+    fs.writeFileSync(file, JSON.stringify(scenario));
+    expectMatches(await readResults(p), 'A', cliRun(file).summary);
+    // the playback's end moves the distribution to the last row
+    const before = await chartPixels(p, 'huxley_distribution');
+    const t0 = await p.$eval('[data-chart=huxley_distribution]', (c) => Number(c.dataset.time));
+    await p.$eval('.hs-stage input.hs-scrub', (el) => { el.value = el.max; el.dispatchEvent(new Event('input', { bubbles: true })); });
+    await settle(p);
+    const t1 = await p.$eval('[data-chart=huxley_distribution]', (c) => Number(c.dataset.time));
+    assert(t1 > t0, `distribution time ${t0} → ${t1}`);
+    assert((await chartPixels(p, 'huxley_distribution')) !== before, 'distribution unchanged by the playback');
+    // case A's K_SE slider: the runs, the distribution and the time charts change
+    const shown = await chartPixels(p, 'huxley_distribution');
+    const force = await chartPixels(p, 'force');
+    const n = await updateCount(p);
+    await p.focus('.hs-case[data-case=A] input[type=range]');
+    for (let i = 0; i < 3; i += 1) await p.keyboard.press('PageUp');
+    await waitUpdate(p, n);
+    await p.waitForTimeout(50);
+    await settle(p);
+    assert((await chartPixels(p, 'huxley_distribution')) !== shown, 'distribution unchanged by the slider');
+    assert((await chartPixels(p, 'force')) !== force, 'force chart unchanged by the slider');
+    ({ scenario } = await caseA(p, hash));
+    fs.writeFileSync(file, JSON.stringify(scenario));
+    expectMatches(await readResults(p), 'A', cliRun(file).summary);
+    const algorithm = await p.textContent('.hs-algorithm');
+    assert(/K_SE \+ K_M/.test(algorithm) && /characteristics/.test(algorithm), `algorithm panel: ${algorithm.slice(0, 200)}`);
+    assert(/cross-bridges/.test(await p.textContent('.hs-answer')), 'the answer does not speak of the cross-bridges');
+    await p.locator('.hs-bridges').screenshot({ path: path.join(SHOTS, 'huxley-distribution-1280.png') });
+    await p.locator('.hs-curves').screenshot({ path: path.join(SHOTS, 'huxley-curves-1280.png') });
+    // the force-velocity experiment: the measured points over Huxley's curve and Hill's, and the energy chart
+    await expChoose(p, 'force-velocity');
+    const charts = await expectExperimentCharts(p, 'force-velocity');
+    assert(charts.includes('exp-energy'), `charts ${charts}`);
+    const labels = await p.$$eval(`${EXP} [data-chart=exp-derived] .u-legend .u-series`, (r) => r.map((x) => x.textContent));
+    assert(labels.some((l) => /Hill/.test(l)), `legend ${labels}`);
+    await expectExperimentMatches(p, 'force-velocity', scenario);
+    await p.locator(EXP).screenshot({ path: path.join(SHOTS, 'huxley-force-velocity-1280.png') });
+    assert((await cspViolations(p)).length === 0, `CSP violations: ${(await cspViolations(p)).join(', ')}`);
+    expectClean(p, origin);
+    await closePage(p);
+  });
+
   await check('experiments without a Worker run on the main thread (busy state first) and equal the CLI', async () => {
     const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
     await context.addInitScript(() => { delete window.Worker; });
