@@ -304,7 +304,7 @@ impl Kinetics {
     /// (f(x), g(x)) at a point [1/s].
     pub fn rates(&self, alpha: f64, x: f64) -> (f64, f64) {
         let h = self.h;
-        let f = if (0.0..=h).contains(&x) { alpha * self.f1 * x / h } else { 0.0 };
+        let f = if x >= 0.0 && x <= h { alpha * self.f1 * x / h } else { 0.0 };
         let g = if x >= 0.0 { self.g1 * x / h } else { self.g2 };
         (f, g)
     }
@@ -364,6 +364,15 @@ pub struct HuxleyMuscle {
     max_velocity: f64,
     /// Where the states of the recorded rows go, when asked for (see [`distribution`]).
     capture: Option<Rc<RefCell<Capture>>>,
+    /// dn/dt of the bins at the last sample, and that sample's key: the derivatives that
+    /// follow it take them from here instead of a second pass over the bins.
+    rates: Vec<f64>,
+    rates_key: [u64; 5],
+}
+
+/// What identifies a sample's state for [`HuxleyMuscle::rates`].
+fn rates_key(s: &MuscleSample) -> [u64; 5] {
+    [s.muscle_length.to_bits(), s.muscle_force.to_bits(), s.activation.to_bits(), s.model_values[0].to_bits(), s.model_values[2].to_bits()]
 }
 
 /// The states behind recent samples, and those of the rows recorded.
@@ -412,7 +421,7 @@ impl HuxleyMuscle {
         let scale = params.max_isometric_force / (kinetics.n_inf() * params.h * params.h / 2.0);
         let max_velocity = kinetics.max_speed() / ratio;
         let activation = FirstOrderActivation { tau_act: params.tau_act, tau_deact: params.tau_deact, minimum_activation: 0.0 };
-        HuxleyMuscle { params: params.clone(), kinetics, grid, activation, scale, ratio, max_velocity, capture: None }
+        HuxleyMuscle { params: params.clone(), kinetics, grid, activation, scale, ratio, max_velocity, capture: None, rates: vec![0.0; params.bins], rates_key: [u64::MAX; 5] }
     }
 
     /// The sliding δ [m of x] at fiber length l_M [m].
@@ -433,25 +442,42 @@ impl HuxleyMuscle {
         let g = &self.grid;
         let (shift, first) = g.layout(self.sliding(fiber_length));
         let start = g.x_min + 0.5 * g.dx + shift;
-        let (h, x_max) = (self.kinetics.h, g.x_min + g.length);
+        let k = &self.kinetics;
+        let h = k.h;
+        let (f1, g1, inv_h) = (k.f1 / h, k.g1 / h, 1.0 / h);
+        let (low, high) = (g.x_min + h, g.x_min + g.length - h);
         for i in 0..g.bins {
             let x = start + i as f64 * g.dx - if i >= first { g.length } else { 0.0 };
-            let (f, gr) = self.kinetics.rates(1.0, x);
-            // the sinks at the ends (see SINK_RATE)
-            let edge = larger((x - (x_max - h)) / h, (g.x_min + h - x) / h);
-            visit(i, x, f, if edge > 0.0 { gr + SINK_RATE * edge } else { gr });
+            // Huxley's rates (as Kinetics::rates), then the sinks at the ends (see SINK_RATE)
+            let (f, mut gr) = if x < 0.0 { (0.0, k.g2) } else if x <= h { (f1 * x, g1 * x) } else { (0.0, g1 * x) };
+            if x > high {
+                gr += SINK_RATE * (x - high) * inv_h;
+            } else if x < low {
+                gr += SINK_RATE * (low - x) * inv_h;
+            }
+            visit(i, x, f, gr);
         }
     }
 
     /// The sums over the bins n at fiber length l_M and activation α.
     pub fn sums(&self, alpha: f64, fiber_length: f64, n: &[f64]) -> BinSums {
+        self.sums_and_rates(alpha, fiber_length, n, None)
+    }
+
+    /// [`HuxleyMuscle::sums`], and each bin's dn/dt into `rates` when given.
+    fn sums_and_rates(&self, alpha: f64, fiber_length: f64, n: &[f64], mut rates: Option<&mut [f64]>) -> BinSums {
         let mut s = BinSums::default();
         self.for_each_bin(fiber_length, |i, x, f, g| {
             let (ni, fa) = (n[i], alpha * f);
+            let attaching = fa * (1.0 - ni);
+            let rate = attaching - ni * g;
             s.moment += x * ni;
             s.attached += ni;
-            s.moment_rate += x * ((1.0 - ni) * fa - ni * g);
-            s.attachment_flux += fa * (1.0 - ni);
+            s.moment_rate += x * rate;
+            s.attachment_flux += attaching;
+            if let Some(out) = rates.as_deref_mut() {
+                out[i] = rate;
+            }
         });
         let dx = self.grid.dx;
         BinSums { moment: s.moment * dx, attached: s.attached * dx, moment_rate: s.moment_rate * dx, attachment_flux: s.attachment_flux * dx }
@@ -505,7 +531,9 @@ impl Muscle for HuxleyMuscle {
         let p = &self.params;
         let alpha = self.activation_at(t, y);
         let fiber_length = y[1];
-        let sums = self.sums(alpha, fiber_length, &y[2..]);
+        let mut rates = std::mem::take(&mut self.rates);
+        let sums = self.sums_and_rates(alpha, fiber_length, &y[2..], Some(&mut rates));
+        self.rates = rates;
         let (muscle_force, bridge_stiffness) = self.force_and_stiffness(&sums);
         // the course model's tendon; slack: no force, no stiffness
         let stretch = path.length - fiber_length - p.tendon_slack_length;
@@ -539,6 +567,7 @@ impl Muscle for HuxleyMuscle {
             path,
             model_values: [self.energy_rate(sums.attachment_flux), bridge_stiffness, sums.attached / p.h],
         };
+        self.rates_key = rates_key(&sample);
         if let Some(capture) = &self.capture {
             let mut c = capture.borrow_mut();
             let entry = (fingerprint(&sample), t, y.to_vec());
@@ -560,7 +589,12 @@ impl Muscle for HuxleyMuscle {
         let alpha = sample.activation;
         let (n, dn) = (&y[2..], &mut dy[2..]);
         // along the characteristics: the bins move with the filament, only the kinetics remain
-        self.for_each_bin(y[1], |i, _, f, g| dn[i] = (1.0 - n[i]) * alpha * f - n[i] * g);
+        // (computed by the sample of this state, unless another sample came between)
+        if rates_key(sample) == self.rates_key {
+            dn.copy_from_slice(&self.rates);
+        } else {
+            self.for_each_bin(y[1], |i, _, f, g| dn[i] = (1.0 - n[i]) * alpha * f - n[i] * g);
+        }
     }
 
     /// The tendon's length holds its force: the path moves as the fiber does; the fiber moves
