@@ -526,7 +526,8 @@ impl Muscle for HuxleyMuscle {
         Architecture { optimal_length: p.optimal_length, tendon_slack_length: p.tendon_slack_length, max_isometric_force: p.max_isometric_force }
     }
 
-    #[inline]
+    // (out of line: a 200-bin loop is not worth a copy at every call site of the drivers)
+    #[inline(never)]
     fn sample(&mut self, t: f64, y: &[f64], path: Path) -> MuscleSample {
         let p = &self.params;
         let alpha = self.activation_at(t, y);
@@ -582,7 +583,7 @@ impl Muscle for HuxleyMuscle {
         sample
     }
 
-    #[inline]
+    #[inline(never)]
     fn derivatives(&self, y: &[f64], sample: &MuscleSample, _path: Path, dy: &mut [f64]) {
         dy[0] = if self.params.ignore_activation_dynamics { 0.0 } else { self.activation.derivative(y[0], sample.excitation) };
         dy[1] = -sample.muscle_velocity;
@@ -726,7 +727,8 @@ pub fn distribution(scenario: &crate::scenario::Scenario) -> Result<(Distributio
     muscle.capture = Some(capture.clone());
     let shape = muscle.clone();
     let system = crate::systems::AnySystem::from_spec(&scenario.system, muscle.architecture());
-    let run = crate::run::run(muscle, system, &crate::run::RunOptions::of(scenario))?;
+    // (as the registered model: the drivers are not instantiated a second time for it)
+    let run = crate::run::run(super::AnyMuscle::Huxley(muscle), system, &crate::run::RunOptions::of(scenario))?;
     let rows = std::mem::take(&mut capture.borrow_mut().rows);
     let time = run.column("time").unwrap_or(&[]).to_vec();
     let g = shape.grid;
