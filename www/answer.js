@@ -58,7 +58,7 @@ function huxleyNote(runs) {
   const s = r.summary;
   const energy = r.columns.atp_energy_rate;
   const peakEnergy = energy ? Math.max(...energy) : NaN;
-  const spent = Number.isFinite(peakEnergy) ? ` At its fastest it turns ATP over at up to ${W(peakEnergy)}, against ${W(s.peak_muscle_power)} of mechanical power at most: shortening costs more energy than holding (the Fenn effect), and the kinetics set how much.` : '';
+  const spent = Number.isFinite(peakEnergy) ? ` Its bridges turn ATP over at up to ${W(peakEnergy)} while the fiber delivers at most ${W(s.peak_muscle_power)} of mechanical power; the rest is heat. How the energy rate grows with the speed of shortening (the Fenn effect) is in the Force–velocity experiment below.` : '';
   return `Here the contractile element is Huxley's (1957) cross-bridges, not Hill's equation: the force of case ${r.letter} is the pull of the bridges attached at each displacement x, and the fiber slides at the speed that keeps that force equal to the tendon's. The velocity is not looked up from a curve; it follows from the bridges' stiffness against the tendon's. Hill's hyperbola reappears as the steady state of the kinetics (Force–velocity below), so the tendon helps in the same way: it lets the bridges work near their best speed while it stores energy and gives it back to the load.${spent}`;
 }
 
