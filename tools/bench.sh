@@ -85,6 +85,7 @@ step cli cargo build --release --bin hillsim
 
 # ---- 2 + 6. wasm vs plain JS vs native, scaling ------------------------------------------------
 step wasm node tools/bench-wasm.mjs --native "$BENCH_BIN" --out "$OUT/wasm.json" $QFLAG
+step huxley node tools/bench-huxley.mjs --out "$OUT/huxley.json"
 
 # ---- 3. OpenSim ---------------------------------------------------------------------------------
 if ! python3 -c 'import opensim' >/dev/null 2>&1; then
