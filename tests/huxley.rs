@@ -293,6 +293,10 @@ fn bad_input_names_the_field_value_and_range() {
         eprintln!("{field} = {value}: {text}");
         assert!(text.contains(&format!("model.{field}")) && text.contains(allowed), "{text}");
     }
+    // a distribution too large to hold is refused before the run
+    let big = Scenario::preset("huxley-part2").unwrap().with_overrides(&["model.bins=20000", "dt=1e-5"]).unwrap();
+    let text = distribution(&big).unwrap_err().to_string();
+    assert!(text.contains("model.bins") && text.contains("output rows"), "{text}");
     // a path shorter than the tendon leaves no fiber
     let short = json!({ "model": { "type": "huxley" }, "system": { "type": "isometric", "musculotendon_length": 0.1 } });
     let text = Scenario::from_value(&short).unwrap_err().to_string();

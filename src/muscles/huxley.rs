@@ -712,6 +712,9 @@ pub struct Distribution {
     pub rate_g: Vec<f64>,
 }
 
+/// Most values (rows × bins) a distribution may hold: 160 MB of f64.
+pub const MAX_DISTRIBUTION_VALUES: f64 = 2e7;
+
 /// Run a Huxley scenario and return the distribution n(x) at each of its rows (with the run).
 pub fn distribution(scenario: &crate::scenario::Scenario) -> Result<(Distribution, crate::output::Run)> {
     let crate::scenario::Model::Huxley(params) = &scenario.model else {
@@ -722,6 +725,26 @@ pub fn distribution(scenario: &crate::scenario::Scenario) -> Result<(Distributio
             allowed: "must be \"huxley\": only Huxley's model has a cross-bridge distribution".into(),
         });
     };
+    // every row's bins are kept: bound their number before the run
+    let rows = match scenario.integrator {
+        crate::scenario::Integrator::Euler { dt } | crate::scenario::Integrator::Rk4 { dt } => {
+            let stride = scenario.output_dt.map_or(1.0, |o| (o / dt).round().max(1.0));
+            (scenario.t_end / dt / stride).ceil() + 1.0
+        }
+        crate::scenario::Integrator::Dopri45 { .. } => (scenario.t_end / scenario.output_dt.unwrap_or(crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT)).ceil() + 1.0,
+    };
+    if rows * params.bins as f64 > MAX_DISTRIBUTION_VALUES {
+        return Err(crate::error::Error::InvalidField {
+            field: "model.bins".into(),
+            value: params.bins.to_string(),
+            unit: "",
+            allowed: format!(
+                "times the run's {} output rows must be at most {} for the distribution; use fewer bins, a larger output_dt or a shorter t_end",
+                crate::schema::format_number(rows),
+                crate::schema::format_number(MAX_DISTRIBUTION_VALUES)
+            ),
+        });
+    }
     let mut muscle = HuxleyMuscle::new(params);
     let capture = Rc::new(RefCell::new(Capture::default()));
     muscle.capture = Some(capture.clone());
