@@ -19,12 +19,13 @@
 //! x_i = x_min + ((i + ½)·Δx − δ) mod L, δ = (l_opt − l_M)·s/l_opt the sliding, and carries
 //! dn_i/dt = (1 − n_i)·f(x_i) − n_i·g(x_i): each bin is a characteristic, so n_i is n(x_i)
 //! up to the time integration (whose error is first order in the step where a bin crosses
-//! x = 0 or x = h, where the rates jump). The grid [x_min, x_min + L] covers
-//! where n is not negligible: at the steady maximum shortening speed n decays below x = 0 as
-//! e^(g2·x/u), and 10 such lengths are kept; above h, 4·h. A bin that leaves one end re-enters
-//! at the other. So that it leaves empty, the detachment rate rises by up to 1000/s over the
-//! last h at either end: lengthening faster than about 1 l_opt/s (or shortening past
-//! v_max) loses there bridges that Huxley's model would keep (see the README). The force F_M = C·Σ x_i·n_i·Δx is second order in Δx.
+//! x = 0 or x = h, where the rates jump). The grid [x_min, x_min + L] covers where n is not
+//! negligible: at the steady maximum shortening speed n decays below x = 0 as e^(g2·x/u), and
+//! 10 such lengths are kept; above h, 4·h. A bin that leaves one end re-enters at the other. So
+//! that it leaves empty, the detachment rate rises by up to 1000/s over the last h at either
+//! end (part of g below): lengthening faster than about 1 l_opt/s (or shortening past v_max)
+//! loses there bridges that Huxley's model would keep (see the README). The force
+//! F_M = C·Σ x_i·n_i·Δx is second order in Δx.
 //!
 //! Sliding velocity from the force balance. The force depends on the distribution, not on the
 //! velocity. Along characteristics dx_i/dt = −u, so (with n ≈ 0 at the ends)
