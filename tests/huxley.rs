@@ -127,6 +127,9 @@ fn the_default_force_velocity_curve_is_hill_like() {
     let s = Scenario::preset("huxley-part1").unwrap();
     let (values, _) = hillsim::curves::sample_for_scenario(&s, "huxley_force_velocity", &[0.0, 0.5, 1.0]).unwrap();
     assert!((values[0] - vmax).abs() < 1e-6 * vmax && values[2].abs() < 1e-6, "{values:?}");
+    // Hill's equation beside it: F0 at rest, 0 at the same v_max
+    let (hill, _) = hillsim::curves::sample_for_scenario(&s, "huxley_hill_force", &[0.0, vmax]).unwrap();
+    assert!((hill[0] - 1.0).abs() < 1e-12 && hill[1].abs() < 1e-12, "{hill:?}");
 }
 
 #[test]

@@ -51,7 +51,8 @@ const CURVES = {
     forceVelocity(core, s) {
       const forces = grid(1, 0, 201);
       const c = core.curveSamples(s, 'huxley_force_velocity', forces);
-      return { x: c.value, series: [{ label: 'Huxley steady state, α = 1', values: forces }], yLabel: 'force [F0max]' };
+      const hill = core.curveSamples(s, 'huxley_hill_force', c.value).value;
+      return { x: c.value, series: [{ label: 'Huxley steady state, α = 1', values: forces }, { label: 'Hill, a = 0.25 F0, same v_max', values: hill }], yLabel: 'force [F0max]' };
     },
     fvColumn: 'norm_muscle_force',
     fvNote: 'Dots: (v/Lo, F_M/F0max). The curve is the steady state of Huxley\'s kinetics at full activation; away from it the force depends on the bridges\' history, not on the velocity.',

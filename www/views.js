@@ -257,7 +257,7 @@ export class Views {
     this.flChart.update(curveSeries(fl, [DASH.solid, DASH.dash]), [fl.x, ...fl.series.map((sr) => sr.values)], `${s0.model.type}|fl`);
     const fv = forceVelocity(this.core, s0);
     this.fvChart.spec.yLabel = fv.yLabel;
-    this.fvChart.update(curveSeries(fv, [DASH.solid]), [fv.x, ...fv.series.map((sr) => sr.values)], `${s0.model.type}|fv`);
+    this.fvChart.update(curveSeries(fv, [DASH.solid, DASH.dash]), [fv.x, ...fv.series.map((sr) => sr.values)], `${s0.model.type}|fv`);
     this.fvChart.setNote(fvNote(s0));
   }
 

@@ -8,13 +8,13 @@ pub mod course;
 pub mod millard;
 
 use crate::error::{Error, Result};
-use crate::scenario::{Model, Scenario};
+use crate::scenario::{CourseParams, Model, Scenario};
 
 /// Names accepted by [`sample_for_scenario`] for the course model.
 pub const COURSE_CURVE_NAMES: [&str; 2] = ["course_force_length", "course_force_velocity"];
 
 /// Names accepted by [`sample_for_scenario`] for Huxley's model.
-pub const HUXLEY_CURVE_NAMES: [&str; 1] = ["huxley_force_velocity"];
+pub const HUXLEY_CURVE_NAMES: [&str; 2] = ["huxley_force_velocity", "huxley_hill_force"];
 
 /// Sample one of the scenario's curves at `x`: (values, first derivatives).
 ///
@@ -43,6 +43,14 @@ pub fn sample_for_scenario(scenario: &Scenario, curve: &str, x: &[f64]) -> Resul
                 let mut muscle = crate::muscles::huxley::HuxleyMuscle::new(p);
                 let mut at = |f: f64| crate::muscles::Muscle::steady_velocity(&mut muscle, 1.0, 1.0, f);
                 Ok(x.iter().map(|&f| (at(f), (at(f + 1e-6) - at(f - 1e-6)) / 2e-6)).unzip())
+            }
+            // Hill's force [F0] at a shortening velocity [l_opt/s], with the course model's a/F0
+            // and Huxley's v_max: F = a·(v_max − v)/(v + a·v_max), and dF/dv
+            "huxley_hill_force" => {
+                let mut muscle = crate::muscles::huxley::HuxleyMuscle::new(p);
+                let vmax = crate::muscles::Muscle::steady_velocity(&mut muscle, 1.0, 1.0, 0.0);
+                let a = CourseParams::default().hill_a;
+                Ok(x.iter().map(|&v| (a * (vmax - v) / (v + a * vmax), -a * vmax * (1.0 + a) / ((v + a * vmax) * (v + a * vmax)))).unzip())
             }
             _ => Err(unknown(&HUXLEY_CURVE_NAMES)),
         },
