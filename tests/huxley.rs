@@ -19,6 +19,8 @@ fn scenario(params: HuxleyParams, system: System, t_end: f64, dt: f64) -> Scenar
     s.system = system;
     s.t_end = t_end;
     s.integrator = Integrator::Rk4 { dt };
+    // a row every millisecond (or every step above that)
+    s.output_dt = Some(dt * (1e-3 / dt).round().max(1.0));
     s.stop_norm_muscle_length = None;
     Scenario::from_value(&s.to_value()).unwrap()
 }
