@@ -12,6 +12,7 @@ export const PANELS = {
   results: 'the results table',
   answer: 'the explanation of the runs ("How does the series elasticity help…")',
   curves: 'force–length and force–velocity curves with the operating points',
+  bridges: 'the cross-bridge distribution n(x) and its rates (Huxley\'s model)',
   experiments: 'the classic experiments',
   sweep: 'the stiffness sweep',
   map: 'the parameter map (a figure over two numbers)',
