@@ -50,8 +50,10 @@ dist: build
 # ---- tests -------------------------------------------------------------------------------
 test: tools test-rust test-core test-wasm-node test-wasm-chrome test-artifact test-e2e
 
+# (the benches are compiled too, so that `make bench` cannot rot unseen)
 test-rust:
 	cargo test --release
+	cargo bench --no-run
 
 test-core:
 	cargo test --release --no-default-features

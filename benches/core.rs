@@ -44,11 +44,16 @@ fn bench_course(c: &mut Criterion) {
         group.throughput(Throughput::Elements(steps));
         group.bench_function(BenchmarkId::new("run", label), |b| b.iter(|| hillsim::simulate(black_box(&scenario)).expect("run")));
         // one bare forward-Euler step of the same ODE (no recording)
-        let (mut sim, y0, _) = hillsim::systems::prepare(&scenario).expect("prepare");
+        let (mut sim, y0) = hillsim::run::prepare(&scenario).expect("prepare");
         group.throughput(Throughput::Elements(1));
         group.bench_function(BenchmarkId::new("euler_step", label), |b| {
-            let mut stats = StepStats::default();
-            b.iter(|| euler_step(&mut sim, black_box(0.05), black_box(&y0), 0.001, &mut stats))
+            let (mut stats, mut y) = (StepStats::default(), y0.clone());
+            // (each step from the same state: the copy is part of the measured time)
+            b.iter(|| {
+                y.copy_from_slice(&y0);
+                euler_step(&mut sim, black_box(0.05), black_box(&mut y), 0.001, &mut stats);
+                y[0]
+            })
         });
     }
     group.finish();

@@ -69,6 +69,15 @@ pub fn summarize(scenario: &Scenario) -> Result<Summary> {
     summarize_run(muscle, system, &RunOptions::of(scenario))
 }
 
+/// A scenario's parts composed at t = 0 and their initial state, as an ODE: for benchmarks of a
+/// bare step (`integrate::euler_step`) outside any driver.
+#[doc(hidden)]
+pub fn prepare(scenario: &Scenario) -> Result<(Simulation<AnyMuscle, AnySystem>, Vec<f64>)> {
+    let muscle = AnyMuscle::from_model(&scenario.model, scenario.t_end);
+    let system = AnySystem::from_spec(&scenario.system, muscle.architecture());
+    Simulation::start(muscle, system).map(|(sim, y, _)| (sim, y))
+}
+
 /// [`run`] without columns: the summary only.
 pub fn summarize_run<M: Muscle + Clone, S: System + Clone>(muscle: M, system: S, options: &RunOptions) -> Result<Summary> {
     // a system whose figures read whole columns (a joint's time to 90°) needs them
