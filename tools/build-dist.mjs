@@ -11,12 +11,13 @@ import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
+import { transformSync } from 'esbuild';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const www = path.join(root, 'www');
 const dist = path.join(root, 'dist');
 // the page with the wasm inlined (gzip + base64); the ceiling is check-artifact.mjs's html budget
-const SIZE_LIMIT = 680 * 1024;
+const SIZE_LIMIT = 620 * 1024;
 
 function read(file) {
   if (!fs.existsSync(file)) throw new Error(`${path.relative(root, file)} is missing: run \`make build\` first`);
@@ -95,10 +96,13 @@ function importBindings(spec, id, file) {
 function buildSingleFile() {
   const app = addModule(path.join(www, 'hillsim-app.js'));
   const startup = addModule(path.join(www, 'startup.js'));
+  // each module minified on its own (esbuild), its marker line kept: the blob: workers find the
+  // wasm glue in the bundle by these markers (exp-runner.js, map-pool.js)
   const body = order.map((file) => {
     const m = modules.get(file);
-    return `// ---- ${path.relative(root, file)}\nconst ${m.id} = (() => {\n${m.code}\n})();`;
-  }).join('\n\n');
+    const code = transformSync(`const ${m.id} = (() => {\n${m.code}\n})();`, { minify: true, legalComments: 'none' }).code.trim();
+    return `// ---- ${path.relative(root, file)}\n${code}`;
+  }).join('\n');
 
   const wasm = fs.readFileSync(path.join(www, 'pkg', 'hillsim_bg.wasm'));
   const packed = zlib.gzipSync(wasm, { level: 9 }).toString('base64');

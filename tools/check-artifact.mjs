@@ -27,8 +27,9 @@ const TARGET = { wasmRaw: 150 * KIB, wasmGzip: 60 * KIB };
 // for the second wave, 560 KiB raw measured at 21bcd48 (BENCHMARKS.md, "2026-12-18: size"): schemaInfo and
 // the typed boundary, the link segment, the path and isotonic systems with the five experiments,
 // the .osim reader and the full Millard property set, the experiment export, less 36 KiB of cuts. Lower these as the
-// size falls, never raise them without saying why here
-const BUDGET = { wasmRaw: 580 * KIB, wasmGzip: 245 * KIB, html: 680 * KIB };
+// size falls, never raise them without saying why here. The html ceiling lowered to 620 KiB on
+// 2026-12-18 when tools/build-dist.mjs began to minify the modules (565 KiB measured).
+const BUDGET = { wasmRaw: 580 * KIB, wasmGzip: 245 * KIB, html: 620 * KIB };
 const wasmPath = path.join(root, 'www', 'pkg', 'hillsim_bg.wasm');
 const gluePath = path.join(root, 'www', 'pkg', 'hillsim.js');
 const htmlPath = path.join(root, 'dist', 'hillsim.html');

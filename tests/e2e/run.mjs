@@ -1532,7 +1532,7 @@ async function main() {
     const page = await mapCSV(p);
     const ref = cli(['map', 'assignment-part2', '--set', 'k_se=500', '--x', 'model.k_se=100:100000:40:log', '--y', 'system.mass=0.1:100:40:log']);
     sameCSV(page, ref, 'page against hillsim map');
-    const one = await openPage(`${INDEX}?mapWorkers=1`);
+    const one = await openPage(`${INDEX}&mapWorkers=1`);
     await waitMap(one);
     assert(await one.$eval(MAP, (el) => el.dataset.workers) === '1', 'not one worker');
     sameCSV(await mapCSV(one), page, '1 worker against N');
@@ -1540,7 +1540,7 @@ async function main() {
     await closePage(p);
   });
 
-  await check('map: a slider recomputes it (coarse, then refined; the map's own main-thread blocks under 50 ms); timings', async () => {
+  await check('map: a slider recomputes it (coarse, then refined; the map\'s own main-thread blocks under 50 ms); timings', async () => {
     const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
     await longTasks(ctx);
     const p = await ctx.newPage();
@@ -1624,6 +1624,10 @@ async function main() {
     try { execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: 'ignore' }); } catch { /* over budget: still written */ }
     const p = await openPage(pathToFileURL(file).href);
     await waitMap(p);
+    // (the page opens on Part 1: Part 2 has the mass axis the CLI map below takes)
+    const shown = Number(await p.$eval(MAP, (el) => el.dataset.shown || 0));
+    await choose(p, 'preset', 'assignment-part2');
+    await waitMap(p, shown);
     assert(Number(await p.$eval(MAP, (el) => el.dataset.workers)) >= 2, 'no workers');
     assert(p.requests.some((u) => u.startsWith('blob:')), 'no blob: worker was loaded');
     const ref = cli(['map', 'assignment-part2', '--set', 'k_se=500', '--x', 'model.k_se=100:100000:40:log', '--y', 'system.mass=0.1:100:40:log']);
