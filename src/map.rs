@@ -134,6 +134,12 @@ pub struct Grid<'a> {
 
 impl<'a> Grid<'a> {
     pub fn new(base: &'a Scenario, x: &'a Axis, y: Option<&'a Axis>) -> Result<Self> {
+        // a value no field takes (NaN, ±∞) is named by its field, unit and range, as `--set` names it
+        for axis in std::iter::once(x).chain(y) {
+            if let Some(&bad) = axis.values.iter().find(|v| !v.is_finite()).filter(|_| axis.key.trim() != TENDON_STIFFNESS_KEY) {
+                base.with_number(&axis.key, bad)?;
+            }
+        }
         let (nx, ny) = check_axes(x, y)?;
         Ok(Grid { base, value: base.to_value(), x, y, nx, ny })
     }

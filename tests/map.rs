@@ -60,7 +60,10 @@ fn bad_axes_are_named() {
     let base = Scenario::preset("assignment-part2").unwrap();
     let message = |x: Axis, y: Option<Axis>| map(&base, &x, y.as_ref()).unwrap_err().to_string();
     assert!(message(axis("k_se", &[]), None).contains("map.x.values"));
-    assert!(message(axis("k_se", &[f64::NAN]), None).contains("map.x.values"));
+    // (a value no field takes is named by its field, as `--set k_se=NaN` names it)
+    let nan = message(axis("k_se", &[f64::NAN]), None);
+    assert!(nan.contains("model.k_se = NaN N/m") && nan.contains("(0, 1e9] N/m"), "{nan}");
+    assert!(message(axis("tendon_stiffness", &[f64::INFINITY]), None).contains("map.x.values"));
     assert!(message(axis("k_se", &[1.0]), Some(axis("k_se", &[2.0]))).contains("map.y.key"));
     // a value the field refuses names the field and its range
     let refused = message(axis("k_se", &[500.0, -1.0]), None);
