@@ -255,6 +255,43 @@ fn js_to_json(value: &JsValue, path: FieldPath, depth: usize) -> Result<Value, J
 pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     let run = crate::simulate(&scenario).map_err(js_error)?;
+    run_result(&run, &scenario)
+}
+
+/// A run's cost before it runs: `{ steps, rhs_evaluations, rows, seconds, fastest_time_scale,
+/// kind }` (`seconds`: native; the page scales it by its own measured speed).
+#[wasm_bindgen(js_name = estimateCost)]
+pub fn estimate_cost(scenario: &JsValue) -> Result<JsValue, JsValue> {
+    let scenario = read_scenario(scenario)?;
+    to_js(&crate::run::estimate::estimate(&scenario).map_err(js_error)?)
+}
+
+/// `simulate`, calling `on_progress(t)` with the simulated time reached [s] every few hundred
+/// steps (the caller thins it by the clock); a falsy return stops the run, which then returns
+/// null. The result equals `simulate`'s bit for bit.
+#[wasm_bindgen(js_name = simulateObserved)]
+pub fn simulate_observed(scenario: &JsValue, on_progress: &js_sys::Function) -> Result<JsValue, JsValue> {
+    let scenario = read_scenario(scenario)?;
+    let mut error = None;
+    let mut report = |t: f64| match on_progress.call1(&JsValue::NULL, &JsValue::from_f64(t)) {
+        Ok(go_on) => go_on.is_truthy(),
+        Err(thrown) => {
+            error = Some(thrown);
+            false
+        }
+    };
+    let run = crate::run::progress::simulate_observed(&scenario, &mut report).map_err(js_error)?;
+    if let Some(thrown) = error {
+        return Err(thrown);
+    }
+    match run {
+        Some(run) => run_result(&run, &scenario),
+        None => Ok(JsValue::NULL),
+    }
+}
+
+/// A run as the JS result (see `simulate`).
+fn run_result(run: &crate::Run, scenario: &Scenario) -> Result<JsValue, JsValue> {
 
     // everything but the columns as one JSON text, parsed on the JS side in one call; the
     // placeholders keep the keys in the documented order
@@ -268,7 +305,7 @@ pub fn simulate(scenario: &JsValue) -> Result<JsValue, JsValue> {
         summary: &'a crate::Summary,
         scenario: &'a Scenario,
     }
-    let head = Head { names: (), units: (), columns: (), data: (), rows: run.rows(), summary: &run.summary, scenario: &scenario };
+    let head = Head { names: (), units: (), columns: (), data: (), rows: run.rows(), summary: &run.summary, scenario };
     let result = to_js(&head)?;
     let (names, units) = column_labels(&run.columns);
     // the columns: one copy of the whole buffer, then a view per column

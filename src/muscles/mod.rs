@@ -153,6 +153,10 @@ pub trait Muscle: Clone {
         0.0
     }
 
+    /// Set the activation state to where the excitation holds it at `t` (the cost estimate's
+    /// settled state; a model whose activation is not a state has nothing to set).
+    fn settle_activation(&self, _t: f64, _y: &mut [f64]) {}
+
     /// The columns the model adds after the common ones.
     fn columns(&self) -> &'static [ColumnInfo] {
         &[]
@@ -193,6 +197,7 @@ macro_rules! register_muscles {
             #[inline] fn shortest_path(&self) -> Option<f64> { match self { $(AnyMuscle::$variant(m) => m.shortest_path()),* } }
             #[inline] fn path_too_short(&self, length: f64) -> bool { match self { $(AnyMuscle::$variant(m) => m.path_too_short(length)),* } }
             fn stiffness_bound(&self) -> f64 { match self { $(AnyMuscle::$variant(m) => m.stiffness_bound()),* } }
+            fn settle_activation(&self, t: f64, y: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.settle_activation(t, y)),* } }
             #[inline] fn columns(&self) -> &'static [ColumnInfo] { match self { $(AnyMuscle::$variant(m) => m.columns()),* } }
             #[inline(always)] fn record(&self, sample: &MuscleSample, out: &mut [f64]) { match self { $(AnyMuscle::$variant(m) => m.record(sample, out)),* } }
             fn notes(&self, time: &[f64], tendon_force: &[f64]) -> Vec<Warning> { match self { $(AnyMuscle::$variant(m) => m.notes(time, tendon_force)),* } }

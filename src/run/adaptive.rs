@@ -1,6 +1,7 @@
 //! Adaptive Dormand–Prince 5(4) from t = 0 to t_end, never stepping over an excitation
 //! breakpoint, with rows on the uniform output_dt grid [s] from the 5th-order dense output.
 
+use super::progress::{Progress, ADAPTIVE_STEPS_PER_REPORT};
 use super::recorder::Recorder;
 use super::{below_stop_length, RunOptions, Simulation};
 use crate::integrate::{Dopri45, Ode, StepStats};
@@ -10,7 +11,7 @@ use crate::scenario::DEFAULT_ADAPTIVE_OUTPUT_DT;
 use crate::schema::{format_number, round_to_digits};
 use crate::systems::System;
 
-pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &mut Recorder, options: &RunOptions, y0: Vec<f64>, tolerance: f64, max_step: f64) -> (StopReason, StepStats) {
+pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &mut Recorder, options: &RunOptions, y0: Vec<f64>, tolerance: f64, max_step: f64, progress: &mut dyn Progress) -> (StopReason, StepStats) {
     let t_end = options.t_end;
     let non_finite = |t: f64| format!("the solution became non-finite at t = {} s; use a smaller tolerance", format_number(round_to_digits(t, 6)));
     let mut integrator = Dopri45::new(sim.dim(), tolerance, max_step);
@@ -22,9 +23,18 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
     let (mut next_break, mut next_output) = (0, 1u64);
     let (mut t, mut y) = (0.0, y0);
     let mut y_out = vec![0.0; y.len()];
+    let mut until_report = ADAPTIVE_STEPS_PER_REPORT;
     while t < t_end {
         if integrator.stats.accepted_steps + integrator.stats.rejected_steps >= options.max_steps {
             return (StopReason::StepCap, integrator.stats);
+        }
+        // the observer stopped the run: its result is dropped (see `progress`)
+        until_report -= 1;
+        if until_report == 0 {
+            until_report = ADAPTIVE_STEPS_PER_REPORT;
+            if !progress.reached(t) {
+                return (StopReason::StepCap, integrator.stats);
+            }
         }
         while breakpoints[next_break] <= t {
             next_break += 1;

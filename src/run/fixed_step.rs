@@ -2,6 +2,7 @@
 //! [s] to t_end, an output row every output_dt/dt steps, watched for the signatures of an
 //! explicit step past its stability limit.
 
+use super::progress::{Progress, STEPS_PER_REPORT};
 use super::recorder::Recorder;
 use super::stability::StabilityWatch;
 use super::{below_stop_length, RunOptions, Simulation};
@@ -10,7 +11,7 @@ use crate::muscles::{Muscle, MuscleSample};
 use crate::output::{StopReason, WarningCode};
 use crate::systems::System;
 
-pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &mut Recorder, options: &RunOptions, y0: Vec<f64>, first: &MuscleSample, dt: f64, euler: bool) -> (StopReason, StepStats) {
+pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &mut Recorder, options: &RunOptions, y0: Vec<f64>, first: &MuscleSample, dt: f64, euler: bool, progress: &mut dyn Progress) -> (StopReason, StepStats) {
     let t_end = options.t_end;
     let stride = options.output_dt.map_or(1, |o| ((o / dt).round() as u64).max(1));
     let total = (t_end / dt - 1e-9).ceil().max(1.0) as u64;
@@ -33,6 +34,10 @@ pub(super) fn run<M: Muscle, S: System>(sim: &mut Simulation<M, S>, recorder: &m
             if recorder.last_time() < t {
                 recorder.push(sim, t, &y, &sample);
             }
+            return (StopReason::StepCap, stats);
+        }
+        // the observer stopped the run: its result is dropped (see `progress`)
+        if n % STEPS_PER_REPORT == 0 && !progress.reached(t) {
             return (StopReason::StepCap, stats);
         }
         // the last step is shortened to land on t_end

@@ -15,7 +15,9 @@
 //! summary as [`simulate`], bit for bit: both reduce the same rows with the same code.
 
 mod adaptive;
+pub mod estimate;
 mod fixed_step;
+pub mod progress;
 mod recorder;
 mod stability;
 mod stream;
@@ -75,7 +77,7 @@ pub fn summarize_run<M: Muscle + Clone, S: System + Clone>(muscle: M, system: S,
     if system.summary_needs_rows() {
         return run(muscle, system, options).map(|run| run.summary);
     }
-    let (summary, truncated) = run_with(muscle.clone(), system.clone(), options, true)?;
+    let (summary, truncated) = run_with(muscle.clone(), system.clone(), options, true, &mut progress::Unobserved)?;
     // an unstable stretch is dropped from the rows, and the reductions cannot drop it: the
     // run again with rows (rare: only unstable runs pay twice)
     if truncated {
@@ -86,11 +88,11 @@ pub fn summarize_run<M: Muscle + Clone, S: System + Clone>(muscle: M, system: S,
 
 /// Run any muscle model on any system.
 pub fn run<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions) -> Result<Run> {
-    run_with(muscle, system, options, false).map(|(run, _)| run)
+    run_with(muscle, system, options, false, &mut progress::Unobserved).map(|(run, _)| run)
 }
 
 /// The run, with its columns or summary-only (then also whether rows were dropped).
-fn run_with<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions, summary_only: bool) -> Result<(Run, bool)> {
+fn run_with<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions, summary_only: bool, progress: &mut dyn progress::Progress) -> Result<(Run, bool)> {
     let (mut sim, y0, start) = Simulation::start(muscle, system)?;
     let mut recorder = Recorder::new(&sim, options, summary_only);
     for note in start.notes {
@@ -105,16 +107,16 @@ fn run_with<M: Muscle, S: System>(muscle: M, system: S, options: &RunOptions, su
     } else {
         match options.integrator {
             Integrator::Euler { dt } => {
-                let (stop, stats) = fixed_step::run(&mut sim, &mut recorder, options, y0, &first, dt, true);
+                let (stop, stats) = fixed_step::run(&mut sim, &mut recorder, options, y0, &first, dt, true, progress);
                 (stop, "euler", stats)
             }
             Integrator::Rk4 { dt } => {
-                let (stop, stats) = fixed_step::run(&mut sim, &mut recorder, options, y0, &first, dt, false);
+                let (stop, stats) = fixed_step::run(&mut sim, &mut recorder, options, y0, &first, dt, false, progress);
                 (stop, "rk4", stats)
             }
             Integrator::Dopri45 { tolerance, max_step } => {
                 let max_step = max_step.unwrap_or(sim.muscle.default_max_step());
-                let (stop, stats) = adaptive::run(&mut sim, &mut recorder, options, y0, tolerance, max_step);
+                let (stop, stats) = adaptive::run(&mut sim, &mut recorder, options, y0, tolerance, max_step, progress);
                 (stop, "dopri45", stats)
             }
         }

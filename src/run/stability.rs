@@ -150,7 +150,7 @@ impl StabilityWatch {
 
 /// Spectral radius of the Jacobian of the dynamic states (not the work quadratures) at (t, y)
 /// [1/s]: central differences, then power iteration ‖Jᵏv‖^(1/k).
-fn stiffness<M: Muscle, S: System>(sim: &Simulation<M, S>, t: f64, y: &[f64]) -> f64 {
+pub(super) fn stiffness<M: Muscle, S: System>(sim: &Simulation<M, S>, t: f64, y: &[f64]) -> f64 {
     let mut sim = sim.clone();
     let (n, dim) = (sim.work_index, sim.dim());
     let mut jacobian = vec![vec![0.0; n]; n];

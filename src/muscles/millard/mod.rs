@@ -428,6 +428,12 @@ impl Muscle for MillardMuscle {
         self.muscle.activation.time_constant_at_full_activation()
     }
 
+    fn settle_activation(&self, t: f64, y: &mut [f64]) {
+        if !self.muscle.params.ignore_activation_dynamics {
+            y[0] = self.muscle.activation.clamp(self.excitation.at(t));
+        }
+    }
+
     /// A rigid tendon's fiber cannot shorten below its minimum length: the path cannot be
     /// shorter than the slack length plus the shortest fiber along the tendon.
     #[inline]
