@@ -18,6 +18,7 @@ import { Sidebar } from './sidebar.js';
 import { Views } from './views.js';
 import { Share } from './share.js';
 import { readClassroom } from './classroom.js';
+import { HeavyRuns, INTERACTIVE_MS } from './heavy-runs.js';
 
 const MAX_MEASURES = 200;
 
@@ -41,6 +42,7 @@ export class App {
     const { state, banner, preset } = this.initialState(options);
     this.state = state;
     this.buildDom();
+    this.heavy = new HeavyRuns(this, this.banner, this.wasm);
     this.applyHidden();
     this.installState(this.state, [banner, ...this.classroom.problems].filter(Boolean).join(' '), preset);
     this.render({ sweep: true });
@@ -122,6 +124,15 @@ export class App {
 
   /** Simulate a state's cases and pins; fall back to the defaults if the core refuses them. */
   installState(state, banner = '', preset = DEFAULT_PRESET) {
+    // a heavy state (a link, a hash) never runs here: the defaults first, then the state as a
+    // request (to the worker, or held at the budget message)
+    if (this.heavy.costs(state.cases).reduce((a, c) => a + c.ms, 0) > INTERACTIVE_MS) {
+      this.installState(defaultState(this.core, this.schema, preset), banner, preset);
+      const pins = state.pins;
+      this.request({ control: this.bannerTarget, resetsControls: true, apply: () => state.cases,
+        after: () => { this.state.ui = state.ui ?? this.state.ui; this.state.pins = []; this.pinRuns = []; if (pins?.length) this.showBanner('The pinned runs of the link were left out: its cases run in the background.'); } });
+      return;
+    }
     try {
       this.runs = this.simulateCases(state.cases);
       this.state = state;
@@ -204,11 +215,16 @@ export class App {
     this.pending = [];
     if (!changes.length) return;
     performance.mark('hillsim:update-start');
-    let cases = clone(this.state.cases);
+    // a newer request supersedes the heavy one running: built on its cases, keeping its callbacks
+    const superseded = this.heavy.supersede();
+    let cases = clone(superseded?.cases ?? this.state.cases);
     let runs = null;
     let error = null;
     try {
       for (const c of changes) cases = c.apply(cases) ?? cases;
+      if (superseded) changes.unshift(...superseded.changes);
+      // heavy cases go to a worker, or wait for the user's choice over budget
+      if (this.heavy.take(cases, changes)) return;
       runs = this.simulateCases(cases);
     } catch (e) {
       error = e;
@@ -220,6 +236,53 @@ export class App {
     if (performance.getEntriesByName('hillsim:update').length > MAX_MEASURES) {
       performance.clearMeasures('hillsim:update');
     }
+  }
+
+  /** Run `cases` here and now (a heavy request where there are no workers). */
+  runNow(cases, changes) {
+    let runs;
+    try {
+      runs = this.simulateCases(cases);
+    } catch (e) {
+      this.showError(e, changes, cases);
+      return;
+    }
+    this.accept(changes, runs);
+  }
+
+  /** The user chose to run an over-budget request (in the background). */
+  runAnyway(cases, changes) {
+    this.heavy.supersede();
+    this.heavy.take(cases, changes, true);
+  }
+
+  /** A worker's result as simulateStable's run (`unstable`: the fixed step's summary, run again adaptively). */
+  runFromWorker(s, result, unstable, i) {
+    const run = this.runOf(result, i, false);
+    if (unstable) {
+      run.requested = s;
+      run.fallback = { from: s.integrator, warning: runProblem(unstable).warning };
+    }
+    return run;
+  }
+
+  adaptiveOf(s) {
+    return withIntegrator(this.schema, s, ADAPTIVE);
+  }
+
+  /** A cancelled or held request: the runs on screen stay, and every box shows the value in use. */
+  cancelled(changes) {
+    for (const c of changes) c.failed?.(Object.assign(new Error('The run was cancelled.'), { kind: 'cancelled' }));
+    this.render({ sweep: false, resetControls: true });
+  }
+
+  overBudget(changes, text) {
+    const source = changes[changes.length - 1];
+    if (source?.control && source.control !== this.bannerTarget) {
+      source.control.setError('Not run: over the page\'s budget (see the message above).');
+      this.errorControls.add(source.control);
+    }
+    for (const c of changes) c.failed?.(Object.assign(new Error(text), { kind: 'over_budget' }));
   }
 
   /** Keep the last valid run on screen; say what is wrong next to the control, in its units. */
@@ -334,6 +397,7 @@ export class App {
 
   destroy() {
     cancelAnimationFrame(this.frame);
+    this.heavy.destroy();
     this.share.destroy();
     this.sidebar.destroy();
     this.views.destroy();

@@ -225,7 +225,9 @@ export class Views {
     // uPlot applies new data and scales before the next frame: place the cursor then
     this.timeline.requestDraw();
     if (this.sweep && this.app.shows('sweep')) {
-      if (sweep) this.sweep.start(s0, this.app.params.caseParam(s0));
+      // (a heavy case's 48 points would hold the main thread: no sweep for it)
+      if (sweep && this.app.heavy.isHeavy(s0)) this.sweep.stop();
+      else if (sweep) this.sweep.start(s0, this.app.params.caseParam(s0));
       else this.sweepChart.redraw();
     }
     this.mapView?.update(runs);

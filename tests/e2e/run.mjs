@@ -19,6 +19,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from './server.mjs';
 import { classroomChecks } from './classroom.mjs';
+import { heavyChecks } from './heavy.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const SHOTS = path.join(ROOT, 'tests', 'e2e', 'screenshots');
@@ -1305,6 +1306,9 @@ async function main() {
     check, assert, rel, openPage, closePage, readResults, expectMatches, cliRun, cli, origin, HOME, INDEX, waitUpdate, updateCount,
     settle, download, answerText, visibleErrors, SHOTS, TMP, ROOT, expectClean, browser,
   });
+
+  // issue 19: heavy runs never freeze the page
+  await heavyChecks({ check, assert, browser, closePage, readResults, expectMatches, cliRun, cli, HOME, ROOT, TMP });
 
   // the single file's budget is the one tools/build-dist.mjs enforces
   await check('osim: built-in real muscles and an opened .osim file set cases A and B (numbers equal the CLI), a muscle card, a dropped bad file named, a refused property named, .sto equals the CLI', async () => {

@@ -1,0 +1,131 @@
+// Issue 19, heavy runs never freeze the page: the budget message for a link's heavy case, the
+// background run (progress, no long task, Cancel within 100 ms), a typed few-hundred-ms case in
+// the worker with the sliders responsive, and the same from file:// (dist/hillsim.html).
+import fs from 'node:fs';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { pathToFileURL } from 'node:url';
+
+export async function heavyChecks(t) {
+  const { check, assert, browser, closePage, readResults, expectMatches, cliRun, cli, HOME, ROOT } = t;
+  const heavyScenario = JSON.parse(cli(['scenario', 'millard-suspended', '--set', 't_end=10000', '--set', 'tolerance=1e-13', '--set', 'output_dt=10']));
+  const link = (base, cases) => `${base}#s=${encodeURIComponent(JSON.stringify({ v: 1, cases }))}`;
+
+  /** A page that records its long tasks from the start (PerformanceObserver 'longtask'). */
+  async function open(url) {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+    const page = await context.newPage();
+    page.errors = [];
+    page.on('pageerror', (e) => page.errors.push(`pageerror: ${e.message}`));
+    page.on('console', (m) => { if (m.type() === 'error') page.errors.push(`console: ${m.text()}`); });
+    await page.addInitScript(() => {
+      window.__long = [];
+      window.__csp = [];
+      document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
+      new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push({ start: e.startTime, duration: e.duration }); }).observe({ type: 'longtask', buffered: true });
+    });
+    await page.goto(url);
+    await page.waitForFunction(() => performance.getEntriesByName('hillsim:ready').length > 0, null, { timeout: 15000 });
+    return page;
+  }
+  const caseWorkers = (p) => p.workers().filter((w) => /case-worker|^blob:/.test(w.url()));
+  const longSince = (p, since) => p.evaluate((s) => window.__long.filter((e) => e.start >= s).map((e) => e.duration), since);
+
+  /** The budget message, Run anyway, progress, long tasks, Cancel: on the page at `base`. */
+  async function budgetRunCancel(base, where) {
+    const p = await open(link(base, [heavyScenario]));
+    const budget = p.locator('[data-heavy=budget]');
+    await budget.waitFor({ state: 'visible', timeout: 5000 });
+    const why = await budget.textContent();
+    assert(/estimated at [\d.]+ s of work/.test(why) && /t_end = 10000 s/.test(why) && /million steps/.test(why), `budget message: ${why}`);
+    // nothing runs until asked: no case worker, the defaults (case A is assignment-part1) on screen
+    await p.waitForTimeout(300);
+    const before = await readResults(p);
+    assert(!(await p.isVisible('[data-heavy=progress]')), 'progress shown before Run anyway');
+    const workersBefore = caseWorkers(p).length;
+    assert(workersBefore === 0 || where === 'file', `${workersBefore} case workers before Run anyway`);
+    const clicked = await p.evaluate(() => performance.now());
+    await p.click('[data-heavy=run-anyway]');
+    await p.locator('[data-heavy=progress]').waitFor({ state: 'visible', timeout: 5000 });
+    await p.waitForFunction(() => Number(document.querySelector('[data-heavy=progress]').dataset.t) > 0, null, { timeout: 10000 });
+    const t1 = Number(await p.$eval('[data-heavy=progress]', (el) => el.dataset.t));
+    await p.waitForTimeout(1500);
+    const t2 = Number(await p.$eval('[data-heavy=progress]', (el) => el.dataset.t));
+    assert(t2 > t1, `the progress did not advance (${t1} → ${t2} s)`);
+    const value = await p.$eval('[data-heavy=progress] progress', (el) => el.value);
+    assert(value > 0 && value < 1, `progress value ${value}`);
+    const long = await longSince(p, clicked);
+    const worst = Math.max(0, ...long);
+    assert(worst <= 50, `long tasks while running: ${long.map((d) => d.toFixed(0)).join(', ')} ms`);
+    // Cancel: the worker is terminated at once (and a fresh one started), the previous run stays
+    const running = caseWorkers(p);
+    const gone = Promise.race(running.map((w) => new Promise((r) => w.once('close', () => r(Date.now())))));
+    const cancelAt = Date.now();
+    await p.click('[data-heavy=progress] button');
+    // (a terminated worker leaves the page's list of workers when it has stopped)
+    const closedAt = await Promise.race([gone, (async () => {
+      while (running.some((w) => p.workers().includes(w)) && Date.now() - cancelAt < 2000) await new Promise((r) => setTimeout(r, 5));
+      return Date.now();
+    })()]);
+    const latency = closedAt - cancelAt;
+    assert(latency <= 100, `the worker closed ${latency} ms after Cancel`);
+    assert(!(await p.isVisible('[data-heavy=progress]')), 'progress still shown after Cancel');
+    const after = await readResults(p);
+    assert(JSON.stringify(after) === JSON.stringify(before), 'the run on screen changed after Cancel');
+    assert(!p.errors.length, p.errors.join(' | '));
+    assert(!(await p.evaluate(() => window.__csp)).length, 'CSP violations');
+    console.log(`     ${where}: progress ${t1.toFixed(0)} → ${t2.toFixed(0)} s in 1.5 s; longest task while running ${worst.toFixed(0)} ms (${long.length} over 50 ms); worker closed ${latency} ms after Cancel`);
+    await closePage(p);
+  }
+
+  await check('heavy: a link holding the 10,000 s Millard case shows the budget message and runs nothing; Run anyway → progress, no long task over 50 ms; Cancel within 100 ms keeps the previous run', async () => {
+    await budgetRunCancel(HOME, 'served');
+  });
+
+  await check('heavy: a case of a few hundred ms typed into a box runs in the worker with progress, sliders stay responsive, results equal the CLI', async () => {
+    const p = await open(`${HOME}?preset=millard-suspended`);
+    await p.evaluate(() => { window.__heavy = []; });
+    const frames = p.evaluate(() => new Promise((resolve) => {
+      // frame gaps for 1.5 s from now: the main thread stays free while the worker runs
+      const gaps = [];
+      let last = performance.now();
+      const start = last;
+      const bar = () => !document.querySelector('[data-heavy=progress]')?.hidden;
+      const tick = (now) => { if (bar()) gaps.push(now - last); last = now; if (now - start < 1500) requestAnimationFrame(tick); else resolve(gaps); };
+      requestAnimationFrame(tick);
+    }));
+    const box = p.locator('[data-param=t_end] input.hs-number');
+    await box.fill('300');
+    await box.press('Enter');
+    await p.locator('[data-heavy=progress]').waitFor({ state: 'visible', timeout: 5000 });
+    // a slider moved while it runs: handled at once (the run is superseded and restarted with it)
+    const slider = p.locator('[data-param=mass] input[type=range]');
+    const t0 = await p.evaluate(() => performance.now());
+    await slider.focus();
+    await p.keyboard.press('ArrowRight');
+    const handled = await p.evaluate(() => performance.now()) - t0;
+    const gaps = await frames;
+    const worstGap = Math.max(...gaps);
+    assert(worstGap < 60, `a frame gap of ${worstGap.toFixed(0)} ms while the worker ran`);
+    assert(handled < 100, `the slider key took ${handled.toFixed(0)} ms`);
+    await p.locator('[data-heavy=progress]').waitFor({ state: 'hidden', timeout: 30000 });
+    await p.waitForTimeout(300);
+    const hash = await p.evaluate(() => location.hash);
+    const cases = JSON.parse(decodeURIComponent(hash.slice(3))).cases;
+    assert(cases[0].t_end === 300, `t_end ${cases[0].t_end}`);
+    const shown = await readResults(p);
+    const file = path.join(t.TMP, 'heavy-a.json');
+    fs.writeFileSync(file, JSON.stringify(cases[0]));
+    expectMatches(shown, 'A', cliRun(file).summary);
+    assert(!p.errors.length, p.errors.join(' | '));
+    console.log(`     t_end 300 s ran in the worker; longest frame gap ${worstGap.toFixed(0)} ms; slider key handled in ${handled.toFixed(0)} ms`);
+    await closePage(p);
+  });
+
+  await check('heavy: dist/hillsim.html from file:// shows the budget message; Run anyway runs in a blob: worker; Cancel within 100 ms', async () => {
+    const file = path.join(ROOT, 'dist', 'hillsim.html');
+    try { execFileSync(process.execPath, [path.join(ROOT, 'tools', 'build-dist.mjs')], { cwd: ROOT, stdio: 'ignore' }); } catch { /* over budget: still written */ }
+    assert(fs.existsSync(file), 'dist/hillsim.html was not written');
+    await budgetRunCancel(pathToFileURL(file).href, 'file');
+  });
+}

@@ -1,0 +1,286 @@
+// Heavy runs never freeze the page (issue 19). Before a flush runs its cases, the core
+// estimates their cost (estimateCost: native seconds, scaled here by PAGE_FACTOR for wasm):
+// - cheap (≤ INTERACTIVE_MS in all): the main thread, as before;
+// - heavier: a Web Worker (case-worker.js; in dist a blob: worker from the bundle's glue) runs
+//   them with simulateObserved, posting the simulated time every 50 ms: a progress bar and
+//   Cancel. The last finished runs stay on screen; a newer request supersedes the one running
+//   (its worker is terminated and replaced, and the new request starts from its cases);
+// - over BUDGET_MS: not started. A message says why with the numbers, and offers to run it
+//   anyway in the background or to copy the CLI command that runs it natively.
+// No imports in serveCases: the worker loads this file too, and dist inlines it as text.
+
+/** Estimated page work [ms] a flush may do on the main thread (slider p95 ≤ 16 ms). */
+export const INTERACTIVE_MS = 4;
+/** Estimated page work [ms] above which nothing starts without the user's choice. */
+export const BUDGET_MS = 3000;
+/** The page's wasm against the native figures the core's estimate is calibrated on (measured 1.5–2.3 in node). */
+export const PAGE_FACTOR = 2;
+/** Progress messages at most this often [ms]. */
+const PROGRESS_MS = 50;
+
+/** The worker's side; self-contained (the blob: worker gets it as text). */
+export function serveCases(scope, init, core) {
+  let ready;
+  scope.onmessage = async ({ data }) => {
+    if (!data.id) {
+      ready = init({ module_or_path: data.wasm });
+      ready.catch((e) => scope.postMessage({ fatal: String(e) }));
+      return;
+    }
+    await ready;
+    const t0 = performance.now();
+    let last = -Infinity;
+    const results = [];
+    let index = 0;
+    try {
+      for (; index < data.cases.length; index += 1) {
+        const job = data.cases[index];
+        const i = index;
+        const report = (t) => {
+          const now = performance.now();
+          if (now - last >= 50) {
+            last = now;
+            scope.postMessage({ id: data.id, progress: { caseIndex: i, t, t_end: job.scenario.t_end } });
+          }
+          return true;
+        };
+        let result = core.simulateObserved(job.scenario, report);
+        let unstable = null;
+        // as App.simulateStable: a fixed step the core flags as unstable runs again adaptively
+        const flag = result.summary.warnings.find((w) => w.code === 'unstable');
+        if (job.adaptive && (result.summary.stop_reason === 'unstable' || flag)) {
+          unstable = result.summary;
+          result = core.simulateObserved(job.adaptive, report);
+        }
+        results.push({ result, unstable });
+      }
+      scope.postMessage({ id: data.id, results, ms: performance.now() - t0 }, results.map((r) => r.result.data.buffer));
+    } catch (e) {
+      const { message, kind, field, value, unit, allowed } = e;
+      scope.postMessage({ id: data.id, error: { message, kind, field, value, unit, allowed, caseIndex: index } });
+    }
+  };
+}
+
+function startWorker(wasm) {
+  const marker = '// ---- www/pkg/hillsim.js\n';
+  const bundle = [...document.scripts].find((sc) => !sc.src && sc.text.includes(marker));
+  let worker;
+  if (bundle) {
+    // a classic worker from the bundle's glue: file:// refuses blob: module workers
+    const glue = bundle.text.split(/\n(?=\/\/ ---- www\/)/).filter((part) => part.startsWith('// ---- www/pkg/')).join('\n');
+    const id = new RegExp(`${marker}const (\\w+)`).exec(glue)?.[1];
+    if (!id) return null;
+    const text = `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serveCases})(self, ${id}.default, ${id});`;
+    worker = new Worker(URL.createObjectURL(new Blob([text], { type: 'text/javascript' })));
+  } else {
+    worker = new Worker(new URL('./case-worker.js', import.meta.url), { type: 'module' });
+  }
+  worker.postMessage({ wasm: typeof wasm === 'string' || wasm instanceof URL ? new URL(wasm, location.href).href : wasm });
+  return worker;
+}
+
+const fmtMs = (ms) => (ms >= 1000 ? `${(ms / 1000).toPrecision(2)} s` : `${Math.max(1, Math.round(ms))} ms`);
+const fmtCount = (n) => (n >= 1e6 ? `${(n / 1e6).toPrecision(3)} million` : n >= 1e3 ? `${Math.round(n / 1e3)} thousand` : `${Math.round(n)}`);
+const LETTERS = ['A', 'B', 'C', 'D'];
+
+/** The shell command that runs `scenario` natively (the CLI reads a scenario from stdin with "-"). */
+export function cliCommand(scenario, i = 0) {
+  const json = JSON.stringify(scenario).replace(/'/g, `'\\''`);
+  return `printf '%s' '${json}' | hillsim run - --format csv > case-${LETTERS[i].toLowerCase()}.csv`;
+}
+
+export class HeavyRuns {
+  /** `app`: the App (its core, runs, accept/showError, its root for the bar and the message). */
+  constructor(app, el, wasm) {
+    this.app = app;
+    this.core = app.core;
+    this.wasm = wasm;
+    this.ids = 0;
+    this.job = null;
+    this.worker = null;
+    this.bar = h('div', 'hs-heavy', { role: 'status', 'data-heavy': 'progress' });
+    this.barText = h('span', 'hs-heavy-text');
+    this.progress = h('progress', 'hs-heavy-bar', { max: '1', value: '0' });
+    this.cancelButton = h('button', 'hs-btn hs-heavy-cancel', { type: 'button' }, 'Cancel');
+    this.cancelButton.addEventListener('click', () => this.cancel());
+    this.bar.append(this.barText, this.progress, this.cancelButton);
+    this.bar.hidden = true;
+    this.budget = h('div', 'hs-heavy-budget', { role: 'alert', 'data-heavy': 'budget' });
+    this.budget.hidden = true;
+    el.after(this.bar, this.budget);
+  }
+
+  /** Estimated page work of `cases` [ms], per case. */
+  costs(cases) {
+    return cases.map((s) => {
+      try {
+        const e = this.core.estimateCost(s);
+        return { ms: e.seconds * 1000 * PAGE_FACTOR, estimate: e };
+      } catch {
+        return { ms: 0, estimate: null }; // the run itself will say what is wrong
+      }
+    });
+  }
+
+  /** Whether a scenario is too heavy to run on the main thread (e.g. for the sweep's points). */
+  isHeavy(s) {
+    return this.costs([s])[0].ms > INTERACTIVE_MS;
+  }
+
+  /**
+   * The in-flight request, superseded by a newer one: its worker is terminated and replaced,
+   * and its cases and changes (for their callbacks) are handed back to build on.
+   */
+  supersede() {
+    const job = this.job;
+    if (!job) return null;
+    this.stop();
+    return job;
+  }
+
+  /**
+   * Take `cases` off the main thread if they are heavy: true if this module runs them (or
+   * holds them for the user's choice), false for the caller to run them now. `anyway`: the
+   * user chose to run an over-budget request.
+   */
+  take(cases, changes, anyway = false) {
+    const costs = this.costs(cases);
+    const total = costs.reduce((a, c) => a + c.ms, 0);
+    this.budget.hidden = true;
+    if (total <= INTERACTIVE_MS) return false;
+    if (total > BUDGET_MS && !anyway) {
+      this.holdForChoice(cases, changes, costs, total);
+      return true;
+    }
+    this.start(cases, changes, total);
+    return true;
+  }
+
+  start(cases, changes, total) {
+    if (!this.worker) {
+      try {
+        this.worker = startWorker(this.wasm);
+      } catch {
+        this.worker = null;
+      }
+    }
+    if (!this.worker) {
+      // no workers here: the main thread, after the bar has been painted
+      this.app.runNow(cases, changes);
+      return;
+    }
+    const job = this.job = { id: ++this.ids, cases, changes, started: performance.now(), estimated: total };
+    this.worker.onmessage = ({ data }) => this.message(data);
+    this.worker.onerror = (e) => { e.preventDefault(); this.failed(job, new Error('The background run failed to start.')); };
+    const schema = this.app.schema;
+    const adaptive = (s) => (s.integrator.method !== 'dopri45' && schema.variants.integrator.has('dopri45') ? this.app.adaptiveOf(s) : null);
+    this.worker.postMessage({ id: job.id, cases: cases.map((s) => ({ scenario: s, adaptive: adaptive(s) })) });
+    this.showProgress({ caseIndex: 0, t: 0, t_end: cases[0].t_end });
+    this.app.emit('heavy', { state: 'running', estimatedMs: total });
+  }
+
+  message(data) {
+    const job = this.job;
+    if (data.fatal) return this.failed(job, new Error(`The background run could not load the core: ${data.fatal}`));
+    if (!job || data.id !== job.id) return;
+    if (data.progress) return this.showProgress(data.progress);
+    this.job = null;
+    this.bar.hidden = true;
+    if (data.error) {
+      const error = Object.assign(new Error(data.error.message), data.error);
+      this.app.showError(error, job.changes, job.cases);
+      return;
+    }
+    const runs = data.results.map(({ result, unstable }, i) => this.app.runFromWorker(job.cases[i], result, unstable, i));
+    this.app.accept(job.changes, runs);
+    this.app.emit('heavy', { state: 'done', ms: performance.now() - job.started, estimatedMs: job.estimated });
+  }
+
+  failed(job, error) {
+    this.stop();
+    if (job) this.app.showError(error, job.changes, job.cases);
+  }
+
+  showProgress({ caseIndex, t, t_end }) {
+    const n = this.job?.cases.length ?? 1;
+    this.bar.hidden = false;
+    this.progress.max = n;
+    this.progress.value = caseIndex + Math.min(1, t / t_end);
+    this.bar.dataset.t = String(t);
+    this.barText.textContent = `Running ${n > 1 ? `case ${LETTERS[caseIndex]} of ${n}` : 'the case'} in the background: t = ${t.toPrecision(4)} s of ${t_end} s. The last finished run stays on screen.`;
+  }
+
+  /** Cancel the running request: the worker is terminated (it stops at once) and replaced. */
+  cancel() {
+    const job = this.job;
+    if (!job) return;
+    this.stop();
+    this.app.cancelled(job.changes);
+    this.app.emit('heavy', { state: 'cancelled' });
+  }
+
+  stop() {
+    this.job = null;
+    this.bar.hidden = true;
+    this.worker?.terminate();
+    this.worker = null;
+    // a fresh worker, loading its core while nothing waits for it
+    try {
+      this.worker = startWorker(this.wasm);
+    } catch {
+      this.worker = null;
+    }
+  }
+
+  /** Over budget: say why, with the numbers; run it only if the user says so. */
+  holdForChoice(cases, changes, costs, total) {
+    const worst = costs.reduce((w, c, i) => (c.ms > costs[w].ms ? i : w), 0);
+    const e = costs[worst].estimate;
+    const what = cases.length > 1 ? `Case ${LETTERS[worst]}` : 'This case';
+    const text = `Not run: ${what} (t_end = ${cases[worst].t_end} s) is estimated at ${fmtMs(costs[worst].ms)} of work here `
+      + `(${fmtCount(e.steps)} steps, ${fmtCount(e.rhs_evaluations)} evaluations, ${fmtCount(e.rows)} rows)`
+      + `${cases.length > 1 ? `, ${fmtMs(total)} for all ${cases.length} cases` : ''}; the page runs up to ${fmtMs(BUDGET_MS)} without asking.`;
+    const anyway = h('button', 'hs-btn', { type: 'button', 'data-heavy': 'run-anyway' }, 'Run anyway in the background');
+    const copy = h('button', 'hs-btn', { type: 'button', 'data-heavy': 'copy-cli' }, 'Copy the CLI command');
+    const command = h('textarea', 'hs-heavy-cli', { readonly: '', rows: '2', 'aria-label': 'CLI command' });
+    command.value = cases.map((s, i) => cliCommand(s, i)).join('\n');
+    command.hidden = true;
+    const status = h('span', 'hs-heavy-status', { 'aria-live': 'polite' });
+    anyway.addEventListener('click', () => {
+      this.budget.hidden = true;
+      this.app.runAnyway(cases, changes);
+    });
+    copy.addEventListener('click', async () => {
+      command.hidden = false;
+      command.select();
+      try {
+        await navigator.clipboard.writeText(command.value);
+        status.textContent = 'Copied. It runs the case natively with the hillsim CLI.';
+      } catch {
+        status.textContent = 'Copy the command above by hand (no clipboard here).';
+      }
+    });
+    this.budget.replaceChildren(h('p', 'hs-heavy-why', {}, text), anyway, copy, command, status);
+    this.budget.hidden = false;
+    this.app.overBudget(changes, text);
+    this.app.emit('heavy', { state: 'over-budget', estimatedMs: total });
+  }
+
+  destroy() {
+    this.job = null;
+    this.worker?.terminate();
+    this.worker = null;
+    this.bar.remove();
+    this.budget.remove();
+  }
+}
+
+/** A small element maker (this file stays import-free for the worker). */
+function h(tag, cls, attrs = {}, text = '') {
+  const el = document.createElement(tag);
+  el.className = cls;
+  for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
+  if (text) el.textContent = text;
+  return el;
+}
