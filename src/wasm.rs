@@ -290,6 +290,42 @@ pub fn simulate_observed(scenario: &JsValue, on_progress: &js_sys::Function) -> 
     }
 }
 
+/// A run taken in slices (`new RunInSlices(scenario)`; `advance(steps)` → ended?; `time`;
+/// `finish()` → `simulate`'s result, bit for bit; `free()`): a worker reads its messages
+/// (Cancel) between slices.
+#[wasm_bindgen]
+pub struct RunInSlices {
+    run: Option<crate::run::progress::SlicedRun>,
+    scenario: Scenario,
+}
+
+#[wasm_bindgen]
+impl RunInSlices {
+    #[wasm_bindgen(constructor)]
+    pub fn new(scenario: &JsValue) -> Result<RunInSlices, JsValue> {
+        let scenario = read_scenario(scenario)?;
+        let run = crate::run::progress::SlicedRun::start(&scenario).map_err(js_error)?;
+        Ok(RunInSlices { run: Some(run), scenario })
+    }
+
+    /// Take up to `steps` steps; true when the run has ended.
+    pub fn advance(&mut self, steps: u32) -> bool {
+        self.run.as_mut().is_none_or(|run| run.advance(f64::INFINITY, steps as u64))
+    }
+
+    /// The simulated time reached [s].
+    #[wasm_bindgen(getter)]
+    pub fn time(&self) -> f64 {
+        self.run.as_ref().map_or(self.scenario.t_end, |run| run.time())
+    }
+
+    /// The run (its steps left taken first); once.
+    pub fn finish(&mut self) -> Result<JsValue, JsValue> {
+        let run = self.run.take().ok_or_else(|| js_error(crate::Error::Numerical { message: "this run has already been finished".into() }))?;
+        run_result(&run.finish(), &self.scenario)
+    }
+}
+
 /// A run as the JS result (see `simulate`).
 fn run_result(run: &crate::Run, scenario: &Scenario) -> Result<JsValue, JsValue> {
 

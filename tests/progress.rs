@@ -65,3 +65,55 @@ fn a_long_run_reports_often_and_stops_within_100_ms_when_told() {
     assert!(longest_gap < 0.05, "{longest_gap} s");
     assert!(t > 0.0 && t < s.t_end);
 }
+
+#[test]
+fn a_sliced_run_equals_the_plain_run_bit_for_bit() {
+    use hillsim::run::progress::SlicedRun;
+    let mut cases: Vec<(String, Scenario)> = PRESET_NAMES.iter().map(|n| (n.to_string(), Scenario::preset(n).unwrap())).collect();
+    for (preset, sets) in [
+        ("millard-suspended", vec!["t_end=20", "output_dt=0.01"]),
+        ("millard-suspended", vec!["method=rk4", "dt=0.0001"]),
+        ("assignment-part1", vec!["t_end=5"]),
+        ("assignment-part1", vec!["k_se=100000"]),
+        ("throw", vec!["tolerance=1e-10"]),
+        ("millard-suspended", vec!["t_end=2", "max_steps=500"]),
+    ] {
+        cases.push((format!("{preset} {sets:?}"), Scenario::preset(preset).unwrap().with_overrides(&sets).unwrap()));
+    }
+    for (what, s) in cases {
+        let plain = hillsim::simulate(&s).unwrap();
+        // slices of odd sizes, and to times
+        for slice in [1u64, 7, 1000] {
+            let mut run = SlicedRun::start(&s).unwrap();
+            let mut last = 0.0;
+            let mut slices = 0;
+            while !run.advance(f64::INFINITY, slice) {
+                assert!(run.time() >= last && run.time() <= s.t_end, "{what}: time {} after {last}", run.time());
+                last = run.time();
+                slices += 1;
+            }
+            same_bits(&plain, &run.finish(), &format!("{what}, slices of {slice} steps ({slices})"));
+        }
+        let mut run = SlicedRun::start(&s).unwrap();
+        for k in 1..=10 {
+            run.advance(s.t_end * k as f64 / 10.0, u64::MAX);
+            assert!(run.time() >= (s.t_end * k as f64 / 10.0).min(plain.summary.stop_time) - 1e-12 || k == 10, "{what}: {} at slice {k}", run.time());
+        }
+        same_bits(&plain, &run.finish(), &format!("{what}, to tenths of t_end"));
+    }
+}
+
+#[test]
+fn a_sliced_heavy_run_takes_slices_of_a_few_ms() {
+    use hillsim::run::progress::SlicedRun;
+    let mut run = SlicedRun::start(&heavy()).unwrap();
+    let mut longest: f64 = 0.0;
+    for _ in 0..50 {
+        let start = Instant::now();
+        assert!(!run.advance(f64::INFINITY, 2000));
+        longest = longest.max(start.elapsed().as_secs_f64());
+    }
+    println!("50 slices of 2000 steps reach t = {} s; longest slice {:.2} ms", run.time(), longest * 1e3);
+    assert!(longest < 0.05, "{longest} s");
+    assert!(run.time() > 0.0);
+}
