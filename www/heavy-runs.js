@@ -2,8 +2,8 @@
 // estimates their cost (estimateCost: native seconds, scaled here by PAGE_FACTOR for wasm):
 // - cheap (≤ INTERACTIVE_MS in all): the main thread, as before;
 // - heavier: a Web Worker (case-worker.js; in dist a blob: worker from the bundle's glue) runs
-//   them with simulateObserved, posting the simulated time every 50 ms: a progress bar and
-//   Cancel. The last finished runs stay on screen; a newer request supersedes the one running
+//   them in slices (RunInSlices), posting the simulated time every 50 ms: a progress bar and
+//   Cancel (read between slices; the worker is then terminated and replaced). The last finished runs stay on screen; a newer request supersedes the one running
 //   (its worker is terminated and replaced, and the new request starts from its cases);
 // - over BUDGET_MS: not started. A message says why with the numbers, and offers to run it
 //   anyway in the background or to copy the CLI command that runs it natively.
@@ -18,44 +18,82 @@ export const PAGE_FACTOR = 2;
 /** Progress messages at most this often [ms]. */
 const PROGRESS_MS = 50;
 
-/** The worker's side; self-contained (the blob: worker gets it as text). */
+/** The worker's side; self-contained (the blob: worker gets it as text). The cases run in
+ * slices of about 8 ms (RunInSlices), with a turn of the event loop between them, so that a
+ * Cancel is read within a slice (a busy worker cannot read it, and Chromium takes 2 s to
+ * terminate one). */
 export function serveCases(scope, init, core) {
+  const SLICE_MS = 8;
   let ready;
+  let current = 0;
+  // a zero-delay turn of the event loop (setTimeout would clamp to 4 ms)
+  const channel = new MessageChannel();
+  const turn = () => new Promise((resolve) => { channel.port1.onmessage = () => resolve(); channel.port2.postMessage(0); });
   scope.onmessage = async ({ data }) => {
+    if (data.cancel) {
+      if (current === data.cancel) current = 0;
+      else scope.postMessage({ id: data.cancel, cancelled: true });
+      return;
+    }
     if (!data.id) {
       ready = init({ module_or_path: data.wasm });
       ready.catch((e) => scope.postMessage({ fatal: String(e) }));
       return;
     }
     await ready;
+    current = data.id;
     const t0 = performance.now();
     let last = -Infinity;
+    let steps = 200;
+    const cancelled = () => current !== data.id;
+    /** One case in slices; null when cancelled. */
+    const runCase = async (scenario, i) => {
+      const run = new core.RunInSlices(scenario);
+      try {
+        for (;;) {
+          const s0 = performance.now();
+          const ended = run.advance(steps);
+          const took = performance.now() - s0;
+          // the next slice's steps for SLICE_MS (grown at most ×2 a slice)
+          steps = Math.max(1, Math.min(1e6, Math.round(steps * Math.min(2, SLICE_MS / Math.max(took, 0.05)))));
+          if (ended) break;
+          if (s0 - last >= 50) {
+            last = s0;
+            scope.postMessage({ id: data.id, progress: { caseIndex: i, t: run.time, t_end: scenario.t_end } });
+          }
+          await turn();
+          if (cancelled()) return null;
+        }
+        return run.finish();
+      } finally {
+        run.free();
+      }
+    };
     const results = [];
     let index = 0;
     try {
       for (; index < data.cases.length; index += 1) {
         const job = data.cases[index];
-        const i = index;
-        const report = (t) => {
-          const now = performance.now();
-          if (now - last >= 50) {
-            last = now;
-            scope.postMessage({ id: data.id, progress: { caseIndex: i, t, t_end: job.scenario.t_end } });
-          }
-          return true;
-        };
-        let result = core.simulateObserved(job.scenario, report);
+        let result = await runCase(job.scenario, index);
+        if (!result) break;
         let unstable = null;
         // as App.simulateStable: a fixed step the core flags as unstable runs again adaptively
         const flag = result.summary.warnings.find((w) => w.code === 'unstable');
         if (job.adaptive && (result.summary.stop_reason === 'unstable' || flag)) {
           unstable = result.summary;
-          result = core.simulateObserved(job.adaptive, report);
+          result = await runCase(job.adaptive, index);
+          if (!result) break;
         }
         results.push({ result, unstable });
       }
+      if (cancelled()) {
+        scope.postMessage({ id: data.id, cancelled: true });
+        return;
+      }
+      current = 0;
       scope.postMessage({ id: data.id, results, ms: performance.now() - t0 }, results.map((r) => r.result.data.buffer));
     } catch (e) {
+      current = 0;
       const { message, kind, field, value, unit, allowed } = e;
       scope.postMessage({ id: data.id, error: { message, kind, field, value, unit, allowed, caseIndex: index } });
     }
@@ -221,10 +259,22 @@ export class HeavyRuns {
   }
 
   stop() {
+    const job = this.job;
     this.job = null;
     this.bar.hidden = true;
-    this.worker?.terminate();
+    const old = this.worker;
     this.worker = null;
+    if (old && job) {
+      // told to stop, it ends its slice and says so (within ~10 ms); then it is terminated,
+      // idle (a busy worker takes Chromium 2 s to kill); a silent one goes after 250 ms anyway
+      const asked = performance.now();
+      const kill = () => { clearTimeout(timer); old.terminate(); this.bar.dataset.stoppedMs = (performance.now() - asked).toFixed(1); };
+      const timer = setTimeout(kill, 250);
+      old.onmessage = ({ data }) => { if (data.cancelled || data.results || data.error) kill(); };
+      old.postMessage({ cancel: job.id });
+    } else {
+      old?.terminate();
+    }
     // a fresh worker, loading its core while nothing waits for it
     try {
       this.worker = startWorker(this.wasm);
