@@ -100,17 +100,29 @@ export function serveCases(scope, init, core) {
   };
 }
 
-function startWorker(wasm) {
+/** dist's blob: worker script, made once (splitting the bundle's text takes the main thread a while). */
+let blobUrl;
+function bundleWorkerUrl() {
+  if (blobUrl !== undefined) return blobUrl;
   const marker = '// ---- www/pkg/hillsim.js\n';
   const bundle = [...document.scripts].find((sc) => !sc.src && sc.text.includes(marker));
-  let worker;
+  blobUrl = null;
   if (bundle) {
     // a classic worker from the bundle's glue: file:// refuses blob: module workers
     const glue = bundle.text.split(/\n(?=\/\/ ---- www\/)/).filter((part) => part.startsWith('// ---- www/pkg/')).join('\n');
     const id = new RegExp(`${marker}const (\\w+)`).exec(glue)?.[1];
-    if (!id) return null;
-    const text = `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serveCases})(self, ${id}.default, ${id});`;
-    worker = new Worker(URL.createObjectURL(new Blob([text], { type: 'text/javascript' })));
+    const text = id && `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serveCases})(self, ${id}.default, ${id});`;
+    blobUrl = text ? URL.createObjectURL(new Blob([text], { type: 'text/javascript' })) : '';
+  }
+  return blobUrl;
+}
+
+function startWorker(wasm) {
+  const url = bundleWorkerUrl();
+  let worker;
+  if (url === '') return null;
+  if (url) {
+    worker = new Worker(url);
   } else {
     worker = new Worker(new URL('./case-worker.js', import.meta.url), { type: 'module' });
   }
@@ -147,6 +159,8 @@ export class HeavyRuns {
     this.budget = h('div', 'hs-heavy-budget', { role: 'alert', 'data-heavy': 'budget' });
     this.budget.hidden = true;
     el.after(this.bar, this.budget);
+    // dist's worker script, made while the page is idle rather than on the first heavy run
+    this.idle = (window.requestIdleCallback ?? setTimeout)(() => bundleWorkerUrl());
   }
 
   /** Estimated page work of `cases` [ms], per case. */

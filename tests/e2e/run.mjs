@@ -1308,7 +1308,7 @@ async function main() {
   });
 
   // issue 19: heavy runs never freeze the page
-  await heavyChecks({ check, assert, browser, closePage, readResults, expectMatches, cliRun, cli, HOME, ROOT, TMP });
+  await heavyChecks({ check, assert, browser, closePage, readResults, expectMatches, cliRun, cli, origin, HOME, ROOT, TMP, HILLSIM });
 
   // the single file's budget is the one tools/build-dist.mjs enforces
   await check('osim: built-in real muscles and an opened .osim file set cases A and B (numbers equal the CLI), a muscle card, a dropped bad file named, a refused property named, .sto equals the CLI', async () => {
