@@ -2,7 +2,7 @@
 // estimates their cost (estimateCost: native seconds, scaled here by PAGE_FACTOR for wasm):
 // - cheap (≤ INTERACTIVE_MS in all): the main thread, as before;
 // - heavier: a Web Worker (case-worker.js; in dist a blob: worker from the bundle's glue) runs
-//   them in slices (RunInSlices), posting the simulated time every 50 ms: a progress bar and
+//   them in slices of ~5 ms (RunInSlices), posting the simulated time every 50 ms: a progress bar and
 //   Cancel (read between slices; the worker is then terminated and replaced). The last finished runs stay on screen; a newer request supersedes the one running
 //   (its worker is terminated and replaced, and the new request starts from its cases);
 // - over BUDGET_MS: not started. A message says why with the numbers, and offers to run it
@@ -19,11 +19,11 @@ export const PAGE_FACTOR = 2;
 const PROGRESS_MS = 50;
 
 /** The worker's side; self-contained (the blob: worker gets it as text). The cases run in
- * slices of about 8 ms (RunInSlices), with a turn of the event loop between them, so that a
+ * slices of about 5 ms (RunInSlices), with a turn of the event loop between them, so that a
  * Cancel is read within a slice (a busy worker cannot read it, and Chromium takes 2 s to
  * terminate one). */
 export function serveCases(scope, init, core) {
-  const SLICE_MS = 8;
+  const SLICE_MS = 5;
   let ready;
   let current = 0;
   // a zero-delay turn of the event loop (setTimeout would clamp to 4 ms)

@@ -48,7 +48,7 @@ impl Adaptive {
     }
 
     /// One step; the stop reason and the counts when the run has ended.
-    #[inline(always)]
+    #[inline]
     pub(super) fn step<M: Muscle, S: System>(&mut self, sim: &mut Simulation<M, S>, recorder: &mut Recorder, options: &RunOptions) -> Option<(StopReason, StepStats)> {
         let (t_end, output_dt) = (self.t_end, self.output_dt);
         if self.t >= t_end {
