@@ -28,6 +28,8 @@ const TRANSIENT_STEPS: f64 = 100.0;
 /// Native seconds per right-hand-side evaluation.
 const EVAL_SECONDS_COURSE: f64 = 30e-9;
 const EVAL_SECONDS_MILLARD: f64 = 90e-9;
+/// Native seconds per right-hand-side evaluation and per bin of Huxley's distribution.
+const EVAL_SECONDS_HUXLEY_BIN: f64 = 5e-9;
 /// Added per evaluation on a link segment.
 const EVAL_SECONDS_HINGE: f64 = 120e-9;
 /// Native seconds per step beyond its evaluations (stability watch, recorder, error control).
@@ -63,6 +65,7 @@ pub fn estimate(scenario: &Scenario) -> Result<Estimate> {
     let (eval_seconds, run_seconds) = match scenario.model {
         Model::Course(_) => (EVAL_SECONDS_COURSE, 0.0),
         Model::Millard(_) => (EVAL_SECONDS_MILLARD, RUN_SECONDS_MILLARD),
+        Model::Huxley(ref p) => (EVAL_SECONDS_COURSE + p.bins as f64 * EVAL_SECONDS_HUXLEY_BIN, 0.0),
     };
     // the link segment's geometry (moment arm, gravity torque) on every evaluation
     let eval_seconds = eval_seconds + if matches!(scenario.system, System::Hinge(_)) { EVAL_SECONDS_HINGE } else { 0.0 };
