@@ -126,11 +126,14 @@ export class App {
   installState(state, banner = '', preset = DEFAULT_PRESET) {
     // a heavy state (a link, a hash) never runs here: the defaults first, then the state as a
     // request (to the worker, or held at the budget message)
-    if (this.heavy.costs(state.cases).reduce((a, c) => a + c.ms, 0) > INTERACTIVE_MS) {
-      this.installState(defaultState(this.core, this.schema, preset), banner, preset);
+    const heavy = (cases) => this.heavy.costs(cases).reduce((a, c) => a + c.ms, 0) > INTERACTIVE_MS;
+    if (heavy(state.cases)) {
+      // (a preset heavy itself, e.g. Huxley's with its 200 bins, shows the default preset first)
+      const first = defaultState(this.core, this.schema, preset);
+      this.installState(heavy(first.cases) ? defaultState(this.core, this.schema, DEFAULT_PRESET) : first, banner, DEFAULT_PRESET);
       const pins = state.pins;
       this.request({ control: this.bannerTarget, resetsControls: true, apply: () => state.cases,
-        after: () => { this.state.ui = state.ui ?? this.state.ui; this.state.pins = []; this.pinRuns = []; if (pins?.length) this.showBanner('The pinned runs of the link were left out: its cases run in the background.'); } });
+        after: () => { this.state.ui = state.ui ?? this.state.ui; this.state.preset = state.preset ?? ''; this.state.pins = []; this.pinRuns = []; if (pins?.length) this.showBanner('The pinned runs of the link were left out: its cases run in the background.'); } });
       return;
     }
     try {

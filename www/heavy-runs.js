@@ -244,8 +244,12 @@ export class HeavyRuns {
       this.app.showError(error, job.changes, job.cases);
       return;
     }
+    // (measured as the page's other updates are: the main thread's part, taking the runs in and drawing)
+    performance.mark('hillsim:update-start');
     const runs = data.results.map(({ result, unstable }, i) => this.app.runFromWorker(job.cases[i], result, unstable, i));
     this.app.accept(job.changes, runs);
+    performance.mark('hillsim:update-end');
+    performance.measure('hillsim:update', 'hillsim:update-start', 'hillsim:update-end');
     this.app.emit('heavy', { state: 'done', ms: performance.now() - job.started, estimatedMs: job.estimated });
   }
 
