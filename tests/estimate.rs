@@ -61,7 +61,11 @@ fn the_estimate_counts_the_evaluations_within_a_factor_of_3() {
     println!("worst ratio {worst:.2}");
 }
 
+/// Wall-clock time depends on the machine and its load, so this runs in `make bench` (its step
+/// `estimate`: `cargo test --release --test estimate -- --ignored`), not in `make test`; the
+/// evaluation counts above are the deterministic check of the same model.
 #[test]
+#[ignore = "timed: run by make bench"]
 fn the_estimate_predicts_the_native_time_within_a_factor_of_3() {
     let mut worst: f64 = 1.0;
     for (what, s) in cases() {
@@ -110,7 +114,8 @@ fn the_estimate_is_cheap() {
     println!("estimate {e:?} in {took:.6} s");
     // and within the factor of the 27.2 M evaluations it takes (measured)
     assert!((27.2e6 / FACTOR..27.2e6 * FACTOR).contains(&e.rhs_evaluations), "{e:?}");
-    assert!(took < 0.005, "{took} s");
+    // (a loose bound: a loaded machine must not fail it; the figure itself goes to BENCHMARKS.md)
+    assert!(took < 0.05, "{took} s");
     assert!(e.seconds > 1.0 && e.seconds.is_finite(), "{e:?}");
 }
 

@@ -87,6 +87,8 @@ step cli cargo build --release --bin hillsim
 step wasm node tools/bench-wasm.mjs --native "$BENCH_BIN" --out "$OUT/wasm.json" $QFLAG
 # maps (issue 17): per point against the bare JS loop, call fixed costs, Millard tolerance, native threads
 step map node tools/bench-map.mjs --cli target/release/hillsim --out "$OUT/map.json" $QFLAG
+# the cost estimate's native seconds against measured runs (a timed test, so not in make test)
+step estimate cargo test --release --test estimate -- --ignored --nocapture
 step huxley node tools/bench-huxley.mjs --out "$OUT/huxley.json"
 
 # ---- 3. OpenSim ---------------------------------------------------------------------------------
