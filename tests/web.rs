@@ -129,8 +129,11 @@ fn a_map_point_is_the_summary_of_its_scenario() {
         }
     }
     // bad axes name their part
-    let error = wasm::map(&base, &axes(("k_se", &[f64::NAN]), ("mass", &[1.0]))).unwrap_err();
+    let error = wasm::map(&base, &axes(("k_se", &[]), ("mass", &[1.0]))).unwrap_err();
     assert_eq!(get(&error, "field").as_string().unwrap(), "map.x.values");
+    // (a value no field takes is named by its field, as `--set k_se=NaN` names it)
+    let error = wasm::map(&base, &axes(("k_se", &[f64::NAN]), ("mass", &[1.0]))).unwrap_err();
+    assert_eq!(get(&error, "field").as_string().unwrap(), "model.k_se");
     let error = wasm::map(&base, &axes(("k_se", &[500.0]), ("k_se", &[1.0]))).unwrap_err();
     assert_eq!(get(&error, "field").as_string().unwrap(), "map.y.key");
     let error = wasm::map(&base, &axes(("k_se", &[-500.0]), ("mass", &[1.0]))).unwrap_err();
