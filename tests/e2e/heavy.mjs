@@ -30,6 +30,12 @@ export async function heavyChecks(t) {
   }
   const caseWorkers = (p) => p.workers().filter((w) => /case-worker|^blob:/.test(w.url()));
   const longSince = (p, since) => p.evaluate((s) => window.__long.filter((e) => e.start >= s).map((e) => e.duration), since);
+  /** Waits until the page's own start (the defaults' runs, sweep and map) has let the main thread be:
+   * no long task for `quietMs` (at most 20 s), so that what is measured next is the step under test. */
+  const settle = (p, quietMs = 600) => p.waitForFunction((q) => {
+    const last = window.__long.reduce((m, e) => Math.max(m, e.start + e.duration), 0);
+    return performance.now() - last > q;
+  }, quietMs, { timeout: 20000, polling: 100 });
 
   /** The budget message, Run anyway, progress, long tasks, Cancel: on the page at `base`. */
   async function budgetRunCancel(base, where) {
@@ -40,7 +46,7 @@ export async function heavyChecks(t) {
     assert(/estimated at [\d.]+ s of work/.test(why) && /t_end = 10000 s/.test(why) && /million steps/.test(why), `budget message: ${why}`);
     // nothing runs until asked: no case worker, the defaults (case A is assignment-part1) on screen;
     // (the page's own start — the defaults' sweep, the map — is let finish before measuring)
-    await p.waitForTimeout(2000);
+    await settle(p);
     const before = await readResults(p);
     assert(!(await p.isVisible('[data-heavy=progress]')), 'progress shown before Run anyway');
     const workersBefore = caseWorkers(p).length;
@@ -142,7 +148,7 @@ export async function heavyChecks(t) {
     const p = await open(`${t.origin}/tests/e2e/two-instances.html`).catch(() => null) ?? null;
     const page = p;
     assert(page, 'the host page did not open');
-    await page.waitForTimeout(2000); // the two instances' own start (sweeps) first
+    await settle(page); // the two instances' own start (sweeps) first
     const since = await page.evaluate(() => performance.now());
     const outcome = await page.evaluate(async (s) => {
       const [first] = await window.hillsimInstances;
