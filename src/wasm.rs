@@ -600,6 +600,7 @@ pub fn schema_info() -> Result<JsValue, JsValue> {
 /// ignore_tendon_compliance) for each supported (Millard) muscle, `error` why a muscle is not
 /// supported. Every property of a muscle is in its scenario (`osimScenario`).
 /// Throws (`kind` "osim", `field` "file") for a file that is no model or far too large.
+#[cfg(feature = "osim")]
 #[wasm_bindgen(js_name = osimMuscles)]
 pub fn osim_muscles(xml_text: &JsValue) -> Result<JsValue, JsValue> {
     to_js(&crate::osim::read(&text_argument(xml_text, "xmlText")?).map_err(js_error)?)
@@ -609,6 +610,7 @@ pub fn osim_muscles(xml_text: &JsValue) -> Result<JsValue, JsValue> {
 /// scenario with the muscle as its model, or (`preset` null) an isometric contraction at
 /// l_opt·cos φ + l_ts. Throws (`kind` "osim", `field` naming the muscle and property) when the
 /// muscle is not there or hillsim does not run it.
+#[cfg(feature = "osim")]
 #[wasm_bindgen(js_name = osimScenario)]
 pub fn osim_scenario(xml_text: &JsValue, muscle_name: &JsValue, preset: &JsValue) -> Result<JsValue, JsValue> {
     let preset = if preset.is_null() || preset.is_undefined() { None } else { Some(text_argument(preset, "preset")?) };
@@ -619,12 +621,14 @@ pub fn osim_scenario(xml_text: &JsValue, muscle_name: &JsValue, preset: &JsValue
 /// The columns OpenSim's `Muscle` has an output for, as a .sto file names them (see `sto.rs`):
 /// one `hillsim_name opensim_name` pair a line, `-opensim_name` where OpenSim's sign is the
 /// opposite. The page writes its .sto downloads with these, as `hillsim run --format sto` does.
+#[cfg(feature = "osim")]
 #[wasm_bindgen(js_name = stoNames)]
 pub fn sto_names() -> String {
     crate::sto::OPENSIM_NAMES.to_string()
 }
 
 /// A string argument (taken as a JsValue, so that anything else is refused with a typed Error).
+#[cfg(feature = "osim")]
 fn text_argument(value: &JsValue, name: &str) -> Result<String, JsValue> {
     value.as_string().ok_or_else(|| js_error(format!("{name} must be a string")))
 }
