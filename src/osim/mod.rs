@@ -204,23 +204,30 @@ enum Kind {
     /// A number that may be absent or empty (computed by OpenSim then).
     Optional,
     Boolean,
+    /// `min_control`: a number kept for the check against `minimum_activation`, not in the model.
+    MinControl,
+    /// `minimum_activation`: a number, kept too for clamping the default activation.
+    MinActivation,
+    /// `default_activation`: a number, written clamped at the end.
+    DefaultActivation,
 }
 
-/// A Millard property: its curve object (or none, for the muscle's own), its OpenSim name, and
-/// how it is read. hillsim's model object takes it under the same name (OpenSim's names of
-/// hillsim's fields are read as those fields), in the curve's nested object.
+/// A Millard property: its curve object (0 for the muscle's own, else 1 + its index in
+/// [`CURVES`]), its OpenSim name, and how it is read. hillsim's model object takes it under the
+/// same name (OpenSim's names of hillsim's fields are read as those fields), in the curve's
+/// nested object.
 struct Property {
-    curve: Option<usize>,
+    curve: u8,
     name: &'static str,
     kind: Kind,
 }
 
 const fn own(name: &'static str, kind: Kind) -> Property {
-    Property { curve: None, name, kind }
+    Property { curve: 0, name, kind }
 }
 
-const fn of(curve: usize, name: &'static str, kind: Kind) -> Property {
-    Property { curve: Some(curve), name, kind }
+const fn of(curve: u8, name: &'static str, kind: Kind) -> Property {
+    Property { curve: curve + 1, name, kind }
 }
 
 /// The curve objects: OpenSim's element, hillsim's nested object.
@@ -232,8 +239,10 @@ const CURVES: [(&str, &str); 4] = [
 ];
 
 /// Every property of `Millard2012EquilibriumMuscle` hillsim reads (all of them but
-/// `default_fiber_length`, which the start's equilibrium replaces, and those of the path).
+/// `default_fiber_length`, which the start's equilibrium replaces, and those of the path), in
+/// the order they are checked; the muscle's own first, then each curve's together.
 const PROPERTIES: &[Property] = &[
+    own("min_control", Kind::MinControl),
     own("max_isometric_force", Kind::Required),
     own("optimal_fiber_length", Kind::Required),
     own("tendon_slack_length", Kind::Required),
@@ -242,10 +251,10 @@ const PROPERTIES: &[Property] = &[
     own("ignore_tendon_compliance", Kind::Boolean),
     own("ignore_activation_dynamics", Kind::Boolean),
     own("fiber_damping", Kind::Number),
-    own("default_activation", Kind::Number),
+    own("default_activation", Kind::DefaultActivation),
     own("activation_time_constant", Kind::Number),
     own("deactivation_time_constant", Kind::Number),
-    own("minimum_activation", Kind::Number),
+    own("minimum_activation", Kind::MinActivation),
     own("maximum_pennation_angle", Kind::Number),
     of(0, "min_norm_active_fiber_length", Kind::Number),
     of(0, "transition_norm_fiber_length", Kind::Number),
@@ -298,49 +307,38 @@ fn shown(text: &str) -> String {
     ["\"", &text[..end], if end < text.len() { "…\"" } else { "\"" }].concat()
 }
 
-/// A muscle's property text as a number: finite, or the reason it is none.
+/// A muscle's property text as a number: finite, with its text as JSON; or what it is not
+/// (the end of a message that begins with the text).
 ///
 /// The syntax is JSON's with C's liberties for a point (`5.`, `.5`) and a leading `+`; it is read
 /// by serde_json's number parser, so that the wasm carries one float parser, not two. (C reads
 /// leading zeros, `007`, too; JSON and hillsim do not.)
 #[inline(never)]
-fn number(text: &str) -> std::result::Result<(f64, String), String> {
+fn number(text: &str) -> std::result::Result<(f64, String), &'static str> {
     // C's liberties JSON does not take: a leading '+', and a point with no digit on a side
     let unsigned = text.strip_prefix('+').filter(|t| !t.starts_with(['+', '-'])).unwrap_or(text);
     let mut json = String::with_capacity(unsigned.len() + 2);
-    let mut chars = unsigned.chars().peekable();
-    let mut previous = ' ';
-    while let Some(c) = chars.next() {
-        // (a point gets the digit it lacks on either side: `.5`, `-.5`, `5.`, `5.e3`)
-        let point = c == '.';
-        if point && !previous.is_ascii_digit() {
-            json.push('0');
+    for (i, piece) in unsigned.split('.').enumerate() {
+        // (a point gets the digit it lacks on either side: `.5`, `-.5`, `5.`, `5.e3`; text with
+        // two points is no number however they are filled)
+        if i > 0 {
+            if !json.ends_with(|c: char| c.is_ascii_digit()) {
+                json.push('0');
+            }
+            json.push('.');
+            if !piece.starts_with(|c: char| c.is_ascii_digit()) {
+                json.push('0');
+            }
         }
-        json.push(c);
-        if point && !chars.peek().is_some_and(char::is_ascii_digit) {
-            json.push('0');
-        }
-        previous = c;
+        json.push_str(piece);
     }
     // (a JSON number; serde_json refuses one beyond f64's range: 1e400 is no number here either)
     match parse_json(&json) {
-        Ok(Value::Number(n)) if text.bytes().any(|b| b.is_ascii_digit()) => n.as_f64().map(|x| (x, json)).ok_or_else(String::new),
-        _ => Err(String::new()),
-    }
-    .map_err(|_| {
-        let word = text.strip_prefix(['+', '-']).unwrap_or(text).to_ascii_lowercase();
-        let infinite = word == "inf" || word == "infinity" || word == "nan";
-        [shown(text).as_str(), if infinite { " is not a finite number" } else { " is not a number" }].concat()
-    })
-}
-
-fn boolean(text: &str) -> std::result::Result<bool, String> {
-    if text == "1" || text.eq_ignore_ascii_case("true") {
-        Ok(true)
-    } else if text == "0" || text.eq_ignore_ascii_case("false") {
-        Ok(false)
-    } else {
-        Err([shown(text).as_str(), " is not true or false"].concat())
+        Ok(Value::Number(n)) if text.bytes().any(|b| b.is_ascii_digit()) => n.as_f64().map(|x| (x, json)).ok_or(" is not a number"),
+        _ => {
+            let word = text.strip_prefix(['+', '-']).unwrap_or(text);
+            Err(if ["inf", "infinity", "nan"].iter().any(|w| word.eq_ignore_ascii_case(w)) { " is not a finite number" } else { " is not a number" })
+        }
     }
 }
 
@@ -358,94 +356,110 @@ impl Source<'_> {
         element(self.node, path).or_else(|| self.defaults.and_then(|d| element(d, path))).map(|e| trim(e.text()))
     }
 
-    /// The error about the property at `path`.
+    /// The error about the property at `path`: `message` is its parts.
     #[inline(never)]
-    fn error(&self, path: &[&str], message: String) -> Error {
-        Error::Osim { field: [self.name, "/", &path.join("/")].concat(), message }
+    fn error(&self, path: &[&str], message: &[&str]) -> Error {
+        Error::Osim { field: [self.name, "/", &path.join("/")].concat(), message: message.concat() }
     }
 
     /// The muscle as a hillsim model: its properties as a model object (JSON text, under
     /// OpenSim's names), read and validated as any scenario's model.
     fn millard(&self) -> Result<MillardModel> {
-        let min_control = match self.text(&["min_control"]) {
-            Some(text) => number(text).map_err(|m| self.error(&["min_control"], m))?.0,
-            None => OPENSIM_DEFAULT_MIN_CONTROL,
-        };
-        let (mut a_min, mut default_activation) = (0.01, OPENSIM_DEFAULT_ACTIVATION);
-        // the model object, one curve's nested object open at a time
-        let mut json = String::from("{\"type\":\"millard\"");
-        let mut open_curve = None;
+        let mut min_control = OPENSIM_DEFAULT_MIN_CONTROL;
+        // (value, JSON text) of the minimum and the default activation, OpenSim's defaults
+        let mut a_min = (0.01, String::from("0.01"));
+        let mut activation = (OPENSIM_DEFAULT_ACTIVATION, String::from("0.05"));
+        // the model object in a scenario of its own, one curve's nested object open at a time
+        let mut json = String::from("{\"model\":{\"type\":\"millard\"");
+        let mut open_curve = 0;
         for p in opaque(PROPERTIES) {
             let at: &[&str] = match p.curve {
-                Some(c) => &[CURVES[c].0, p.name],
-                None => &[p.name],
+                0 => &[p.name],
+                c => &[CURVES[usize::from(c) - 1].0, p.name],
             };
-            let text = match (p.kind, self.text(at)) {
-                (Kind::Required, None) => return Err(self.error(at, "is missing (OpenSim would take its default without a word)".into())),
-                (Kind::Optional, Some("")) | (_, None) => continue,
-                (_, Some("")) => return Err(self.error(at, "is empty: it needs a value".into())),
-                (_, Some(text)) => text,
+            let Some(text) = self.text(at) else {
+                if p.kind == Kind::Required {
+                    return Err(self.error(at, &["is missing (OpenSim would take its default without a word)"]));
+                }
+                continue;
             };
-            let value = match p.kind {
-                Kind::Boolean => boolean(text).map(|b| if b { "true" } else { "false" }.to_string()),
-                _ => number(text).map(|(x, json)| {
-                    match p.name {
-                        "minimum_activation" => a_min = x,
-                        "default_activation" => default_activation = x,
-                        _ => {}
-                    }
-                    json
-                }),
+            // (an empty min_control is read as a number, and refused as one)
+            if text.is_empty() && p.kind != Kind::MinControl {
+                if p.kind == Kind::Optional {
+                    continue;
+                }
+                return Err(self.error(at, &["is empty: it needs a value"]));
             }
-            .map_err(|m| self.error(at, m))?;
-            if p.name == "default_activation" {
-                continue; // (written clamped, below)
+            let read = match p.kind {
+                Kind::Boolean => match text {
+                    _ if text == "1" || text.eq_ignore_ascii_case("true") => Ok((1.0, String::from("true"))),
+                    _ if text == "0" || text.eq_ignore_ascii_case("false") => Ok((0.0, String::from("false"))),
+                    _ => Err(" is not true or false"),
+                },
+                _ => number(text),
+            };
+            let (x, value) = read.map_err(|m| self.error(at, &[&shown(text), m]))?;
+            match p.kind {
+                Kind::MinControl => {
+                    min_control = x;
+                    continue;
+                }
+                Kind::DefaultActivation => {
+                    activation = (x, value);
+                    continue; // (written clamped, below)
+                }
+                Kind::MinActivation => a_min = (x, value.clone()),
+                _ => {}
             }
-            // (PROPERTIES has the muscle's own first, then each curve's together)
             if open_curve != p.curve {
-                if open_curve.is_some() {
-                    json.push('}');
-                }
-                if let Some(c) = p.curve {
-                    json.push_str(&[",\"", CURVES[c].1, "\":{"].concat());
-                }
+                json.push_str(if open_curve != 0 { "},\"" } else { ",\"" });
+                json.push_str(CURVES[usize::from(p.curve) - 1].1);
+                json.push_str("\":{\"");
                 open_curve = p.curve;
             } else {
-                json.push(',');
+                json.push_str(",\"");
             }
-            json.push_str(&["\"", p.name, "\":", &value].concat());
+            json.push_str(p.name);
+            json.push_str("\":");
+            json.push_str(&value);
         }
-        json.push_str(if open_curve.is_some() { "}" } else { "" });
         // the activation starts where OpenSim's setActivation puts the default: in [a_min, 1]
-        let start = default_activation.max(a_min).min(1.0);
-        json.push_str(&[",\"default_activation\":", &serde_json::Number::from_f64(start).map_or_else(|| "0.05".into(), |n| n.to_string()), "}"].concat());
+        // (the text of the value it is clamped to)
+        let start = if activation.0.max(a_min.0) > 1.0 {
+            "1"
+        } else if activation.0 < a_min.0 {
+            &a_min.1
+        } else {
+            &activation.1
+        };
+        json.push_str(if open_curve != 0 { "},\"default_activation\":" } else { ",\"default_activation\":" });
+        json.push_str(start);
+        json.push_str("},\"system\":{\"type\":\"isometric\"}}");
         // a curve's optional properties: all or none
         for &(curve, names, listed) in opaque(&OPTIONAL_SETS) {
             let given = names.map(|n| self.text(&[curve, n]).is_some_and(|t| !t.is_empty()));
             if let Some(first) = (0..3).find(|&i| given[i]).filter(|_| given.contains(&false)) {
-                return Err(self.error(&[curve, names[first]], ["is given without all of ", listed, ": OpenSim takes the three together or not at all"].concat()));
+                return Err(self.error(&[curve, names[first]], &["is given without all of ", listed, ": OpenSim takes the three together or not at all"]));
             }
         }
         // read as any scenario's model is read (in a scenario of its own: the same code path)
-        let text = ["{\"model\":", &json, ",\"system\":{\"type\":\"isometric\"}}"].concat();
-        let parsed = parse_json(&text).map_err(|e| Error::Json { message: e.to_string() }).and_then(|v| Scenario::from_value(&v));
-        let model = parsed.and_then(|s| match s.model {
-            Model::Millard(m) => Ok(m),
-            _ => Err(Error::Numerical { message: "not a Millard model".into() }),
-        });
-        let model = model.map_err(|e| match e {
-            Error::InvalidField { field, value, unit, allowed } => {
+        let model = match parse_json(&json).map_err(|e| Error::Json { message: e.to_string() }).and_then(|v| Scenario::from_value(&v)) {
+            Ok(scenario) => match scenario.model {
+                Model::Millard(m) => m,
+                _ => unreachable!(),
+            },
+            Err(Error::InvalidField { field, value, unit, allowed }) => {
                 let path = opensim_path(field.strip_prefix("model.").unwrap_or(&field));
                 let space = if unit.is_empty() { "" } else { " " };
-                Error::Osim { field: [self.name, "/", &path].concat(), message: [&value, space, unit, " is not allowed: ", &allowed].concat() }
+                return Err(Error::Osim { field: [self.name, "/", &path].concat(), message: [&value, space, unit, " is not allowed: ", &allowed].concat() });
             }
-            other => Error::Osim { field: self.name.into(), message: other.to_string() },
-        })?;
+            Err(other) => return Err(Error::Osim { field: self.name.into(), message: other.to_string() }),
+        };
         // OpenSim refuses a minimum control below the minimum activation (in either formulation)
         if min_control < model.params.minimum_activation {
             return Err(self.error(
                 &["min_control"],
-                [&format_number(min_control), " is below minimum_activation = ", &format_number(model.params.minimum_activation), ": OpenSim refuses the muscle (\"Minimum control cannot be less than minimum activation\")"].concat(),
+                &[&format_number(min_control), " is below minimum_activation = ", &format_number(model.params.minimum_activation), ": OpenSim refuses the muscle (\"Minimum control cannot be less than minimum activation\")"],
             ));
         }
         Ok(model)
@@ -480,5 +494,5 @@ fn opensim_path(path: &str) -> String {
 /// [`number`], for tests: a property's text as C reads a number.
 #[doc(hidden)]
 pub fn read_number(text: &str) -> std::result::Result<f64, String> {
-    number(text).map(|(x, _)| x)
+    number(text).map(|(x, _)| x).map_err(|m| [shown(text).as_str(), m].concat())
 }
