@@ -73,7 +73,13 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
     // field by field (serde's JSON keeps every finite f64 exact; a non-finite one would arrive
     // as null)
     let text = serde_json::to_string(value).map_err(js_error)?;
-    js_sys::JSON::parse(&text).map_err(|_| js_error("could not build the result"))
+    json_to_js(&text)
+}
+
+/// JSON text as a JS value (one out-of-line copy for `to_js` of every type).
+#[inline(never)]
+fn json_to_js(text: &str) -> Result<JsValue, JsValue> {
+    js_sys::JSON::parse(text).map_err(|_| js_error("could not build the result"))
 }
 
 /// Read and validate a JS scenario (object or JSON text). One out-of-line copy for every
@@ -603,7 +609,9 @@ pub fn schema_info() -> Result<JsValue, JsValue> {
 #[cfg(feature = "osim")]
 #[wasm_bindgen(js_name = osimMuscles)]
 pub fn osim_muscles(xml_text: &JsValue) -> Result<JsValue, JsValue> {
-    to_js(&crate::osim::read(&text_argument(xml_text, "xmlText")?).map_err(js_error)?)
+    let listing = crate::osim::read(&text_argument(xml_text, "xmlText")?).map_err(js_error)?;
+    // (the JSON text that to_js would make of it, written by hand: smaller)
+    json_to_js(&listing.to_json())
 }
 
 /// The complete scenario of muscle `muscle_name` of an OpenSim model file's text: the preset's

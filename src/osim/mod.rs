@@ -73,9 +73,9 @@ pub struct OsimMuscle {
     /// The model, when supported.
     #[serde(skip)]
     model: Option<MillardModel>,
-    /// The error behind `error`.
+    /// The error behind `error` (an [`Error::Osim`]): its field and message.
     #[serde(skip)]
-    refusal: Option<Error>,
+    refusal: Option<Refusal>,
 }
 
 /// What a listing shows of a muscle (OpenSim's names and units).
@@ -100,7 +100,8 @@ impl OsimMuscle {
     }
 
     fn refused(&self) -> Error {
-        self.refusal.clone().unwrap_or_else(|| Error::Osim { field: self.name.clone(), message: "is not supported".into() })
+        let (field, message) = self.refusal.as_ref().map_or((self.name.as_str(), "is not supported"), |(f, m)| (f.as_str(), m.as_str()));
+        Error::Osim { field: field.into(), message: message.into() }
     }
 }
 
@@ -114,11 +115,71 @@ impl OsimFile {
     }
 }
 
+impl OsimFile {
+    /// The listing as JSON text: the object serde_json writes of it (the same once parsed),
+    /// written by hand for the wasm's `osimMuscles` (serde's code for these types measured
+    /// ~3 KB of the wasm, this ~1 KB).
+    #[doc(hidden)]
+    pub fn to_json(&self) -> String {
+        let mut out = String::from("{\"model_name\":");
+        json_string(&mut out, &self.model_name);
+        let version = self.version.map(|v| format!("{v}"));
+        push(&mut out, &[",\"version\":", version.as_deref().unwrap_or("null"), ",\"muscles\":["]);
+        for (i, m) in self.muscles.iter().enumerate() {
+            push(&mut out, &[if i == 0 { "{" } else { ",{" }, "\"name\":"]);
+            json_string(&mut out, &m.name);
+            out.push_str(",\"type\":");
+            json_string(&mut out, &m.kind);
+            push(&mut out, &[",\"supported\":", if m.supported { "true" } else { "false" }, ",\"error\":"]);
+            match &m.error {
+                Some(error) => json_string(&mut out, error),
+                None => out.push_str("null"),
+            }
+            out.push_str(",\"properties\":");
+            match &m.properties {
+                Some(p) => {
+                    for &(name, x) in opaque(&[
+                        ("{\"max_isometric_force\":", p.max_isometric_force),
+                        (",\"optimal_fiber_length\":", p.optimal_fiber_length),
+                        (",\"tendon_slack_length\":", p.tendon_slack_length),
+                        (",\"pennation_angle_at_optimal\":", p.pennation_angle_at_optimal),
+                        (",\"fiber_damping\":", p.fiber_damping),
+                    ]) {
+                        // (finite: validated; a text that reads back as the same f64)
+                        push(&mut out, &[name, &format_number(x)]);
+                    }
+                    push(&mut out, &[",\"ignore_tendon_compliance\":", if p.ignore_tendon_compliance { "true" } else { "false" }, "}}"]);
+                }
+                None => out.push_str("null}"),
+            }
+        }
+        out.push_str("]}");
+        out
+    }
+}
+
+/// `text` as a JSON string appended to `out` (`"`, `\\` and control characters as `\u00XX`).
+#[inline(never)]
+fn json_string(out: &mut String, text: &str) {
+    const HEX: &str = "0123456789abcdef";
+    out.push('"');
+    let mut from = 0;
+    for (i, b) in text.bytes().enumerate() {
+        if b == b'"' || b == b'\\' || b < 0x20 {
+            // (ASCII bytes: character boundaries)
+            let (high, low) = (usize::from(b >> 4), usize::from(b & 15));
+            push(out, &[&text[from..i], "\\u00", &HEX[high..high + 1], &HEX[low..low + 1]]);
+            from = i + 1;
+        }
+    }
+    push(out, &[&text[from..], "\""]);
+}
+
 /// Read a model file's text: its muscles, each Millard one with its properties.
 pub fn read(text: &str) -> Result<OsimFile> {
     let file = |message: String| Error::Osim { field: "file".into(), message };
     if text.len() > MAX_FILE_BYTES {
-        return Err(file(["is ", &text.len().to_string(), " bytes: at most ", &MAX_FILE_BYTES.to_string(), " bytes are read"].concat()));
+        return Err(file(format!("is {} bytes: at most {MAX_FILE_BYTES} bytes are read", text.len())));
     }
     let document = Document::parse(text, MAX_ELEMENTS).map_err(|e| file(["is not well-formed XML: ", &e].concat()))?;
     let root = document.root();
@@ -126,7 +187,8 @@ pub fn read(text: &str) -> Result<OsimFile> {
     let Some(model) = model else {
         return Err(file(["is not an OpenSim model: its root is <", root.name(), ">, with no <Model> in it"].concat()));
     };
-    let version = root.attribute("Version").and_then(|v| trim(v).parse().ok());
+    // (as u32's from_str reads it: an optional '+', decimal digits, no overflow)
+    let version = root.attribute("Version").and_then(|v| xml::digits(trim(v).strip_prefix('+').unwrap_or(trim(v)).as_bytes(), 10));
     let defaults = model.child("defaults").and_then(|d| d.child(MILLARD));
     let model_name = model.attribute("name").unwrap_or_default().to_string();
     // every muscle element in the model, in file order: not in <defaults>, not in another muscle
@@ -143,8 +205,9 @@ pub fn read(text: &str) -> Result<OsimFile> {
 /// one, an isometric contraction at l_opt·cos φ_opt + l_ts) with the muscle as its model.
 pub fn scenario(text: &str, muscle: &str, preset: Option<&str>) -> Result<Scenario> {
     let file = read(text)?;
-    let found = file.muscle(muscle)?;
-    muscle_scenario(found.millard()?, &found.name, &file.model_name, preset)
+    // (one way out: the listing dropped in one place)
+    let scenario = file.muscle(muscle).and_then(|found| muscle_scenario(found.millard()?, &found.name, &file.model_name, preset));
+    scenario
 }
 
 /// The scenario of a muscle `name` of the model `model_name`: the preset's with the muscle as
@@ -158,7 +221,7 @@ fn muscle_scenario(model: &MillardModel, name: &str, model_name: &str, preset: O
         scenario.system = System::Isometric { musculotendon_length: Some(length) };
     }
     let label = if model_name.is_empty() { name.to_string() } else { [name, " (", model_name, ")"].concat() };
-    scenario.name = label[..label.char_indices().nth(200).map_or(label.len(), |(at, _)| at)].to_string();
+    scenario.name = cut(&label, 200).to_string();
     // (validated as any scenario is: the system's path against this muscle)
     Scenario::from_value(&scenario.to_value())
 }
@@ -172,13 +235,13 @@ fn muscle(node: Element, defaults: Option<Element>) -> OsimMuscle {
     let name = node.attribute("name").unwrap_or_default().to_string();
     let kind = node.name().to_string();
     let model = if kind != MILLARD {
-        Err(Error::Osim { field: name.clone(), message: ["is a ", &kind, ", which hillsim does not run (it runs ", MILLARD, " only)"].concat() })
+        Err((name.clone(), ["is a ", &kind, ", which hillsim does not run (it runs ", MILLARD, " only)"].concat()))
     } else {
         Source { node, defaults, name: &name }.millard()
     };
     let (model, refusal) = match model {
         Ok(model) => (Some(model), None),
-        Err(e) => (None, Some(e)),
+        Err(refusal) => (None, Some(refusal)),
     };
     let properties = model.as_ref().map(|m| {
         let p = &m.params;
@@ -191,7 +254,7 @@ fn muscle(node: Element, defaults: Option<Element>) -> OsimMuscle {
             ignore_tendon_compliance: p.rigid_tendon,
         }
     });
-    OsimMuscle { name, kind, supported: model.is_some(), error: refusal.as_ref().map(Error::to_string), properties, model, refusal }
+    OsimMuscle { name, kind, supported: model.is_some(), error: refusal.as_ref().map(|(field, message)| [field, ": ", message].concat()), properties, model, refusal }
 }
 
 /// How a property is read.
@@ -281,12 +344,13 @@ const PROPERTIES: &[Property] = &[
 ];
 
 /// The curves whose three optional properties OpenSim takes together or not at all.
-const OPTIONAL_SETS: [(&str, [&str; 3], &str); 2] = [
-    ("FiberForceLengthCurve", ["stiffness_at_low_force", "stiffness_at_one_norm_force", "curviness"], "stiffness_at_low_force, stiffness_at_one_norm_force and curviness"),
-    ("TendonForceLengthCurve", ["stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"], "stiffness_at_one_norm_force, norm_force_at_toe_end and curviness"),
+const OPTIONAL_SETS: [(&str, [&str; 3]); 2] = [
+    ("FiberForceLengthCurve", ["stiffness_at_low_force", "stiffness_at_one_norm_force", "curviness"]),
+    ("TendonForceLengthCurve", ["stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"]),
 ];
 
 /// The element at `path` under `node` (its first child of that tag at each step).
+#[inline(never)]
 fn element<'a>(node: Element<'a>, path: &[&str]) -> Option<Element<'a>> {
     path.iter().try_fold(node, |n, tag| n.child(tag))
 }
@@ -303,8 +367,14 @@ fn trim(text: &str) -> &str {
 
 /// A value as a message shows it: quoted, at most 40 characters.
 fn shown(text: &str) -> String {
-    let end = text.char_indices().nth(40).map_or(text.len(), |(at, _)| at);
-    ["\"", &text[..end], if end < text.len() { "…\"" } else { "\"" }].concat()
+    let start = cut(text, 40);
+    ["\"", start, if start.len() < text.len() { "…\"" } else { "\"" }].concat()
+}
+
+/// The first `n` characters of `text` (all of it if it has no more).
+#[inline(never)]
+fn cut(text: &str, n: usize) -> &str {
+    &text[..text.char_indices().nth(n).map_or(text.len(), |(at, _)| at)]
 }
 
 /// A muscle's property text as a number: finite, with its text as JSON; or what it is not
@@ -316,17 +386,18 @@ fn shown(text: &str) -> String {
 #[inline(never)]
 fn number(text: &str) -> std::result::Result<(f64, String), &'static str> {
     // C's liberties JSON does not take: a leading '+', and a point with no digit on a side
-    let unsigned = text.strip_prefix('+').filter(|t| !t.starts_with(['+', '-'])).unwrap_or(text);
+    let signed = |t: &str| matches!(t.as_bytes().first(), Some(b'+' | b'-'));
+    let unsigned = text.strip_prefix('+').filter(|t| !signed(t)).unwrap_or(text);
     let mut json = String::with_capacity(unsigned.len() + 2);
     for (i, piece) in unsigned.split('.').enumerate() {
         // (a point gets the digit it lacks on either side: `.5`, `-.5`, `5.`, `5.e3`; text with
         // two points is no number however they are filled)
         if i > 0 {
-            if !json.ends_with(|c: char| c.is_ascii_digit()) {
+            if !json.as_bytes().last().is_some_and(u8::is_ascii_digit) {
                 json.push('0');
             }
             json.push('.');
-            if !piece.starts_with(|c: char| c.is_ascii_digit()) {
+            if !piece.as_bytes().first().is_some_and(u8::is_ascii_digit) {
                 json.push('0');
             }
         }
@@ -336,11 +407,14 @@ fn number(text: &str) -> std::result::Result<(f64, String), &'static str> {
     match parse_json(&json) {
         Ok(Value::Number(n)) if text.bytes().any(|b| b.is_ascii_digit()) => n.as_f64().map(|x| (x, json)).ok_or(" is not a number"),
         _ => {
-            let word = text.strip_prefix(['+', '-']).unwrap_or(text);
-            Err(if ["inf", "infinity", "nan"].iter().any(|w| word.eq_ignore_ascii_case(w)) { " is not a finite number" } else { " is not a number" })
+            let word = if signed(text) { &text[1..] } else { text };
+            Err(if opaque(&["inf", "infinity", "nan"]).iter().any(|w| word.eq_ignore_ascii_case(w)) { " is not a finite number" } else { " is not a number" })
         }
     }
 }
+
+/// Why a muscle is not read: the field and message of its [`Error::Osim`].
+type Refusal = (String, String);
 
 /// A Millard muscle element, the file's default Millard muscle, and the muscle's name.
 struct Source<'a> {
@@ -356,19 +430,20 @@ impl Source<'_> {
         element(self.node, path).or_else(|| self.defaults.and_then(|d| element(d, path))).map(|e| trim(e.text()))
     }
 
-    /// The error about the property at `path`: `message` is its parts.
+    /// The refusal about the property at `path`: `message` is its parts.
     #[inline(never)]
-    fn error(&self, path: &[&str], message: &[&str]) -> Error {
-        Error::Osim { field: [self.name, "/", &path.join("/")].concat(), message: message.concat() }
+    fn error(&self, path: &[&str], message: &[&str]) -> Refusal {
+        ([self.name, "/", &path.join("/")].concat(), message.concat())
     }
 
     /// The muscle as a hillsim model: its properties as a model object (JSON text, under
     /// OpenSim's names), read and validated as any scenario's model.
-    fn millard(&self) -> Result<MillardModel> {
+    fn millard(&self) -> std::result::Result<MillardModel, Refusal> {
         let mut min_control = OPENSIM_DEFAULT_MIN_CONTROL;
-        // (value, JSON text) of the minimum and the default activation, OpenSim's defaults
-        let mut a_min = (0.01, String::from("0.01"));
-        let mut activation = (OPENSIM_DEFAULT_ACTIVATION, String::from("0.05"));
+        // (value, JSON text) of the minimum and the default activation: OpenSim's defaults (no
+        // text for a default: its text is written)
+        let mut a_min = (0.01, String::new());
+        let mut activation = (OPENSIM_DEFAULT_ACTIVATION, String::new());
         // the model object in a scenario of its own, one curve's nested object open at a time
         let mut json = String::from("{\"model\":{\"type\":\"millard\"");
         let mut open_curve = 0;
@@ -391,11 +466,16 @@ impl Source<'_> {
                 return Err(self.error(at, &["is empty: it needs a value"]));
             }
             let read = match p.kind {
-                Kind::Boolean => match text {
-                    _ if text == "1" || text.eq_ignore_ascii_case("true") => Ok((1.0, String::from("true"))),
-                    _ if text == "0" || text.eq_ignore_ascii_case("false") => Ok((0.0, String::from("false"))),
-                    _ => Err(" is not true or false"),
-                },
+                Kind::Boolean => {
+                    let truth = if text == "1" || text.eq_ignore_ascii_case("true") {
+                        Some("true")
+                    } else if text == "0" || text.eq_ignore_ascii_case("false") {
+                        Some("false")
+                    } else {
+                        None
+                    };
+                    truth.map(|t| (0.0, String::from(t))).ok_or(" is not true or false")
+                }
                 _ => number(text),
             };
             let (x, value) = read.map_err(|m| self.error(at, &[&shown(text), m]))?;
@@ -408,42 +488,42 @@ impl Source<'_> {
                     activation = (x, value);
                     continue; // (written clamped, below)
                 }
-                Kind::MinActivation => a_min = (x, value.clone()),
                 _ => {}
             }
-            if open_curve != p.curve {
-                json.push_str(if open_curve != 0 { "},\"" } else { ",\"" });
-                json.push_str(CURVES[usize::from(p.curve) - 1].1);
-                json.push_str("\":{\"");
-                open_curve = p.curve;
-            } else {
-                json.push_str(",\"");
+            // (the muscle's own first, then each curve's nested object: closing the last one)
+            let (close, object, open) = match (open_curve, p.curve) {
+                (open, curve) if open == curve => ("", "", ""),
+                (open, curve) => (if open != 0 { "}" } else { "" }, CURVES[usize::from(curve) - 1].1, "\":{\""),
+            };
+            push(&mut json, &[close, ",\"", object, open, p.name, "\":", &value]);
+            open_curve = p.curve;
+            if p.kind == Kind::MinActivation {
+                a_min = (x, value);
             }
-            json.push_str(p.name);
-            json.push_str("\":");
-            json.push_str(&value);
         }
         // the activation starts where OpenSim's setActivation puts the default: in [a_min, 1]
         // (the text of the value it is clamped to)
         let start = if activation.0.max(a_min.0) > 1.0 {
             "1"
         } else if activation.0 < a_min.0 {
-            &a_min.1
+            if a_min.1.is_empty() { "0.01" } else { &a_min.1 }
+        } else if activation.1.is_empty() {
+            "0.05"
         } else {
             &activation.1
         };
-        json.push_str(if open_curve != 0 { "},\"default_activation\":" } else { ",\"default_activation\":" });
-        json.push_str(start);
-        json.push_str("},\"system\":{\"type\":\"isometric\"}}");
+        push(&mut json, &[if open_curve != 0 { "}" } else { "" }, ",\"default_activation\":", start, "},\"system\":{\"type\":\"isometric\"}}"]);
         // a curve's optional properties: all or none
-        for &(curve, names, listed) in opaque(&OPTIONAL_SETS) {
+        for &(curve, names) in opaque(&OPTIONAL_SETS) {
             let given = names.map(|n| self.text(&[curve, n]).is_some_and(|t| !t.is_empty()));
             if let Some(first) = (0..3).find(|&i| given[i]).filter(|_| given.contains(&false)) {
-                return Err(self.error(&[curve, names[first]], &["is given without all of ", listed, ": OpenSim takes the three together or not at all"]));
+                return Err(self.error(&[curve, names[first]], &["is given without all of ", names[0], ", ", names[1], " and ", names[2], ": OpenSim takes the three together or not at all"]));
             }
         }
         // read as any scenario's model is read (in a scenario of its own: the same code path)
-        let model = match parse_json(&json).map_err(|e| Error::Json { message: e.to_string() }).and_then(|v| Scenario::from_value(&v)) {
+        // (always JSON: every number in it was read as JSON, every name is the table's; were it
+        // not, null would be refused as no scenario)
+        let model = match Scenario::from_value(&parse_json(&json).unwrap_or(Value::Null)) {
             Ok(scenario) => match scenario.model {
                 Model::Millard(m) => m,
                 _ => unreachable!(),
@@ -451,9 +531,9 @@ impl Source<'_> {
             Err(Error::InvalidField { field, value, unit, allowed }) => {
                 let path = opensim_path(field.strip_prefix("model.").unwrap_or(&field));
                 let space = if unit.is_empty() { "" } else { " " };
-                return Err(Error::Osim { field: [self.name, "/", &path].concat(), message: [&value, space, unit, " is not allowed: ", &allowed].concat() });
+                return Err(([self.name, "/", &path].concat(), [&value, space, unit, " is not allowed: ", &allowed].concat()));
             }
-            Err(other) => return Err(Error::Osim { field: self.name.into(), message: other.to_string() }),
+            Err(other) => return Err((self.name.into(), other.to_string())),
         };
         // OpenSim refuses a minimum control below the minimum activation (in either formulation)
         if min_control < model.params.minimum_activation {
@@ -463,6 +543,14 @@ impl Source<'_> {
             ));
         }
         Ok(model)
+    }
+}
+
+/// `parts` appended to `out` (one out-of-line copy of the appends).
+#[inline(never)]
+fn push(out: &mut String, parts: &[&str]) {
+    for part in parts {
+        out.push_str(part);
     }
 }
 
@@ -485,10 +573,10 @@ fn parse_json(text: &str) -> serde_json::Result<Value> {
 fn opensim_path(path: &str) -> String {
     let renamed = opaque(&crate::muscles::millard::OPENSIM_NAMES).iter().find(|(_, ours)| *ours == path);
     let path = renamed.map_or(path, |(theirs, _)| theirs);
-    match path.split_once('.') {
-        Some((object, property)) => [opaque(&CURVES).iter().find(|(_, o)| *o == object).map_or(object, |(element, _)| element), "/", property].concat(),
-        None => path.to_string(),
-    }
+    // (a path without a point: no object, which no curve is)
+    let (object, property) = path.split_once('.').unwrap_or(("", path));
+    let element = opaque(&CURVES).iter().find(|(_, o)| *o == object).map_or(object, |(element, _)| element);
+    [element, if object.is_empty() { "" } else { "/" }, property].concat()
 }
 
 /// [`number`], for tests: a property's text as C reads a number.

@@ -18,14 +18,15 @@
 
 /// A parsed document: its elements in document order, the root first.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Document {
-    elements: Vec<ElementData>,
+pub struct Document<'a> {
+    elements: Vec<ElementData<'a>>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
-struct ElementData {
-    name: String,
-    attributes: Vec<(String, String)>,
+struct ElementData<'a> {
+    /// (names are the document's own text: never decoded)
+    name: &'a str,
+    attributes: Vec<(&'a str, String)>,
     /// The text directly inside the element (not in its children), entities decoded.
     text: String,
     parent: Option<usize>,
@@ -35,23 +36,23 @@ struct ElementData {
 /// An element of a [`Document`].
 #[derive(Clone, Copy, Debug)]
 pub struct Element<'a> {
-    document: &'a Document,
+    document: &'a Document<'a>,
     index: usize,
 }
 
 impl<'a> Element<'a> {
-    fn data(&self) -> &'a ElementData {
+    fn data(&self) -> &'a ElementData<'a> {
         &self.document.elements[self.index]
     }
 
     /// Its tag name (with a prefix, if it has one).
     pub fn name(&self) -> &'a str {
-        &self.data().name
+        self.data().name
     }
 
     /// The value of attribute `name`.
     pub fn attribute(&self, name: &str) -> Option<&'a str> {
-        self.data().attributes.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_str())
+        self.data().attributes.iter().find(|(n, _)| *n == name).map(|(_, v)| v.as_str())
     }
 
     /// The text directly inside it (its children's left out), entities decoded.
@@ -76,7 +77,7 @@ impl<'a> Element<'a> {
     }
 }
 
-impl Document {
+impl<'a> Document<'a> {
     /// The root element.
     pub fn root(&self) -> Element<'_> {
         Element { document: self, index: 0 }
@@ -88,16 +89,23 @@ impl Document {
     }
 
     /// Parse `text`; at most `max_elements` elements.
-    pub fn parse(text: &str, max_elements: usize) -> Result<Document, String> {
+    pub fn parse(text: &'a str, max_elements: usize) -> Result<Document<'a>, String> {
         let mut parser = Parser { text, bytes: text.as_bytes(), pos: 0 };
         parser.document(max_elements).map_err(|(at, message)| {
             // (line and column for the message, counted only when there is one)
             let before = &text.as_bytes()[..at.min(text.len())];
             let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
             let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-            [message, " at line ", &line.to_string(), ", column ", &column.to_string()].concat()
+            format!("{message} at line {line}, column {column}")
         })
     }
+}
+
+/// `digits` (one or more, in `radix`: 10 or 16; none for 0) as a number, if it fits a u32. (Read
+/// by hand: the wasm carries no integer parser.)
+pub(crate) fn digits(digits: &[u8], radix: u32) -> Option<u32> {
+    let code = digits.iter().try_fold(0u32, |code, &d| code.checked_mul(radix)?.checked_add((d as char).to_digit(radix.max(2))?));
+    code.filter(|_| !digits.is_empty())
 }
 
 /// A parse error: where (a byte offset) and what.
@@ -109,7 +117,7 @@ struct Parser<'a> {
     pos: usize,
 }
 
-impl Parser<'_> {
+impl<'a> Parser<'a> {
     fn starts_with(&self, s: &str) -> bool {
         self.bytes[self.pos..].starts_with(s.as_bytes())
     }
@@ -138,7 +146,7 @@ impl Parser<'_> {
     }
 
     /// A name: a letter, `_`, `:` or any non-ASCII character first, then also digits, `-`, `.`.
-    fn name(&mut self) -> Result<String, Failure> {
+    fn name(&mut self) -> Result<&'a str, Failure> {
         let start = self.pos;
         let is_start = |b: u8| b.is_ascii_alphabetic() || b == b'_' || b == b':' || b >= 0x80;
         if self.pos >= self.bytes.len() || !is_start(self.bytes[self.pos]) {
@@ -148,7 +156,7 @@ impl Parser<'_> {
             self.pos += 1;
         }
         // (a name ends at an ASCII byte, so the slice ends on a character boundary)
-        Ok(self.text[start..self.pos].to_string())
+        Ok(&self.text[start..self.pos])
     }
 
     /// `raw` (from byte `at`) with its entity and character references decoded, onto `out`;
@@ -156,18 +164,22 @@ impl Parser<'_> {
     /// tabs and line ends as spaces (references are not normalized).
     fn decode(raw: &str, at: usize, out: &mut String, attribute: bool) -> Result<(), Failure> {
         let literal = |text: &str, out: &mut String| {
-            let mut chars = text.chars().peekable();
-            while let Some(c) = chars.next() {
-                let c = if c == '\r' {
-                    if chars.peek() == Some(&'\n') {
-                        chars.next();
+            // (byte by byte: every byte replaced is ASCII, so each cut is a character boundary)
+            let bytes = text.as_bytes();
+            let (mut from, mut i) = (0, 0);
+            while i < bytes.len() {
+                let b = bytes[i];
+                if b == b'\r' || attribute && (b == b'\t' || b == b'\n') {
+                    out.push_str(&text[from..i]);
+                    out.push(if attribute { ' ' } else { '\n' });
+                    if b == b'\r' && bytes.get(i + 1) == Some(&b'\n') {
+                        i += 1;
                     }
-                    '\n'
-                } else {
-                    c
-                };
-                out.push(if attribute && matches!(c, '\t' | '\n') { ' ' } else { c });
+                    from = i + 1;
+                }
+                i += 1;
             }
+            out.push_str(&text[from..]);
         };
         let mut rest = raw;
         while let Some(amp) = rest.find('&') {
@@ -186,8 +198,7 @@ impl Parser<'_> {
                         [b'#', digits @ ..] => (10, digits),
                         _ => (0, &[][..]),
                     };
-                    let code = digits.iter().try_fold(0u32, |code, &d| code.checked_mul(radix)?.checked_add((d as char).to_digit(radix.max(2))?));
-                    code.filter(|_| !digits.is_empty()).and_then(char::from_u32).filter(|&c| c != '\0')
+                    self::digits(digits, radix).and_then(char::from_u32).filter(|&c| c != '\0')
                 }
             };
             out.push(decoded.ok_or((here, "an unknown reference (only &lt; &gt; &amp; &apos; &quot; and character references are read)"))?);
@@ -198,8 +209,8 @@ impl Parser<'_> {
     }
 
     /// The attributes of a start tag and whether it closes itself (`/>`).
-    fn attributes(&mut self, tag: usize) -> Result<(Vec<(String, String)>, bool), Failure> {
-        let mut attributes: Vec<(String, String)> = Vec::new();
+    fn attributes(&mut self, tag: usize) -> Result<(Vec<(&'a str, String)>, bool), Failure> {
+        let mut attributes: Vec<(&'a str, String)> = Vec::new();
         loop {
             let before = self.pos;
             self.skip_spaces();
@@ -240,8 +251,8 @@ impl Parser<'_> {
         }
     }
 
-    fn document(&mut self, max_elements: usize) -> Result<Document, Failure> {
-        let mut elements: Vec<ElementData> = Vec::new();
+    fn document(&mut self, max_elements: usize) -> Result<Document<'a>, Failure> {
+        let mut elements: Vec<ElementData<'a>> = Vec::new();
         // the open elements, innermost last
         let mut open: Vec<usize> = Vec::new();
         let mut root_closed = false;
@@ -257,7 +268,7 @@ impl Parser<'_> {
                 match open.last() {
                     Some(&current) => Self::decode(raw, start, &mut elements[current].text, false)?,
                     None => {
-                        let first = raw.find(|c: char| !matches!(c, ' ' | '\t' | '\r' | '\n'));
+                        let first = raw.bytes().position(|b| !matches!(b, b' ' | b'\t' | b'\r' | b'\n'));
                         if let Some(first) = first {
                             return Err((start + first, "text outside the root element"));
                         }
