@@ -618,3 +618,33 @@ fn the_pages_built_in_muscles_are_the_model_files_own() {
         assert_eq!(scenario(&built_in), scenario(&whole), "{}: scenario", muscle.name);
     }
 }
+
+/// Two JSON values alike as JS reads them: numbers by their f64 (serde_json's 3549.0 and the
+/// listing's 3549 are one number there).
+fn alike(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => x.as_f64().map(f64::to_bits) == y.as_f64().map(f64::to_bits),
+        (Value::Array(x), Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| alike(x, y)),
+        (Value::Object(x), Value::Object(y)) => x.len() == y.len() && x.iter().zip(y).all(|((kx, x), (ky, y))| kx == ky && alike(x, y)),
+        _ => a == b,
+    }
+}
+
+#[test]
+fn the_listings_json_is_what_serde_writes_of_it() {
+    let odd = "<OpenSimDocument Version=\"+30000\"><Model name=\"q&quot;\\&#9;ü&#1;\"><ForceSet><objects>\
+        <Thelen2003Muscle name=\"a&quot;b\\c\"/><Millard2012EquilibriumMuscle name=\"m&#10;1\"><max_isometric_force>1</max_isometric_force></Millard2012EquilibriumMuscle>\
+        </objects></ForceSet></Model></OpenSimDocument>";
+    let texts = [model_text(RAJAGOPAL), model_text(GAIT2392), with_soleus(set("fiber_damping", "\"0,2\"")), odd.to_string()];
+    for text in &texts {
+        let listing = osim::read(text).unwrap();
+        let ours: Value = serde_json::from_str(&listing.to_json()).unwrap_or_else(|e| panic!("{e}: {}", listing.to_json()));
+        let theirs = serde_json::to_value(&listing).unwrap();
+        assert!(alike(&ours, &theirs), "{ours}\n{theirs}");
+    }
+    // the document's version as u32's from_str reads it
+    for version in ["40000", "+30000", "007", "", "+", "-1", "4.0", "4294967295", "4294967296", "1e4", "++1", " 30000 ", "３"] {
+        let text = format!("<OpenSimDocument Version=\"{version}\"><Model/></OpenSimDocument>");
+        assert_eq!(osim::read(&text).unwrap().version, version.trim().parse::<u32>().ok(), "{version:?}");
+    }
+}
