@@ -538,7 +538,7 @@ fn the_osim_fuzz_corpus_replays_cleanly() {
         }
     }
 
-fn parse(text: &str) -> Result<osim::xml::Document, String> {
+fn parse(text: &str) -> Result<osim::xml::Document<'_>, String> {
     osim::xml::Document::parse(text, 1000)
 }
 
