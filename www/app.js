@@ -13,6 +13,7 @@ import { runProblem, UNSTABLE } from './validity.js';
 import { DEFAULT_PRESET, CASE_LETTERS, defaultState, presetCases, withIntegrator, ADAPTIVE, decodeHash, replaceCase, unknownPresetMessage } from './state.js';
 import { messageForControl } from './messages.js';
 import { makeRun } from './runs.js';
+import { keepDrawn } from './decimate.js';
 import { DEFAULT_SPEED } from './playback.js';
 import { Sidebar } from './sidebar.js';
 import { Views } from './views.js';
@@ -262,6 +263,7 @@ export class App {
   /** A worker's result as simulateStable's run (`unstable`: the fixed step's summary, run again adaptively). */
   runFromWorker(s, result, unstable, i) {
     const run = this.runOf(result, i, false);
+    keepDrawn(run, result.drawn);
     if (unstable) {
       run.requested = s;
       run.fallback = { from: s.integrator, warning: runProblem(unstable).warning };

@@ -7,7 +7,10 @@
 //   (its worker is terminated and replaced, and the new request starts from its cases);
 // - over BUDGET_MS: not started. A message says why with the numbers, and offers to run it
 //   anyway in the background or to copy the CLI command that runs it natively.
-// No imports in serveCases: the worker loads this file too, and dist inlines it as text.
+// No imports in serveCases: the worker loads this file too, and dist inlines it as text (with
+// decimate.js's drawnColumns, also self-contained, as its argument).
+
+import { drawnColumns } from './decimate.js';
 
 /** Estimated page work [ms] a flush may do on the main thread (slider p95 ≤ 16 ms). */
 export const INTERACTIVE_MS = 4;
@@ -22,7 +25,7 @@ const PROGRESS_MS = 50;
  * slices of about 5 ms (RunInSlices), with a turn of the event loop between them, so that a
  * Cancel is read within a slice (a busy worker cannot read it, and Chromium takes 2 s to
  * terminate one). */
-export function serveCases(scope, init, core) {
+export function serveCases(scope, init, core, drawnColumns) {
   const SLICE_MS = 5;
   let ready;
   let current = 0;
@@ -91,7 +94,13 @@ export function serveCases(scope, init, core) {
         return;
       }
       current = 0;
-      scope.postMessage({ id: data.id, results, ms: performance.now() - t0 }, results.map((r) => r.result.data.buffer));
+      // the rows the charts draw, made here rather than on the page's thread
+      const moved = results.map((r) => r.result.data.buffer);
+      for (const { result } of results) {
+        result.drawn = drawnColumns(result.columns);
+        if (result.drawn) for (const c of Object.values(result.drawn)) if (c.buffer !== result.data.buffer) moved.push(c.buffer);
+      }
+      scope.postMessage({ id: data.id, results, ms: performance.now() - t0 }, moved);
     } catch (e) {
       current = 0;
       const { message, kind, field, value, unit, allowed } = e;
@@ -111,7 +120,7 @@ function bundleWorkerUrl() {
     // a classic worker from the bundle's glue: file:// refuses blob: module workers
     const glue = bundle.text.split(/\n(?=\/\/ ---- www\/)/).filter((part) => part.startsWith('// ---- www/pkg/')).join('\n');
     const id = new RegExp(`${marker}const (\\w+)`).exec(glue)?.[1];
-    const text = id && `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serveCases})(self, ${id}.default, ${id});`;
+    const text = id && `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serveCases})(self, ${id}.default, ${id}, ${drawnColumns});`;
     blobUrl = text ? URL.createObjectURL(new Blob([text], { type: 'text/javascript' })) : '';
   }
   return blobUrl;
@@ -285,15 +294,27 @@ export class HeavyRuns {
     if (old && job) {
       // told to stop, it ends its slice and says so (within ~10 ms); then it is terminated,
       // idle (a busy worker takes Chromium 2 s to kill); a silent one goes after 250 ms anyway
+      // the fresh worker is started after that, not beside it: compiling its core would take the
+      // CPU the stopping one needs to read the Cancel (a request meanwhile starts one itself)
       const asked = performance.now();
-      const kill = () => { clearTimeout(timer); old.terminate(); this.bar.dataset.stoppedMs = (performance.now() - asked).toFixed(1); };
+      const kill = () => {
+        clearTimeout(timer);
+        old.terminate();
+        this.bar.dataset.stoppedMs = (performance.now() - asked).toFixed(1);
+        this.warmUp();
+      };
       const timer = setTimeout(kill, 250);
       old.onmessage = ({ data }) => { if (data.cancelled || data.results || data.error) kill(); };
       old.postMessage({ cancel: job.id });
     } else {
       old?.terminate();
+      this.warmUp();
     }
-    // a fresh worker, loading its core while nothing waits for it
+  }
+
+  /** A fresh worker, loading its core while nothing waits for it. */
+  warmUp() {
+    if (this.worker) return;
     try {
       this.worker = startWorker(this.wasm);
     } catch {

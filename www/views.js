@@ -6,6 +6,7 @@ import { h, section, uniqueId } from './dom.js';
 import { fmt } from './format.js';
 import { Chart, alignRuns, DASH, fade, INK, CASE_MARKERS, CASE_COLORS } from './charts.js';
 import { nameRuns } from './case-names.js';
+import { forDrawing } from './decimate.js';
 import { TIME_CHARTS, ASSIGNMENT_CHARTS } from './chart-specs.js';
 import { MassView } from './mass-view.js';
 import { HingeView } from './hinge-view.js';
@@ -314,9 +315,10 @@ export class Views {
     if (switched) next.setActive(true);
   }
 
-  updateTimeCharts(all) {
+  updateTimeCharts(runs) {
+    nameRuns(runs);
+    const all = runs.map(forDrawing);
     const align = alignRuns(all);
-    nameRuns(all);
     for (const chart of this.timeCharts) {
       const series = [];
       const data = [align.x];

@@ -94,9 +94,31 @@ export async function heavyChecks(t) {
     await budgetRunCancel(HOME, 'served');
   });
 
+  await check('heavy: a long run is drawn from its buckets\' ends and extremes (every column\'s peaks and end points kept, a bounded row count)', async () => {
+    const { drawnColumns } = await import(pathToFileURL(path.join(ROOT, 'www', 'decimate.js')).href);
+    assert(drawnColumns({ time: Float64Array.from({ length: 8000 }, (_, i) => i) }) === null, 'a run of 8000 rows is drawn whole');
+    const n = 600001;
+    const time = Float64Array.from({ length: n }, (_, i) => i * 5e-4);
+    // a fast oscillation (period 7 rows) with one spike, a ramp, and a column of another length
+    const force = time.map((t, i) => Math.sin((2 * Math.PI * i) / 7) * (1 + t / 300) + (i === 123457 ? 50 : 0));
+    const ramp = time.map((t) => -2 * t);
+    const drawn = drawnColumns({ time, force, ramp, curve: [1, 2, 3] });
+    const rows = drawn.time.length;
+    assert(rows <= 4 * 2000 && rows >= 2000, `${rows} rows drawn`);
+    assert(drawn.curve.length === 3, 'a column of another length is kept as it is');
+    const extremes = (c) => [c.reduce((a, b) => Math.min(a, b)), c.reduce((a, b) => Math.max(a, b)), c[0], c[c.length - 1]];
+    for (const [name, c] of [['time', time], ['force', force], ['ramp', ramp]]) {
+      assert(JSON.stringify(extremes(drawn[name])) === JSON.stringify(extremes(c)), `${name}: drawn ${extremes(drawn[name])} against ${extremes(c)}`);
+    }
+    // the rows are the run's own rows, in order: each drawn row is one of the run's (t ↔ force)
+    for (let j = 1; j < rows; j += 1) assert(drawn.time[j] > drawn.time[j - 1], 'rows out of order');
+    const k = Math.round(drawn.time[777] / 5e-4);
+    assert(drawn.force[777] === force[k] && drawn.ramp[777] === ramp[k], 'a drawn row mixes rows');
+  });
+
   await check('heavy: a case of a few hundred ms typed into a box runs in the worker with progress, sliders stay responsive, results equal the CLI', async () => {
     const p = await open(`${HOME}?preset=millard-suspended`);
-    await p.waitForTimeout(2000); // the page's own start (the sweep, the map) first
+    await settle(p); // the page's own start (the sweep, the map) first
     await p.evaluate(() => { window.__heavy = []; });
     const frames = p.evaluate(() => new Promise((resolve) => {
       // frame gaps for 1.5 s from now: the main thread stays free while the worker runs
@@ -126,8 +148,13 @@ export async function heavyChecks(t) {
     // (one scheduling hiccup of a loaded host is not the page's: the p95, and a cap on the worst)
     assert(gaps.length >= 5 && p95 < 50 && worstGap < 150, `${gaps.length} frames while the worker ran: p95 gap ${p95.toFixed(0)} ms, worst ${worstGap.toFixed(0)} ms`);
     assert(handled < 100, `the slider key took ${handled.toFixed(0)} ms`);
+    const doneAt = await p.evaluate(() => performance.now());
     await p.locator('[data-heavy=progress]').waitFor({ state: 'hidden', timeout: 30000 });
     await p.waitForTimeout(300);
+    // taking in two runs of 600 k rows: drawn from the worker's 2000 buckets, not from every row
+    // (3.3 s of main thread before, ~0.2 s after, on an idle 2-core host)
+    const afterLong = Math.max(0, ...(await longSince(p, doneAt)));
+    assert(afterLong < 1000, `the finished runs took the main thread ${afterLong.toFixed(0)} ms`);
     const hash = await p.evaluate(() => location.hash);
     const cases = JSON.parse(decodeURIComponent(hash.slice(3))).cases;
     assert(cases[0].t_end === 300, `t_end ${cases[0].t_end}`);
@@ -136,7 +163,7 @@ export async function heavyChecks(t) {
     const summary = JSON.parse(execFileSync(t.HILLSIM, ['batch'], { input: `${JSON.stringify(cases[0])}\n`, encoding: 'utf8' }));
     expectMatches(shown, 'A', summary);
     assert(!p.errors.length, p.errors.join(' | '));
-    console.log(`     t_end 300 s ran in the worker; ${gaps.length} frames, p95 gap ${p95.toFixed(0)} ms, longest ${worstGap.toFixed(0)} ms; slider key handled in ${handled.toFixed(0)} ms`);
+    console.log(`     t_end 300 s ran in the worker; ${gaps.length} frames, p95 gap ${p95.toFixed(0)} ms, longest ${worstGap.toFixed(0)} ms; slider key handled in ${handled.toFixed(0)} ms; longest task taking the results in ${afterLong.toFixed(0)} ms`);
     await closePage(p);
   });
 
