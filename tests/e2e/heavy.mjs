@@ -7,7 +7,7 @@ import { execFileSync } from 'node:child_process';
 import { pathToFileURL } from 'node:url';
 
 export async function heavyChecks(t) {
-  const { check, assert, browser, closePage, readResults, expectMatches, cliRun, cli, HOME, ROOT } = t;
+  const { check, assert, assertTime, browser, closePage, readResults, expectMatches, cliRun, cli, HOME, ROOT } = t;
   const heavyScenario = JSON.parse(cli(['scenario', 'millard-suspended', '--set', 't_end=10000', '--set', 'tolerance=1e-13', '--set', 'output_dt=10']));
   const link = (base, cases) => `${base}#s=${encodeURIComponent(JSON.stringify({ v: 1, cases }))}`;
 
@@ -63,7 +63,7 @@ export async function heavyChecks(t) {
     assert(value > 0 && value < 1, `progress value ${value}`);
     const long = await longSince(p, clicked);
     const worst = Math.max(0, ...long);
-    assert(worst <= 50, `long tasks while running: ${long.map((d) => d.toFixed(0)).join(', ')} ms`);
+    assertTime(worst <= 50, `long tasks while running: ${long.map((d) => d.toFixed(0)).join(', ')} ms`);
     // Cancel: the worker is terminated at once (and a fresh one started), the previous run stays
     const running = caseWorkers(p);
     const gone = Promise.race(running.map((w) => new Promise((r) => w.once('close', () => r(Date.now())))));
@@ -79,8 +79,8 @@ export async function heavyChecks(t) {
     // idle); the browser then reports it gone (a busy worker would take Chromium 2 s)
     await p.waitForFunction(() => document.querySelector('[data-heavy=progress]').dataset.stoppedMs, null, { timeout: 2000 });
     const stopped = Number(await p.$eval('[data-heavy=progress]', (el) => el.dataset.stoppedMs));
-    assert(stopped <= 100, `the run stopped ${stopped} ms after Cancel`);
-    assert(latency <= 1000, `the worker closed ${latency} ms after Cancel`);
+    assertTime(stopped <= 100, `the run stopped ${stopped} ms after Cancel`);
+    assertTime(latency <= 1000, `the worker closed ${latency} ms after Cancel`);
     assert(!(await p.isVisible('[data-heavy=progress]')), 'progress still shown after Cancel');
     const after = await readResults(p);
     assert(JSON.stringify(after) === JSON.stringify(before), 'the run on screen changed after Cancel');
@@ -146,15 +146,15 @@ export async function heavyChecks(t) {
     const sorted = [...gaps].sort((a, b) => a - b);
     const p95 = sorted[Math.floor(sorted.length * 0.95)] ?? 0;
     // (one scheduling hiccup of a loaded host is not the page's: the p95, and a cap on the worst)
-    assert(gaps.length >= 5 && p95 < 50 && worstGap < 150, `${gaps.length} frames while the worker ran: p95 gap ${p95.toFixed(0)} ms, worst ${worstGap.toFixed(0)} ms`);
-    assert(handled < 100, `the slider key took ${handled.toFixed(0)} ms`);
+    assertTime(gaps.length >= 5 && p95 < 50 && worstGap < 150, `${gaps.length} frames while the worker ran: p95 gap ${p95.toFixed(0)} ms, worst ${worstGap.toFixed(0)} ms`);
+    assertTime(handled < 100, `the slider key took ${handled.toFixed(0)} ms`);
     const doneAt = await p.evaluate(() => performance.now());
     await p.locator('[data-heavy=progress]').waitFor({ state: 'hidden', timeout: 30000 });
     await p.waitForTimeout(300);
     // taking in two runs of 600 k rows: drawn from the worker's 2000 buckets, not from every row
     // (3.3 s of main thread before, ~0.2 s after, on an idle 2-core host)
     const afterLong = Math.max(0, ...(await longSince(p, doneAt)));
-    assert(afterLong < 1000, `the finished runs took the main thread ${afterLong.toFixed(0)} ms`);
+    assertTime(afterLong < 1000, `the finished runs took the main thread ${afterLong.toFixed(0)} ms`);
     const hash = await p.evaluate(() => location.hash);
     const cases = JSON.parse(decodeURIComponent(hash.slice(3))).cases;
     assert(cases[0].t_end === 300, `t_end ${cases[0].t_end}`);
@@ -189,7 +189,7 @@ export async function heavyChecks(t) {
     assert(outcome === 'over_budget', `setScenario: ${outcome}`);
     await page.waitForSelector('[data-heavy=budget]:not([hidden])', { timeout: 5000 });
     const long = await longSince(page, since);
-    assert(!long.some((d) => d > 50), `host long tasks: ${long.join(', ')} ms`);
+    assertTime(!long.some((d) => d > 50), `host long tasks: ${long.join(', ')} ms`);
     await closePage(page);
   });
 

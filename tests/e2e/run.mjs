@@ -37,20 +37,39 @@ let passed = 0;
 const failures = [];
 // HILLSIM_E2E_ONLY=regex: run only the checks whose names match (the pages they share still load)
 const ONLY = process.env.HILLSIM_E2E_ONLY ? new RegExp(process.env.HILLSIM_E2E_ONLY) : null;
+/** A wall-clock bound missed: the page's, or the host's (a 2-core machine busy elsewhere). */
+class TimingError extends Error {}
+/** How many times a check whose only failure is a time bound is run before it fails. */
+const TIMING_ATTEMPTS = 3;
+
 async function check(name, fn) {
   if (ONLY && !ONLY.test(name)) return;
   const t0 = Date.now();
-  try {
-    await fn();
-    passed += 1;
-    console.log(`ok   ${name} (${Date.now() - t0} ms)`);
-  } catch (e) {
-    failures.push(name);
-    console.log(`FAIL ${name}: ${e.message.split('\n').slice(0, 6).join('\n     ')}`);
+  for (let attempt = 1; ; attempt += 1) {
+    try {
+      await fn();
+      passed += 1;
+      console.log(`ok   ${name} (${Date.now() - t0} ms)`);
+      return;
+    } catch (e) {
+      // a time bound is measured again (with the load said): a page that is slow misses it every
+      // time, a host that was busy for a moment does not; any other failure fails at once
+      if (e instanceof TimingError && attempt < TIMING_ATTEMPTS) {
+        console.log(`     timing (attempt ${attempt} of ${TIMING_ATTEMPTS}, load average ${os.loadavg()[0].toFixed(1)}): ${e.message}`);
+        continue;
+      }
+      failures.push(name);
+      console.log(`FAIL ${name}: ${e.message.split('\n').slice(0, 6).join('\n     ')}`);
+      return;
+    }
   }
 }
 function assert(condition, message) {
   if (!condition) throw new Error(message);
+}
+/** assert for a wall-clock bound (see `check`). */
+function assertTime(condition, message) {
+  if (!condition) throw new TimingError(message);
 }
 const rel = (a, b) => Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b), 1e-300);
 
@@ -673,7 +692,7 @@ async function main() {
     // (the frame budget itself is `make bench`'s slider p95, measured on an idle machine; a test
     // run shares 2 cores with the browser and the server, where CI measured a 36.6 ms median once,
     // so this only catches an update grown several times over: a median past four frames)
-    assert(median < 66.7, `median update ${median.toFixed(1)} ms`);
+    assertTime(median < 66.7, `median update ${median.toFixed(1)} ms`);
   });
 
   await check('no console errors, no CSP violations, no requests outside the local server (main page)', async () => {
@@ -1335,7 +1354,10 @@ async function main() {
     const drawn = draws.length;
     const draw95 = draws[Math.floor(drawn * 0.95)];
     const draw50 = draws[Math.floor(drawn / 2)];
-    assert(drawn >= 3 && draw50 < 20 && draw95 < 60, `${drawn} results drawn, p50 ${draw50?.toFixed(1)} / p95 ${draw95?.toFixed(1)} ms of main-thread drawing`);
+    // (a loaded 2-core host measured a p95 of 80 ms once, against ~10 idle: the bound catches a
+    // drawing grown several times over; the latency itself is make bench's)
+    assert(drawn >= 3, `${drawn} results drawn`);
+    assertTime(draw50 < 20 && draw95 < 150, `${drawn} results drawn, p50 ${draw50?.toFixed(1)} / p95 ${draw95?.toFixed(1)} ms of main-thread drawing`);
     hash = await p.evaluate(() => location.hash);
     const scenario = JSON.parse(decodeURIComponent(hash.slice(3))).cases[0];
     assert(scenario.model.tau_act !== 0.01, `τ_act did not change (${scenario.model.tau_act})`);
@@ -1362,7 +1384,7 @@ async function main() {
   });
 
   // issue 19: heavy runs never freeze the page
-  await heavyChecks({ check, assert, browser, closePage, readResults, expectMatches, cliRun, cli, origin, HOME, ROOT, TMP, HILLSIM });
+  await heavyChecks({ check, assert, assertTime, browser, closePage, readResults, expectMatches, cliRun, cli, origin, HOME, ROOT, TMP, HILLSIM });
 
   // the single file's budget is the one tools/build-dist.mjs enforces
   await check('osim: built-in real muscles and an opened .osim file set cases A and B (numbers equal the CLI), a muscle card, a dropped bad file named, a refused property named, .sto equals the CLI', async () => {
@@ -1578,7 +1600,7 @@ async function main() {
     // page's own updates (charts, sweep) are what long tasks there are
     const main = await p.evaluate(() => performance.getEntriesByName('hillsim:map-main').map((e) => e.duration));
     console.log(`     map main-thread work: ${main.length} blocks, longest ${Math.max(...main).toFixed(1)} ms`);
-    assert(Math.max(...main) < 50, `the map took ${Math.max(...main)} ms of the main thread at once`);
+    assertTime(Math.max(...main) < 50, `the map took ${Math.max(...main)} ms of the main thread at once`);
     await ctx.close();
   });
 
