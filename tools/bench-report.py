@@ -6,6 +6,7 @@
 
 import argparse
 import json
+import re
 import statistics
 from pathlib import Path
 
@@ -157,6 +158,47 @@ def main():
     if wasm:
         for label, text, linear in linearity(wasm):
             rows.append((label, "linear (no exponent > 1.2)", text, linear))
+    # maps (issue 17): the misses' profiles and what was tried are in the dated sections below
+    mp, mpage = load(d, "map.json"), load(d, "map-page.json")
+    if mp:
+        per = mp.get("course_map_us_per_point", {}).get("wasm map 40x40")
+        if per is not None:
+            rows.append(("course Part 2 map point, wasm `map()`", "≤ 1.5 µs", f"{per:.1f} µs", per <= 1.5))
+        r = mp.get("course_map_speedup_vs_plain_js")
+        if r is not None:
+            rows.append(("course map against the bare plain-JS loop (`tools/map-plain.js`)", "≥ 1.5× faster", f"{r:.2f}×", r >= 1.5))
+        calls = mp.get("call_us", {})
+        for job, target in (("summarize course two-step", 5), ("simulate course two-step", 5), ("summarize millard 0.1 ms", 10), ("simulate millard 0.1 ms", 10)):
+            if job in calls:
+                rows.append((f"fixed cost of one call: `{job}`", f"≤ {target} µs", f"{calls[job]:.1f} µs", calls[job] <= target))
+        nat = mp.get("native", {})
+        if nat.get("map_speedup_2_threads"):
+            v = nat["map_speedup_2_threads"]
+            rows.append(("`hillsim map` native, 2 threads against 1", "≥ 1.8×", f"{v:.2f}× (load average {nat.get('load_average', [0])[0]:.1f})", v >= 1.8))
+    if mpage:
+        ch, dr = mpage.get("change", {}), mpage.get("drag", {})
+        if ch.get("refined_ms"):
+            v = ch["refined_ms"]["median"]
+            rows.append(("40×40 course map in the page, computed and drawn (a setting changed)", "≤ 100 ms", f"median {v:.0f} ms, p95 {ch['refined_ms']['p95']:.0f} ms ({mpage.get('workers')} workers)", v <= 100))
+        if dr.get("refined_after_last_step_ms"):
+            v = dr["refined_after_last_step_ms"]["p95"]
+            rows.append(("refined map after a slider drag, p95", "≤ 150 ms", f"{v:.0f} ms", v <= 150))
+        if dr.get("coarse_ms"):
+            v = dr["coarse_ms"]["median"]
+            rows.append(("first coarse map while dragging", "≤ 16 ms", f"median {v:.0f} ms", v <= 16))
+        if mpage.get("millard_first_map_ms") is not None:
+            v = mpage["millard_first_map_ms"]
+            rows.append(("40×40 Millard suspended-mass map in the page", "≤ 1.5 s", f"{v / 1000:.2f} s", v <= 1500))
+    # the Experiments view (issue 15): a slider step's re-run, request to drawn, in the worker
+    if page:
+        for ps in page.get("experiments", []):
+            if ps.get("where") and "main" in str(ps.get("where")):
+                continue
+            for e in ps.get("runs", []):
+                v = (e.get("step") or {}).get("p95_ms")
+                if v is not None:
+                    rows.append((f"experiment re-run p95, {e['experiment']}, {e['model']}", "≤ 50 ms", f"{v:.1f} ms (compute p50 {(e.get('step_compute') or {}).get('p50_ms') or 0:.1f} ms)", v <= 50))
+            break
     w("## Targets")
     w("")
     w("| figure | target | measured | |")
@@ -394,7 +436,14 @@ def main():
     if steps:
         w("Steps of this run: " + ", ".join(f"{n} {s} s{' (FAILED)' if rc else ''}" for n, rc, s in steps) + ".")
         w("")
-    Path(a.out).write_text("\n".join(L) + "\n")
+    # the measurement history written by hand (sections headed "## YYYY-MM-DD: …") is kept as it is
+    out = Path(a.out)
+    if out.exists():
+        old = out.read_text().splitlines()
+        start = next((i for i, line in enumerate(old) if re.match(r"^## \d{4}-\d{2}-\d{2}", line)), None)
+        if start is not None:
+            L.extend(old[start:])
+    out.write_text("\n".join(L).rstrip("\n") + "\n")
     print(f"wrote {Path(a.out).relative_to(ROOT) if Path(a.out).is_relative_to(ROOT) else a.out}")
 
 
