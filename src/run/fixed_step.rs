@@ -72,7 +72,7 @@ impl FixedStep {
     }
 
     /// One step; the stop reason and the counts when the run has ended.
-    #[inline]
+    #[inline(always)]
     pub(super) fn step<M: Muscle, S: System>(&mut self, sim: &mut Simulation<M, S>, recorder: &mut Recorder, options: &RunOptions) -> Option<(StopReason, StepStats)> {
         self.n += 1;
         let (n, total, dt, t_end, euler) = (self.n, self.total, self.dt, self.t_end, self.euler);
