@@ -59,12 +59,14 @@ pub(super) struct Recorder {
     pub(super) summary_only: bool,
     /// Rows pushed (= `rows` in a full run).
     pub(super) pushed: usize,
-    /// Where the summary's reductions read a row; the reductions themselves (fed live when
-    /// summary-only, replayed from the columns at the end otherwise).
+    /// Where the summary's reductions read a row; the reductions themselves, fed as the rows
+    /// come (replayed from the columns at the end when rows were dropped).
     pub(super) layout: Layout,
     pub(super) stream: RowStream,
-    /// Between-row peaks already fed to `stream` (summary-only).
+    /// Between-row peaks already fed to `stream`.
     fed_intervals: usize,
+    /// A full run dropped rows after `stream` had them (an unstable stretch): replay them.
+    pub(super) stream_stale: bool,
     /// Summary-only: largest |residual| and clamped rows, and whether rows were dropped (an
     /// unstable stretch: the caller re-runs it in full).
     pub(super) max_residual: f64,
@@ -196,6 +198,7 @@ impl Recorder {
             layout,
             stream,
             fed_intervals: 0,
+            stream_stale: false,
             max_residual: 0.0,
             clamped_rows: 0,
             truncated: false,
@@ -216,6 +219,7 @@ impl Recorder {
         }
         let time = &self.data[..self.rows];
         self.rows = time.iter().position(|&time| time > t).unwrap_or(self.rows).max(1);
+        self.stream_stale = true;
         self.residuals.truncate(self.rows);
         self.clamps.truncate(self.rows);
         self.pushed = self.rows;
@@ -342,6 +346,7 @@ impl Recorder {
         if self.initial_tendon_energy.is_nan() {
             self.initial_tendon_energy = tendon_energy;
         }
+        self.reduce(&common, parts);
         self.residuals.push(s.residual.abs());
         self.clamps.push(s.clamped);
         self.pushed += 1;
@@ -401,31 +406,41 @@ impl Recorder {
         true
     }
 
-    /// Summary-only, at the end: the latest row written after the first.
-    pub(super) fn write_last_row<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>) {
-        if let Some((t, y, s)) = self.last.take() {
-            // (through the full path, as the first row: slot 1, then back to the count)
-            let pushed = self.pushed;
-            let (summary_only, rows) = (std::mem::replace(&mut self.summary_only, false), self.rows);
-            self.rows = 1;
-            self.push(sim, t, &y, &s);
-            self.residuals.clear();
-            self.clamps.clear();
-            (self.summary_only, self.rows, self.pushed) = (summary_only, rows, pushed);
-        }
-    }
-
-    /// A summary-only row: reduced at once; kept as the latest (row 0 stays).
+    /// The summary's reductions fed one row (the between-row peaks before it first, in t90's
+    /// time order).
     #[inline(always)]
-    fn push_summary_only(&mut self, common: &[f64; COMMON_COLUMNS.len()], parts: &[f64], s: &MuscleSample) -> bool {
-        // the between-row peaks before this row come first in t90's time order
+    fn reduce(&mut self, common: &[f64; COMMON_COLUMNS.len()], parts: &[f64]) {
         for &(t, force) in &self.interval_peaks[self.fed_intervals..] {
             self.stream.feed_force(t, force);
         }
         self.fed_intervals = self.interval_peaks.len();
         let n = common.len();
         self.stream.observe(&self.layout, |k| if k < n { common[k] } else { parts[k - n] });
+    }
+
+    /// Summary-only, at the end: the latest row written after the first.
+    pub(super) fn write_last_row<M: Muscle, S: System>(&mut self, sim: &Simulation<M, S>) {
+        if let Some((t, y, s)) = self.last.take() {
+            // (through the full path, as the first row: slot 1, then back to the count)
+            // (its reductions were made when it came: they are set aside meanwhile)
+            let pushed = self.pushed;
+            let (summary_only, rows) = (std::mem::replace(&mut self.summary_only, false), self.rows);
+            let (stream, fed) = (std::mem::replace(&mut self.stream, RowStream::new(&self.layout)), self.fed_intervals);
+            self.rows = 1;
+            self.push(sim, t, &y, &s);
+            self.residuals.clear();
+            self.clamps.clear();
+            (self.summary_only, self.rows, self.pushed) = (summary_only, rows, pushed);
+            (self.stream, self.fed_intervals) = (stream, fed);
+        }
+    }
+
+    /// A summary-only row: reduced at once; kept as the latest (row 0 stays).
+    #[inline(always)]
+    fn push_summary_only(&mut self, common: &[f64; COMMON_COLUMNS.len()], parts: &[f64], s: &MuscleSample) -> bool {
+        self.reduce(common, parts);
         let at = self.rows.min(1);
+        let n = common.len();
         let (common_data, parts_data) = self.data.split_at_mut(n * 2);
         for (k, &value) in common.iter().enumerate() {
             common_data[k * 2 + at] = value;

@@ -1,7 +1,8 @@
 //! The summary's reductions over the rows, one row at a time: peaks and their times, t90's
 //! crossing, the energy balance, the slack time. A summary-only run feeds them as it steps and
-//! keeps no columns; a full run replays its recorded columns through the same code at its end,
-//! so that both give the same figures, bit for bit.
+//! keeps no columns; a full run feeds its rows as it records them (and replays them at its end
+//! only when an unstable stretch was dropped), through the same code, so that both give the
+//! same figures, bit for bit.
 //!
 //! Energy balance: muscle work = Δ tendon energy + kinetic + potential energy of the load [J].
 

@@ -26,8 +26,8 @@ impl Recorder {
             self.write_last_row(sim);
         }
         self.compact();
-        // a full run's rows go through the same reductions a summary-only run fed as it stepped
-        if !self.summary_only {
+        // rows dropped after they were reduced (an unstable stretch): the rows kept, again
+        if !self.summary_only && self.stream_stale {
             self.replay();
         }
         let (data, rows) = (std::mem::take(&mut self.data), self.rows);
