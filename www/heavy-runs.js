@@ -11,6 +11,7 @@
 // decimate.js's drawnColumns, also self-contained, as its argument).
 
 import { drawnColumns } from './decimate.js';
+import { bundleWorkerUrl, startWorker } from './worker-start.js';
 
 /** Estimated page work [ms] a flush may do on the main thread (slider p95 ≤ 16 ms). */
 export const INTERACTIVE_MS = 4;
@@ -109,35 +110,7 @@ export function serveCases(scope, init, core, drawnColumns) {
   };
 }
 
-/** dist's blob: worker script, made once (splitting the bundle's text takes the main thread a while). */
-let blobUrl;
-function bundleWorkerUrl() {
-  if (blobUrl !== undefined) return blobUrl;
-  const marker = '// ---- www/pkg/hillsim.js\n';
-  const bundle = [...document.scripts].find((sc) => !sc.src && sc.text.includes(marker));
-  blobUrl = null;
-  if (bundle) {
-    // a classic worker from the bundle's glue: file:// refuses blob: module workers
-    const glue = bundle.text.split(/\n(?=\/\/ ---- www\/)/).filter((part) => part.startsWith('// ---- www/pkg/')).join('\n');
-    const id = new RegExp(`${marker}const (\\w+)`).exec(glue)?.[1];
-    const text = id && `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serveCases})(self, ${id}.default, ${id}, ${drawnColumns});`;
-    blobUrl = text ? URL.createObjectURL(new Blob([text], { type: 'text/javascript' })) : '';
-  }
-  return blobUrl;
-}
-
-function startWorker(wasm) {
-  const url = bundleWorkerUrl();
-  let worker;
-  if (url === '') return null;
-  if (url) {
-    worker = new Worker(url);
-  } else {
-    worker = new Worker(new URL('./case-worker.js', import.meta.url), { type: 'module' });
-  }
-  worker.postMessage({ wasm: typeof wasm === 'string' || wasm instanceof URL ? new URL(wasm, location.href).href : wasm });
-  return worker;
-}
+const startCaseWorker = (wasm) => startWorker(new URL('./case-worker.js', import.meta.url), serveCases, wasm, [drawnColumns]);
 
 const fmtMs = (ms) => (ms >= 1000 ? `${(ms / 1000).toPrecision(2)} s` : `${Math.max(1, Math.round(ms))} ms`);
 const fmtCount = (n) => (n >= 1e6 ? `${(n / 1e6).toPrecision(3)} million` : n >= 1e3 ? `${Math.round(n / 1e3)} thousand` : `${Math.round(n)}`);
@@ -169,7 +142,7 @@ export class HeavyRuns {
     this.budget.hidden = true;
     el.after(this.bar, this.budget);
     // dist's worker script, made while the page is idle rather than on the first heavy run
-    this.idle = (window.requestIdleCallback ?? setTimeout)(() => bundleWorkerUrl());
+    this.idle = (window.requestIdleCallback ?? setTimeout)(() => bundleWorkerUrl(serveCases, [drawnColumns]));
   }
 
   /** Estimated page work of `cases` [ms], per case. */
@@ -221,7 +194,7 @@ export class HeavyRuns {
   start(cases, changes, total) {
     if (!this.worker) {
       try {
-        this.worker = startWorker(this.wasm);
+        this.worker = startCaseWorker(this.wasm);
       } catch {
         this.worker = null;
       }
@@ -316,7 +289,7 @@ export class HeavyRuns {
   warmUp() {
     if (this.worker) return;
     try {
-      this.worker = startWorker(this.wasm);
+      this.worker = startCaseWorker(this.wasm);
     } catch {
       this.worker = null;
     }

@@ -3,7 +3,9 @@
 // exp-runner.js). A map is split by rows of y; each row goes to the next idle worker, and a new
 // request drops the rows not yet sent (the rows in flight finish and are ignored), so a slider
 // can move as often as it likes. Without workers, the rows run on the main thread, one per task.
-// No imports: the worker loads this file too.
+// serveMaps is self-contained: dist's blob: workers get it as text (worker-start.js).
+
+import { startWorker } from './worker-start.js';
 
 /** The worker's side; self-contained (the blob: worker gets it as text). */
 export function serveMaps(scope, init, core) {
@@ -27,23 +29,7 @@ export function serveMaps(scope, init, core) {
   };
 }
 
-function startWorker(wasm) {
-  const marker = '// ---- www/pkg/hillsim.js\n';
-  const bundle = [...document.scripts].find((sc) => !sc.src && sc.text.includes(marker));
-  let worker;
-  if (bundle) {
-    // a classic worker from the bundle's glue: file:// refuses blob: module workers
-    const glue = bundle.text.split(/\n(?=\/\/ ---- www\/)/).filter((part) => part.startsWith('// ---- www/pkg/')).join('\n');
-    const id = new RegExp(`${marker}const (\\w+)`).exec(glue)?.[1];
-    if (!id) return null;
-    const text = `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serveMaps})(self, ${id}.default, ${id});`;
-    worker = new Worker(URL.createObjectURL(new Blob([text], { type: 'text/javascript' })));
-  } else {
-    worker = new Worker(new URL('./map-worker.js', import.meta.url), { type: 'module' });
-  }
-  worker.postMessage({ wasm: typeof wasm === 'string' || wasm instanceof URL ? new URL(wasm, location.href).href : wasm });
-  return worker;
-}
+const startMapWorker = (wasm) => startWorker(new URL('./map-worker.js', import.meta.url), serveMaps, wasm);
 
 /** Rows per job: small enough that a new request waits little for the rows in flight. */
 const ROWS_PER_JOB = 1;
@@ -58,7 +44,7 @@ export class MapPool {
     for (let i = 0; i < size; i += 1) {
       let worker = null;
       try {
-        worker = startWorker(wasm);
+        worker = startMapWorker(wasm);
       } catch {
         worker = null;
       }
