@@ -126,7 +126,12 @@ export class MapView {
     this.canvas.addEventListener('mouseleave', () => { this.hot = null; this.draw(); });
     this.canvas.addEventListener('click', (e) => this.pick(this.cellAt(e)));
     this.canvas.addEventListener('keydown', (e) => this.key(e));
-    this.resize = new ResizeObserver(() => this.draw());
+    // the panel's width as the observer gives it: reading clientWidth in draw() would force a
+    // layout of the whole page on every slider step
+    this.resize = new ResizeObserver((entries) => {
+      this.panelWidth = entries[0].contentRect.width;
+      this.draw();
+    });
     this.resize.observe(this.panel);
     this.axes = [];
     this.chosen = [null, null];
@@ -253,7 +258,7 @@ export class MapView {
   // ---- drawing -----------------------------------------------------------------------------
 
   layout() {
-    const width = Math.max(300, Math.min(760, this.panel.clientWidth - 2 || 600));
+    const width = Math.max(300, Math.min(760, (this.panelWidth ?? this.panel.clientWidth) - 2 || 600));
     const narrow = width < 480;
     const m = { left: narrow ? 56 : 72, right: narrow ? 70 : 96, top: 14, bottom: 48 };
     const height = Math.round(Math.min(520, Math.max(260, (width - m.left - m.right) * 0.8 + m.top + m.bottom)));
@@ -272,6 +277,11 @@ export class MapView {
     return { lo: u0 - du / 2, hi: u1 + du / 2, du };
   }
 
+  /**
+   * The map with cases A and B and the cell under the pointer. The map itself (cells, contour,
+   * axes, colour bar) is painted once per grid, figure and size into a canvas of its own: a
+   * slider moving a case along an axis only moves the markers, and copies that picture.
+   */
   draw() {
     const grid = this.grid;
     const L = this.layout();
@@ -284,11 +294,56 @@ export class MapView {
       c.style.height = `${L.height}px`;
     }
     const g = c.getContext('2d');
+    this.L = L;
+    const pic = this.picture;
+    if (!pic || pic.grid !== grid || pic.figure !== this.figure || pic.canvas.width !== c.width || pic.canvas.height !== c.height) {
+      const canvas = pic?.canvas ?? document.createElement('canvas');
+      canvas.width = c.width;
+      canvas.height = c.height;
+      const pg = canvas.getContext('2d');
+      pg.setTransform(dpr, 0, 0, dpr, 0, 0);
+      this.picture = { grid, figure: this.figure, canvas, geometry: this.paint(pg, L) };
+    }
+    g.setTransform(1, 0, 0, 1, 0, 0);
+    g.drawImage(this.picture.canvas, 0, 0);
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    const geometry = this.picture.geometry;
+    if (!geometry) return;
+    const { ax, ay, X, Y, cw, ch, f, lo, hi } = geometry;
+    // cases A and B
+    (this.runs ?? []).forEach((run, i) => {
+      const vx = ax.get(run.scenario), vy = ay.get(run.scenario);
+      if (!Number.isFinite(vx) || !Number.isFinite(vy)) return;
+      const px = X(MapView.u(ax, vx)), py = Y(MapView.u(ay, vy));
+      if (px < L.m.left || px > L.m.left + L.plotW || py < L.m.top || py > L.m.top + L.plotH) return;
+      g.beginPath();
+      g.arc(px, py, 8, 0, 2 * Math.PI);
+      g.fillStyle = '#fff';
+      g.fill();
+      g.lineWidth = 2.5;
+      g.strokeStyle = CASE_COLORS[i % CASE_COLORS.length];
+      g.stroke();
+      g.fillStyle = INK;
+      g.textAlign = 'center';
+      g.textBaseline = 'middle';
+      g.font = `bold 11px system-ui, sans-serif`;
+      g.fillText(run.label ?? 'AB'[i], px, py + 0.5);
+    });
+    // the cell under the pointer
+    if (this.hot) {
+      g.strokeStyle = '#000';
+      g.lineWidth = 2;
+      g.strokeRect(L.m.left + this.hot.i * cw, L.m.top + L.plotH - (this.hot.j + 1) * ch, cw, ch);
+    }
+    this.canvas.setAttribute('aria-label', `Parameter map: ${f?.label ?? this.figure} over ${axisTitle(ax)} and ${axisTitle(ay)}, from ${fmt(lo)} to ${fmt(hi)}${f?.unit ? ` ${f.unit}` : ''}`);
+  }
+
+  /** The map of `this.grid` on `g` (white without one); the geometry the markers are drawn in. */
+  paint(g, L) {
+    const grid = this.grid;
     g.fillStyle = '#fff';
     g.fillRect(0, 0, L.width, L.height);
-    this.L = L;
-    if (!grid) return;
+    if (!grid) return null;
     const { nx, ny, ax, ay } = grid;
     const sx = this.span(grid.x.values, ax), sy = this.span(grid.y.values, ay);
     const X = (u) => L.m.left + ((u - sx.lo) / (sx.hi - sx.lo)) * L.plotW;
@@ -397,32 +452,7 @@ export class MapView {
     g.textAlign = 'center';
     g.fillText(`${f?.label ?? this.figure}${f?.unit ? ` [${f.unit}]` : ''}`, 0, 0);
     g.restore();
-    // cases A and B
-    (this.runs ?? []).forEach((run, i) => {
-      const vx = ax.get(run.scenario), vy = ay.get(run.scenario);
-      if (!Number.isFinite(vx) || !Number.isFinite(vy)) return;
-      const px = X(MapView.u(ax, vx)), py = Y(MapView.u(ay, vy));
-      if (px < L.m.left || px > L.m.left + L.plotW || py < L.m.top || py > L.m.top + L.plotH) return;
-      g.beginPath();
-      g.arc(px, py, 8, 0, 2 * Math.PI);
-      g.fillStyle = '#fff';
-      g.fill();
-      g.lineWidth = 2.5;
-      g.strokeStyle = CASE_COLORS[i % CASE_COLORS.length];
-      g.stroke();
-      g.fillStyle = INK;
-      g.textAlign = 'center';
-      g.textBaseline = 'middle';
-      g.font = `bold 11px system-ui, sans-serif`;
-      g.fillText(run.label ?? 'AB'[i], px, py + 0.5);
-    });
-    // the cell under the pointer
-    if (this.hot) {
-      g.strokeStyle = '#000';
-      g.lineWidth = 2;
-      g.strokeRect(L.m.left + this.hot.i * cw, L.m.top + L.plotH - (this.hot.j + 1) * ch, cw, ch);
-    }
-    this.canvas.setAttribute('aria-label', `Parameter map: ${f?.label ?? this.figure} over ${axisTitle(ax)} and ${axisTitle(ay)}, from ${fmt(lo)} to ${fmt(hi)}${f?.unit ? ` ${f.unit}` : ''}`);
+    return { ax, ay, X, Y, cw, ch, f, lo, hi };
   }
 
   cellAt(e) {
