@@ -282,7 +282,15 @@ async function expChoose(page, name) {
 /** Case A's scenario as the page's URL hash has it (written 150 ms after a change). */
 async function caseA(page, previousHash = '') {
   await page.waitForFunction((h) => location.hash.startsWith('#s=') && location.hash !== h, previousHash, { timeout: 5000 });
-  const hash = await page.evaluate(() => location.hash);
+  // the hash is written 150 ms after a change: changes more than that apart (keys on a busy
+  // host) each write one, so the newest is the one that stays for longer than that
+  let hash = await page.evaluate(() => location.hash);
+  for (;;) {
+    await page.waitForTimeout(300);
+    const now = await page.evaluate(() => location.hash);
+    if (now === hash) break;
+    hash = now;
+  }
   return { hash, scenario: JSON.parse(decodeURIComponent(hash.slice(3))).cases[0] };
 }
 /** `hillsim experiment NAME --base (scenario file) --format csv` → { header, units, rows }. */
