@@ -1,6 +1,6 @@
 // Page latency in headless Chromium (issue 5, part 4).
 //
-//   node tools/bench-page.mjs [--out target/bench/page.json] [--quick]
+//   node tools/bench-page.mjs [--out target/bench/page.json] [--quick] [--only ready|pages|experiments]
 //
 // - time to the `hillsim:ready` mark when `dist/hillsim.html` is opened from file:// (fresh
 //   browser context each time; the mark's startTime is from navigation start);
@@ -25,6 +25,10 @@ const args = process.argv.slice(2);
 const outIndex = args.indexOf('--out');
 const outPath = path.resolve(root, outIndex >= 0 ? args[outIndex + 1] : 'target/bench/page.json');
 const quick = args.includes('--quick');
+// `--only experiments` (or another part: ready, pages): run that part alone
+const onlyIndex = args.indexOf('--only');
+const only = onlyIndex >= 0 ? args[onlyIndex + 1] : null;
+const part = (name) => !only || only === name;
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const CHROME_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
 // the page's stiffness range, from the page itself (www/sweep.js runs in node: no DOM at import)
@@ -91,7 +95,9 @@ async function readyTime(page, timeout = 15000) {
 try {
   // ---- time to ready, dist/hillsim.html from file:// -------------------------------------
   const distFile = path.join(root, 'dist', 'hillsim.html');
-  if (!fs.existsSync(distFile)) {
+  if (!part('ready')) {
+    // skipped by --only
+  } else if (!fs.existsSync(distFile)) {
     note('dist/hillsim.html does not exist (run `make dist`); time-to-ready skipped');
   } else {
     const times = [];
@@ -119,9 +125,11 @@ try {
   // ---- slider drag and sweep on a page ------------------------------------------------------
   // prefer the shipped single file; fall back to index.html over http
   const targets = [];
-  if (fs.existsSync(distFile)) targets.push({ name: 'dist/hillsim.html (file://)', url: pathToFileURL(distFile).href });
-  if (fs.existsSync(path.join(root, 'index.html'))) targets.push({ name: 'index.html (http)', url: `${origin}/index.html` });
-  if (!targets.length) note('neither dist/hillsim.html nor index.html exists; slider and sweep timings skipped');
+  if (!part('pages')) {
+    // skipped by --only
+  } else if (fs.existsSync(distFile)) targets.push({ name: 'dist/hillsim.html (file://)', url: pathToFileURL(distFile).href });
+  if (part('pages') && fs.existsSync(path.join(root, 'index.html'))) targets.push({ name: 'index.html (http)', url: `${origin}/index.html` });
+  if (part('pages') && !targets.length) note('neither dist/hillsim.html nor index.html exists; slider and sweep timings skipped');
 
   for (const target of targets) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
@@ -232,7 +240,8 @@ try {
   // includes waiting for the run in progress), the main thread's drawing per result, and the
   // page's own update (re-simulating the cases) meanwhile. "compute": experiment() alone.
   // A second pass with no Worker (the page then runs them on the main thread) for comparison.
-  for (const noWorker of fs.existsSync(path.join(root, 'www', 'experiments.js')) ? [false, true] : []) {
+  // `--worker-only`: the worker pass alone
+  for (const noWorker of part('experiments') && fs.existsSync(path.join(root, 'www', 'experiments.js')) ? (args.includes('--worker-only') ? [false] : [false, true]) : []) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
     const page = await context.newPage();
     if (noWorker) await page.addInitScript(() => { delete window.Worker; });
