@@ -656,6 +656,27 @@ pub fn experiment_names() -> Result<JsValue, JsValue> {
 pub fn experiment(name: &str, scenario: &JsValue) -> Result<JsValue, JsValue> {
     let scenario = read_scenario(scenario)?;
     let outcome = crate::experiments::run(name, &scenario).map_err(js_error)?;
+    outcome_to_js(&outcome)
+}
+
+/// How many independent runs the experiment `name` splits into (0: it does not split): the
+/// page runs consecutive ranges in its workers and concatenates them.
+#[wasm_bindgen(js_name = experimentParts)]
+pub fn experiment_parts(name: &str) -> Result<usize, JsValue> {
+    crate::experiments::parts(name).map_err(js_error)
+}
+
+/// The runs `from..to` of the experiment `name`, as `experiment` returns (the table's rows,
+/// the summaries and the traces of those runs; the rest as the whole experiment's). The
+/// consecutive ranges' tables, summaries and traces, concatenated, are `experiment`'s.
+#[wasm_bindgen(js_name = experimentPart)]
+pub fn experiment_part(name: &str, scenario: &JsValue, from: usize, to: usize) -> Result<JsValue, JsValue> {
+    let scenario = read_scenario(scenario)?;
+    let outcome = crate::experiments::run_part(name, &scenario, from..to).map_err(js_error)?;
+    outcome_to_js(&outcome)
+}
+
+fn outcome_to_js(outcome: &crate::experiments::Outcome) -> Result<JsValue, JsValue> {
     #[derive(Serialize)]
     struct Head<'a> {
         name: &'static str,

@@ -162,3 +162,35 @@ fn every_experiment_runs_for_both_models_and_names_a_bad_one() {
     let error = experiments::run("tug-of-war", &preset("millard-isometric", &[])).unwrap_err();
     assert_eq!(error.field(), Some("experiment"));
 }
+
+#[test]
+fn an_experiment_split_into_ranges_is_the_whole_concatenated() {
+    // the page runs a family's ranges in two workers and concatenates them: the same bits
+    for base in [preset("millard-isometric", &[]), preset("assignment-part2", &[])] {
+        for name in experiments::names() {
+            let whole = experiments::run(name, &base).unwrap();
+            let count = experiments::parts(name).unwrap();
+            if count == 0 {
+                // one that does not split runs whole whatever the range
+                let part = experiments::run_part(name, &base, 0..1).unwrap();
+                assert_eq!(part.to_json_value(), whole.to_json_value(), "{name}");
+                continue;
+            }
+            let cut = count / 2;
+            let (a, b) = (experiments::run_part(name, &base, 0..cut).unwrap(), experiments::run_part(name, &base, cut..count).unwrap());
+            assert_eq!((a.table[0].values.len(), b.table[0].values.len()), (cut, count - cut), "{name}");
+            for (i, column) in whole.table.iter().enumerate() {
+                let joined: Vec<f64> = a.table[i].values.iter().chain(&b.table[i].values).copied().collect();
+                assert_eq!(joined.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), column.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{name}: {}", column.name);
+            }
+            assert_eq!([a.summaries, b.summaries].concat(), whole.summaries, "{name}");
+            let traces: Vec<_> = a.traces.iter().chain(&b.traces).collect();
+            assert_eq!(traces.len(), whole.traces.len(), "{name}");
+            for (t, w) in traces.iter().zip(&whole.traces) {
+                assert_eq!(t.label, w.label);
+                assert_eq!(t.run.column("tendon_force"), w.run.column("tendon_force"), "{name}: {}", t.label);
+            }
+            assert_eq!((a.curves, a.plots), (whole.curves.clone(), whole.plots.clone()), "{name}");
+        }
+    }
+}

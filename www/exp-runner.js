@@ -51,6 +51,7 @@ export class ExperimentRunner {
   constructor(core, wasm, done) {
     this.core = core;
     this.done = done;
+    this.idle = () => {}; // called when the last request has finished
     this.ids = 0;
     try {
       this.worker = startWorker(wasm);
@@ -106,9 +107,11 @@ export class ExperimentRunner {
     this.running = null;
     this.next();
     // a run of an experiment no longer chosen is dropped; one of older settings still beats the one shown
-    if (this.waiting && this.waiting.name !== job.name) return;
-    if (error && !(error instanceof Error)) error = Object.assign(new Error(error.message), error);
-    this.done({ ...job, result, error, ms, where: this.worker ? 'worker' : 'main thread' });
+    if (!(this.waiting && this.waiting.name !== job.name)) {
+      if (error && !(error instanceof Error)) error = Object.assign(new Error(error.message), error);
+      this.done({ ...job, result, error, ms, where: this.worker ? 'worker' : 'main thread' });
+    }
+    if (!this.busy) this.idle();
   }
 
   /** No worker after all: run here, from the job it had. */
@@ -126,6 +129,6 @@ export class ExperimentRunner {
     this.worker = this.running = this.waiting = null;
     cancelAnimationFrame(this.frame);
     clearTimeout(this.timer);
-    this.done = () => {};
+    this.done = this.idle = () => {};
   }
 }

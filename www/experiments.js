@@ -157,7 +157,15 @@ export class ExperimentsView {
     // after the page's own update (and on a 2-core machine, not competing with it)
     clearTimeout(this.timer);
     const at = performance.now();
-    this.timer = setTimeout(() => this.runner.request(this.name, this.scenario, at));
+    this.timer = setTimeout(() => {
+      this.timer = 0;
+      this.runner.request(this.name, this.scenario, at);
+    });
+  }
+
+  /** A re-run asked for and not yet shown. */
+  get busy() {
+    return Boolean(this.timer) || this.runner.busy;
   }
 
   show({ name, result: r, error, ms, where, at }) {

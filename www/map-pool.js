@@ -52,6 +52,8 @@ export class MapPool {
   /** `size`: workers (default: navigator.hardwareConcurrency, at least 2); 0 = main thread. */
   constructor(core, wasm, size = Math.max(2, navigator.hardwareConcurrency || 2)) {
     this.core = core;
+    // `hold()` true: no new rows go out (the rows in flight finish); call pump() when it turns false
+    this.hold = () => false;
     this.ids = 0;
     this.queue = [];
     this.workers = [];
@@ -110,11 +112,13 @@ export class MapPool {
   }
 
   pump() {
+    if (this.hold()) return;
     if (!this.workers.length) {
       // main thread: one job a task, so input and paint come between them
       if (this.timer || !this.queue.length) return;
       this.timer = setTimeout(() => {
         this.timer = 0;
+        if (this.hold()) return;
         const job = this.queue.shift();
         if (!job) return;
         let data;

@@ -16,13 +16,27 @@ const DEFINITION: &str = "At each length the path is set where the relaxed fiber
 /// The protocol's run length [s]: long enough for the force to settle.
 const DURATION: f64 = 1.0;
 
+/// The lengths measured.
+pub const LENGTHS: usize = 13;
+
 pub fn run(base: &Scenario) -> Result<Outcome> {
+    let outcome = run_part(base, 0..LENGTHS)?;
+    if outcome.traces.is_empty() {
+        return Err(crate::error::Error::Numerical { message: "the muscle cannot be set at any of the force-length experiment's lengths".into() });
+    }
+    Ok(outcome)
+}
+
+/// The lengths `range` (of 0..LENGTHS) alone: their rows, summaries and traces (see
+/// [`super::Experiment::parts`]); a part of lengths the muscle cannot start at is rows of NaN.
+pub fn run_part(base: &Scenario, range: std::ops::Range<usize>) -> Result<Outcome> {
     let protocol = Protocol::new(base);
     let (f0, lo) = (protocol.architecture.max_isometric_force, protocol.architecture.optimal_length);
-    let targets = evenly(0.5, 1.7, 13);
+    let all = evenly(0.5, 1.7, LENGTHS);
+    let targets = all[range.start.min(LENGTHS)..range.end.clamp(range.start.min(LENGTHS), LENGTHS)].to_vec();
     let relaxed = Excitation::Step { t_on: 0.0, before: 0.0, value: 0.0 };
     let (mut measured_length, mut total, mut passive, mut active, mut norm_active, mut norm_passive, mut model_active, mut model_passive) = (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
-    let (mut summaries, mut traces, mut skipped) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut summaries, mut traces) = (Vec::new(), Vec::new());
     for &target in &targets {
         let system = System::Isometric { musculotendon_length: Some(protocol.rest_path(target)) };
         // a length the model cannot start at (the course muscle starts at its optimal length,
@@ -33,7 +47,6 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
                 for values in [&mut measured_length, &mut total, &mut passive, &mut active, &mut norm_active, &mut norm_passive, &mut model_active, &mut model_passive] {
                     values.push(f64::NAN);
                 }
-                skipped.push(target);
                 continue;
             }
             (Err(error), _) | (_, Err(error)) => return Err(error),
@@ -55,9 +68,6 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
         model_passive.push(fpe);
         summaries.push(s.clone());
         traces.push(Trace { label: format!("{target:.1} l_opt"), run });
-    }
-    if skipped.len() == targets.len() {
-        return Err(crate::error::Error::Numerical { message: "the muscle cannot be set at any of the force-length experiment's lengths".into() });
     }
     let lengths = evenly(0.4, 1.8, 141);
     let (fl, fpe): (Vec<f64>, Vec<f64>) = lengths.iter().map(|&l| protocol.muscle.force_length(l)).unzip();

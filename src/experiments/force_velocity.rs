@@ -17,11 +17,21 @@ const DEFINITION: &str = "Each load is lifted from optimal fiber length under fu
 /// The protocol's run length [s].
 const DURATION: f64 = 0.5;
 
+/// The loads lifted.
+pub const LOADS: usize = 10;
+
 pub fn run(base: &Scenario) -> Result<Outcome> {
+    run_part(base, 0..LOADS)
+}
+
+/// The loads `range` (of 0..LOADS) alone: their rows, summaries and traces (see
+/// [`super::Experiment::parts`]).
+pub fn run_part(base: &Scenario, range: std::ops::Range<usize>) -> Result<Outcome> {
     let mut protocol = Protocol::new(base);
     let (f0, lo) = (protocol.architecture.max_isometric_force, protocol.architecture.optimal_length);
     let held = protocol.rest_path(1.0);
-    let loads = evenly(0.05, 0.95, 10);
+    let all = evenly(0.05, 0.95, LOADS);
+    let loads = all[range.start.min(LOADS)..range.end.clamp(range.start.min(LOADS), LOADS)].to_vec();
     let (mut path_velocity, mut fiber_velocity, mut norm_velocity, mut model, mut activation, mut length) = (vec![], vec![], vec![], vec![], vec![], vec![]);
     let (mut summaries, mut traces) = (Vec::new(), Vec::new());
     // a model that reports its energy rate (Huxley's): the rate and the power at each measurement
@@ -40,7 +50,9 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
             let fiber = series(&run, "muscle_length")[i];
             l = fiber / lo;
             let force_along_fiber = series(&run, "tendon_force")[i] / protocol.muscle.cos_pennation(fiber) / f0;
-            predicted = protocol.muscle.steady_velocity(a, l, force_along_fiber);
+            // (from the protocol's untouched muscle: each row's solve starts cold, whatever the
+            // rows before it, so a range of the loads gives the whole family's rows)
+            predicted = protocol.muscle.clone().steady_velocity(a, l, force_along_fiber);
             if let Some(rate) = run.column("atp_energy_rate") {
                 energy_rate.push(rate[i]);
                 power.push(series(&run, "muscle_power")[i]);

@@ -107,15 +107,20 @@ pub struct Experiment {
     pub name: &'static str,
     pub description: &'static str,
     pub run: fn(&Scenario) -> Result<Outcome>,
+    /// An experiment whose runs are independent rows (no figure across them): how many, and
+    /// the protocol over a range of them. The outcomes of consecutive ranges, their table
+    /// columns, summaries and traces concatenated, are `run`'s (the page splits such a family
+    /// across workers).
+    pub parts: Option<(usize, fn(&Scenario, std::ops::Range<usize>) -> Result<Outcome>)>,
 }
 
 /// Registration: every experiment, by name.
 pub const EXPERIMENTS: [Experiment; 5] = [
-    Experiment { name: "force-velocity", description: force_velocity::DESCRIPTION, run: force_velocity::run },
-    Experiment { name: "force-length", description: force_length::DESCRIPTION, run: force_length::run },
-    Experiment { name: "quick-release", description: quick_release::DESCRIPTION, run: quick_release::run },
-    Experiment { name: "work-loop", description: work_loop::DESCRIPTION, run: work_loop::run },
-    Experiment { name: "stretch-shortening", description: stretch_shortening::DESCRIPTION, run: stretch_shortening::run },
+    Experiment { name: "force-velocity", description: force_velocity::DESCRIPTION, run: force_velocity::run, parts: Some((force_velocity::LOADS, force_velocity::run_part)) },
+    Experiment { name: "force-length", description: force_length::DESCRIPTION, run: force_length::run, parts: Some((force_length::LENGTHS, force_length::run_part)) },
+    Experiment { name: "quick-release", description: quick_release::DESCRIPTION, run: quick_release::run, parts: None },
+    Experiment { name: "work-loop", description: work_loop::DESCRIPTION, run: work_loop::run, parts: Some((work_loop::PHASES, work_loop::run_part)) },
+    Experiment { name: "stretch-shortening", description: stretch_shortening::DESCRIPTION, run: stretch_shortening::run, parts: None },
 ];
 
 /// The experiments' names.
@@ -123,15 +128,34 @@ pub fn names() -> Vec<&'static str> {
     EXPERIMENTS.iter().map(|e| e.name).collect()
 }
 
-/// Run the experiment `name` on the base scenario.
-pub fn run(name: &str, base: &Scenario) -> Result<Outcome> {
-    let experiment = EXPERIMENTS.iter().find(|e| e.name == name).ok_or_else(|| Error::InvalidField {
+/// The experiment `name`, or the error naming the experiments.
+fn find(name: &str) -> Result<&'static Experiment> {
+    EXPERIMENTS.iter().find(|e| e.name == name).ok_or_else(|| Error::InvalidField {
         field: "experiment".into(),
         value: format!("\"{name}\""),
         unit: "",
         allowed: format!("must be one of {}", names().join(", ")),
-    })?;
-    (experiment.run)(base)
+    })
+}
+
+/// Run the experiment `name` on the base scenario.
+pub fn run(name: &str, base: &Scenario) -> Result<Outcome> {
+    (find(name)?.run)(base)
+}
+
+/// How many independent runs (rows) the experiment `name` can be split into; 0 if it cannot.
+pub fn parts(name: &str) -> Result<usize> {
+    Ok(find(name)?.parts.map_or(0, |(count, _)| count))
+}
+
+/// The rows `range` of the experiment `name` (see [`Experiment::parts`]); one that cannot be
+/// split runs whole whatever the range.
+pub fn run_part(name: &str, base: &Scenario, range: std::ops::Range<usize>) -> Result<Outcome> {
+    let experiment = find(name)?;
+    match experiment.parts {
+        Some((_, part)) => part(base, range),
+        None => (experiment.run)(base),
+    }
 }
 
 // ---- what the protocols share -----------------------------------------------------------------

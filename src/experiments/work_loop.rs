@@ -38,12 +38,18 @@ pub fn one_loop(base: &Scenario, phase_degrees: f64) -> Result<(crate::output::R
 }
 
 pub fn run(base: &Scenario) -> Result<Outcome> {
-    let (mut phases, mut work, mut power) = (vec![], vec![], vec![]);
+    run_part(base, 0..PHASES)
+}
+
+/// The phases `phases` (of 0..PHASES) alone: their rows of the table, summaries and traces.
+/// Each phase is its own run, so the parts of 0..PHASES, concatenated, are [`run`]'s outcome.
+pub fn run_part(base: &Scenario, phases: std::ops::Range<usize>) -> Result<Outcome> {
+    let (mut phase_values, mut work, mut power) = (vec![], vec![], vec![]);
     let (mut summaries, mut traces) = (Vec::new(), Vec::new());
-    for k in 0..PHASES {
+    for k in phases.start.min(PHASES)..phases.end.min(PHASES) {
         let phase = 360.0 * k as f64 / PHASES as f64;
         let (run, w) = one_loop(base, phase)?;
-        phases.push(phase);
+        phase_values.push(phase);
         work.push(w);
         power.push(w * FREQUENCY);
         summaries.push(run.summary.clone());
@@ -52,7 +58,7 @@ pub fn run(base: &Scenario) -> Result<Outcome> {
     Ok(Outcome {
         name: "work-loop",
         definition: DEFINITION,
-        table: vec![column("stimulus_phase", "°", phases), column("net_work", "J", work), column("average_power", "W", power)],
+        table: vec![column("stimulus_phase", "°", phase_values), column("net_work", "J", work), column("average_power", "W", power)],
         plots: vec![("stimulus_phase", "net_work")],
         curves: Vec::new(),
         summaries,
