@@ -154,18 +154,14 @@ export class ExperimentsView {
     this.panel.dataset.state = 'busy';
     this.panel.setAttribute('aria-busy', 'true');
     this.status.textContent = 'Computing…';
-    // after the page's own update (and on a 2-core machine, not competing with it)
-    clearTimeout(this.timer);
-    const at = performance.now();
-    this.timer = setTimeout(() => {
-      this.timer = 0;
-      this.runner.request(this.name, this.scenario, at);
-    });
+    // now: the worker computes while the page finishes its own update (the map's workers hold
+    // their next rows meanwhile, so on two cores the experiment has one to itself)
+    this.runner.request(this.name, this.scenario, performance.now());
   }
 
   /** A re-run asked for and not yet shown. */
   get busy() {
-    return Boolean(this.timer) || this.runner.busy;
+    return this.runner.busy;
   }
 
   show({ name, result: r, error, ms, where, at }) {
@@ -218,7 +214,6 @@ export class ExperimentsView {
   }
 
   destroy() {
-    clearTimeout(this.timer);
     this.runner.destroy();
     for (const c of this.charts) c.destroy();
   }
