@@ -1216,7 +1216,8 @@ async function main() {
           const best = Math.max(...w);
           assert(text.includes(`${Number(best.toPrecision(4))} J`.replace('-', '−')), `work-loop text lacks the most positive work ${best}: ${text}`);
         }
-        assert(/\(worker\)/.test(await p.textContent(`${EXP} .hs-status`)), `${name}: status "${await p.textContent(`${EXP} .hs-status`)}"`);
+        // (a family the core splits runs in two workers once the second has started)
+        assert(/\((worker|2 workers)\)/.test(await p.textContent(`${EXP} .hs-status`)), `${name}: status "${await p.textContent(`${EXP} .hs-status`)}"`);
       }
       await p.screenshot({ path: path.join(SHOTS, `experiments-${model.toLowerCase()}.png`), fullPage: true });
       assert((await cspViolations(p)).length === 0, `CSP violations: ${(await cspViolations(p)).join(', ')}`);
