@@ -253,7 +253,7 @@ try {
       return el.dataset.state === 'done' && el.dataset.experiment === nm && Number(el.dataset.shown || 0) > k;
     }, [EXP, n, name], { timeout: 30000 });
     const measures = (name) => page.evaluate((nm) => performance.getEntriesByName(nm).map((e) => e.duration), name);
-    const stats = (d) => ({ n: d.length, p50_ms: quantile(d, 0.5), p95_ms: quantile(d, 0.95), max_ms: d.length ? Math.max(...d) : null });
+    const stats = (d) => ({ n: d.length, p50_ms: quantile(d, 0.5), p95_ms: quantile(d, 0.95), max_ms: d.length ? Math.max(...d) : null, all_ms: d });
     const models = [['course (assignment-part2)', 'assignment-part2', 'tau'], ['Millard (millard-isometric)', 'millard-isometric', 'tau_act']];
     try {
       await page.goto(`${origin}/index.html`);
