@@ -44,15 +44,6 @@ export class Sweep {
     this.adaptive = adaptive;
     this.token = 0;
     this.frame = 0;
-    // `hold()` true: the next chunk waits for resume()
-    this.hold = () => false;
-    this.paused = null;
-  }
-
-  resume() {
-    const step = this.paused;
-    this.paused = null;
-    if (step) this.frame = requestAnimationFrame(step);
   }
 
   /**
@@ -77,10 +68,6 @@ export class Sweep {
     let msPerPoint = FRAME_BUDGET_MS; // one point in the first frame, then as many as fit
     const step = () => {
       if (token !== this.token) return;
-      if (this.hold()) {
-        this.paused = step;
-        return;
-      }
       const count = Math.min(n - next, Math.max(1, Math.floor(FRAME_BUDGET_MS / msPerPoint)));
       if (count > 0) {
         const t0 = performance.now();
@@ -104,13 +91,11 @@ export class Sweep {
       if (next < n) this.frame = requestAnimationFrame(step);
     };
     cancelAnimationFrame(this.frame);
-    this.paused = null;
     this.frame = requestAnimationFrame(step);
   }
 
   stop() {
     this.token += 1;
-    this.paused = null;
     cancelAnimationFrame(this.frame);
   }
 }

@@ -139,13 +139,9 @@ export class Views {
     this.sweep = new Sweep(this.core, (data, done, info) => this.showSweep(data, done, info), (s) => withIntegrator(app.schema, s, ADAPTIVE));
     this.mapView = new MapView(app, main);
     // an experiment's re-run goes first: while one is asked for and not yet shown, the map's
-    // workers take no new rows and the sweep's main-thread chunks wait
+    // workers take no new rows
     this.mapView.pool.hold = () => this.experiments.busy;
-    this.sweep.hold = () => this.experiments.busy;
-    this.experiments.runner.idle = () => {
-      this.sweep.resume();
-      this.mapView.pool.pump();
-    };
+    this.experiments.runner.idle = () => this.mapView.pool.pump();
 
     this.algorithmBox = h('div', { class: 'hs-algorithm' });
     section(main, 'Algorithm', 'hs-algo', 'algorithm').append(
