@@ -139,8 +139,8 @@ export class Views {
     this.sweep = new Sweep(this.core, (data, done, info) => this.showSweep(data, done, info), (s) => withIntegrator(app.schema, s, ADAPTIVE));
     this.mapView = new MapView(app, main);
     // an experiment's re-run goes first: while one is asked for and not yet shown, the map's
-    // workers take no new rows
-    this.mapView.pool.hold = () => this.experiments.busy;
+    // workers take no new rows (not for the first run, which waits for its worker to start)
+    this.mapView.pool.hold = () => this.experiments.shown > 0 && this.experiments.busy;
     this.experiments.runner.idle = () => this.mapView.pool.pump();
 
     this.algorithmBox = h('div', { class: 'hs-algorithm' });
