@@ -4,7 +4,9 @@
 // machine with two cores or more, half each, and the halves are concatenated as the core's
 // experimentPart says (the same numbers as experiment()). Without a worker, on the main
 // thread after the next paint. Latest wins: a new request replaces the one waiting.
-// No imports: the worker loads this file too.
+// serve is self-contained: dist's blob: workers get it as text (worker-start.js).
+
+import { startWorker } from './worker-start.js';
 
 /** The worker's side; self-contained (the blob: worker gets it as text). */
 export function serve(scope, init, core) {
@@ -31,24 +33,7 @@ export function serve(scope, init, core) {
   };
 }
 
-function startWorker(wasm) {
-  const marker = '// ---- www/pkg/hillsim.js\n';
-  const bundle = [...document.scripts].find((sc) => !sc.src && sc.text.includes(marker));
-  let worker;
-  if (bundle) {
-    // the bundle's blocks are "// ---- www/<path>\nconst __mN = …"; a classic worker, as file://
-    // refuses blob: module workers
-    const glue = bundle.text.split(/\n(?=\/\/ ---- www\/)/).filter((part) => part.startsWith('// ---- www/pkg/')).join('\n');
-    const id = new RegExp(`${marker}const (\\w+)`).exec(glue)?.[1];
-    if (!id) return null;
-    const text = `${glue.replace(/import\.meta\.url/g, 'self.location.href')}\n(${serve})(self, ${id}.default, ${id});`;
-    worker = new Worker(URL.createObjectURL(new Blob([text], { type: 'text/javascript' })));
-  } else {
-    worker = new Worker(new URL('./exp-worker.js', import.meta.url), { type: 'module' });
-  }
-  worker.postMessage({ wasm: typeof wasm === 'string' || wasm instanceof URL ? new URL(wasm, location.href).href : wasm });
-  return worker;
-}
+const startExpWorker = (wasm) => startWorker(new URL('./exp-worker.js', import.meta.url), serve, wasm);
 
 /** The parts of a split family, in order, as one result: the table's columns, the summaries and the traces concatenated. */
 export function mergeParts(parts) {
@@ -71,7 +56,7 @@ export class ExperimentRunner {
     this.idle = () => {}; // called when the last request has finished
     this.ids = 0;
     try {
-      this.worker = startWorker(wasm);
+      this.worker = startExpWorker(wasm);
     } catch {
       this.worker = null;
     }
@@ -101,7 +86,7 @@ export class ExperimentRunner {
 
   startHelper() {
     try {
-      this.helper = startWorker(this.wasm);
+      this.helper = startExpWorker(this.wasm);
     } catch {
       this.helper = null;
     }
