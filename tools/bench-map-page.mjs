@@ -37,7 +37,7 @@ const waitMap = (p, n) => p.waitForFunction((k) => { const el = document.querySe
 const measures = (p, name) => p.evaluate((n) => performance.getEntriesByName(n).map((e) => e.duration), name);
 const clear = (p) => p.evaluate(() => { window.__long = []; for (const n of ['hillsim:map-coarse', 'hillsim:map-refined', 'hillsim:map-main']) performance.clearMeasures(n); });
 
-const p = await open();
+const p = await open('?preset=assignment-part2'); // (the K_SE × mass map of the targets; the default preset is part 1)
 await waitMap(p, 0);
 out.first_course_map_ms = (await measures(p, 'hillsim:map-refined'))[0];
 out.workers = Number(await p.$eval('[data-panel=map]', (el) => el.dataset.workers));

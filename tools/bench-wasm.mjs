@@ -64,9 +64,12 @@ function withOverrides(scenario, overrides) {
 // ---- 1. plain JS gives the same numbers ---------------------------------------------------
 function compareRuns(a, b) {
   if (a.rows !== b.rows) return { ok: false, why: `rows ${a.rows} vs ${b.rows}` };
-  if (a.names.join() !== b.names.join()) return { ok: false, why: `columns differ: ${a.names} vs ${b.names}` };
+  // every column the plain JS writes, as wasm writes it (wasm writes more: the course model's
+  // excitation since the redesign, which the plain loop leaves out, so it does less work)
+  const missing = b.names.filter((name) => !a.names.includes(name));
+  if (missing.length) return { ok: false, why: `columns the wasm run lacks: ${missing}` };
   let maxAbs = 0, maxRel = 0, where = '';
-  for (const name of a.names) {
+  for (const name of b.names) {
     const x = a.columns[name], y = b.columns[name];
     for (let i = 0; i < a.rows; i++) {
       const d = Math.abs(x[i] - y[i]);
