@@ -99,7 +99,7 @@ export function serveCases(scope, init, core, drawnColumns) {
       const moved = results.map((r) => r.result.data.buffer);
       for (const { result } of results) {
         result.drawn = drawnColumns(result.columns);
-        if (result.drawn) for (const c of Object.values(result.drawn)) if (c.buffer !== result.data.buffer) moved.push(c.buffer);
+        if (result.drawn) for (const c of Object.values(result.drawn)) if (ArrayBuffer.isView(c) && c.buffer !== result.data.buffer) moved.push(c.buffer);
       }
       scope.postMessage({ id: data.id, results, ms: performance.now() - t0 }, moved);
     } catch (e) {
